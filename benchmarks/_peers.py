@@ -3,6 +3,8 @@ with the reason it cannot run. All float64, CPU. Imported only by benchmarks/run
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 
@@ -54,10 +56,7 @@ def others(path, robot, link):
             peers[name] = f"{type(e).__name__}: {str(e).splitlines()[0][:120] if str(e) else ''}"
 
     def rtb():
-        import roboticstoolbox as rtb_
-
-        r = rtb_.Robot.URDF(str(path))
-        return lambda q: r.fkine_all(q), lambda qs: r.fkine(qs, end=link)
+        return _roboticstoolbox(path, robot, link)
 
     def pk():
         import pytorch_kinematics as pk_
@@ -93,6 +92,78 @@ def others(path, robot, link):
                         ("yourdfpy", yourdfpy)]:
         attempt(name, build)
     return peers
+
+
+def _roboticstoolbox(path, robot, link):
+    """Robotics Toolbox on the same URDF file: (fkine_all for one configuration, ETS.eval batch of ``link``),
+    or the reason it is not timed.
+
+    ``rtb.Robot.URDF(path)`` runs the file through xacro, which cannot resolve the corpus' ``package://NAME/``
+    URIs; so each NAME is registered in xacrodoc's package cache as the ancestor folder of that name (what RTB
+    itself does for robot_descriptions files), and the file is loaded with RTB's own
+    ``models.URDF.URDFRobot.URDF_file`` + ``Robot(elinks)``, which is what ``Robot.URDF`` does (minus its
+    deprecation warning). kinetree's q is mapped to RTB's q (jindex order, mimic joints resolved) by joint
+    name, once per input array, outside the timed call, as Pinocchio's q is. Before any timing the pose of
+    ``link`` from both calls is checked against ``robot.fk(q, link)``, and fkine_all's every link against
+    ``robot.fk(q)``, on random configurations; a mismatch is returned as the reason instead of a timing."""
+    import re
+
+    import roboticstoolbox as rtb_
+    from roboticstoolbox.models.URDF.URDFRobot import URDF_file
+    from xacrodoc import packages
+
+    path = Path(path).resolve()
+    names = set(re.findall(r"package://([^/]+)/", path.read_text()))
+    packages.update_package_cache({p.name: str(p) for p in path.parents if p.name in names})
+    elinks, name, _ = URDF_file(path)
+    r = rtb_.Robot(elinks, name=name)
+    joints = sorted((lk for lk in r.links if lk.isjoint), key=lambda lk: lk.jindex)
+    if [lk.jindex for lk in joints] != list(range(r.n)):
+        return f"RTB joint indices are not 0..{r.n - 1}"
+    order = [lk._joint_name for lk in joints]
+    missing = [n for n in order if n not in {j.name for j in robot.joints}]
+    if missing:
+        return f"RTB joints not in the URDF's kinetree model: {missing[:3]}"
+    all_values = _all_joint_values(robot)
+
+    def values(qs):
+        return all_values(np.atleast_2d(qs), order)
+
+    ets = r.ets(end=link)
+    k_index = {n: i for i, n in enumerate(robot.link_names)}
+    shared = [(lk.number, k_index[lk.name]) for lk in r.links if lk.name in k_index]
+
+    q = robot.random_configuration(np.random.default_rng(123), (5,))
+    qr = values(q)
+    err_eval = float(np.abs(ets.eval(qr) - robot.fk(q, link)).max())
+    rtb_rows, kt_rows = [a for a, _ in shared], [b for _, b in shared]
+    err_all = max(float(np.abs(np.asarray(r.fkine_all(x).A)[rtb_rows] - robot.fk(y)[kt_rows]).max())
+                  for x, y in zip(qr, q))
+    if err_eval > 1e-9 or err_all > 1e-9:
+        return (f"wrong poses on this URDF, so not timed: ETS.eval({link}) off by {err_eval:.1e}, fkine_all "
+                f"(all links) off by {err_all:.1e} vs kinetree on 5 random configurations")
+
+    one, many = _memo_last(lambda q1: values(q1)[0]), _memo_last(values)
+
+    def single(q1):
+        return r.fkine_all(one(q1))
+
+    def batch(qs):
+        return ets.eval(many(qs))
+
+    return single, batch
+
+
+def _memo_last(convert):
+    """convert(x), recomputed only when x is not the array of the previous call (the benchmark repeats one array)."""
+    last = [None, None]
+
+    def cached(x):
+        if x is not last[0]:
+            last[:] = [x, convert(x)]
+        return last[1]
+
+    return cached
 
 
 def _all_joint_values(robot):
