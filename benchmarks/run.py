@@ -75,14 +75,25 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
     reps = 5 if quick else 11
     q1 = robot.random_configuration(rng)
     (qp1,) = to_pin([q1])
+    # single configurations: the compiled one-configuration call (what `auto` takes once numba is
+    # loaded or after AUTO_AFTER_CONFIGS calls), built here first; and the numpy reference, which
+    # `auto` takes for a process's first calls
+    robot.fk(q1, method="fast")
+    robot.fk(q1, link, method="fast")
+    out1 = np.empty((len(robot.link_names), 4, 4))
     for _ in range(_WARM):
         robot.fk(q1)
     t = interleave({"kt_all": lambda: robot.fk(q1), "pin_fk": lambda: pin_fk(qp1),
                     "pin_frames": lambda: pin_frames(qp1), "kt_one": lambda: robot.fk(q1, link),
-                    "pin_one": lambda: pin_one(qp1)}, reps, 2000 if not quick else 200)
+                    "pin_one": lambda: pin_one(qp1), "kt_all_out": lambda: robot.fk(q1, out=out1)},
+                   reps, 2000 if not quick else 200)
+    ref = interleave({"kt": lambda: robot.fk(q1, method="reference"), "pin": lambda: pin_frames(qp1)},
+                     reps, 200 if not quick else 20)
     rows.append((name, "single config, all links", t["kt_all"], t["pin_frames"], "pin fk+frames"))
+    rows.append((name, "single config, all links, out=", t["kt_all_out"], t["pin_frames"], "pin fk+frames"))
     rows.append((name, "single config, all links", t["kt_all"], t["pin_fk"], "pin fk (joints only)"))
     rows.append((name, "single config, one link", t["kt_one"], t["pin_one"], "pin fk+1 frame"))
+    rows.append((name, "single config, all links, numpy reference", ref["kt"], ref["pin"], "pin fk+frames"))
     for B in ((1000, 10_000) if quick else (1000, 100_000, 1_000_000)):
         q = robot.random_configuration(rng, (B,))
         n_pin = min(B, 2000 if quick else 20_000)
@@ -156,9 +167,12 @@ def cold(quick: bool) -> list:
             subprocess.run(cmd, env=env, check=True, capture_output=True)
             ts.append(time.perf_counter() - t)
         out.append((label, statistics.median(ts)))
-    ts = [float(subprocess.run([py, "-c", first], env=env, check=True, capture_output=True, text=True).stdout)
-          for _ in range(3)]
-    out.append(("first batched call in a fresh process (numba import + disk-cache load)", statistics.median(ts)))
+    single = first.replace("np.zeros((1000, r.nq)); ", "np.zeros(r.nq); ").replace("r.fk(q)", "r.fk(q, method='fast')")
+    for label, code in (("first batched call in a fresh process (numba import + disk-cache load)", first),
+                        ("first compiled single call in a fresh process (numba import + disk-cache load)", single)):
+        ts = [float(subprocess.run([py, "-c", code], env=env, check=True, capture_output=True, text=True).stdout)
+              for _ in range(3)]
+        out.append((label, statistics.median(ts)))
     return out
 
 

@@ -17,7 +17,7 @@ from kinetree._errors import ConfigurationError, KinetreeError
 from kinetree.fk._fast_plan import plan_for
 from kinetree.model import Robot
 
-__all__ = ["PARALLEL_MIN_BATCH", "fast_forward_kinematics", "numba_available", "use_fast"]
+__all__ = ["PARALLEL_MIN_BATCH", "fast_forward_kinematics", "numba_available", "single_call", "use_fast"]
 
 #: Batches at least this large run on all of numba's threads; smaller ones on one (no thread start-up).
 PARALLEL_MIN_BATCH = 2048
@@ -28,6 +28,10 @@ AUTO_MIN_BATCH = 64
 #: The first batch at least this large builds the per-robot generated kernel for its link (or all
 #: links); afterwards every call for that link uses it.
 GENERATED_MIN_BATCH = 2048
+#: ``method="auto"`` also switches a robot to the compiled path once it has computed this many
+#: configurations on the numpy reference in this process (≈ 0.2 ms each for a 7-DoF arm: the loop
+#: of single calls has then paid numba's one-off import and kernel load, ≈ 0.3-0.7 s, several times).
+AUTO_AFTER_CONFIGS = 2000
 
 _available: bool | None = None
 _kernels: Any = None
@@ -56,9 +60,14 @@ def use_fast(robot: Robot, n_configs: int) -> bool:
     """``method="auto"``: whether this call takes the compiled path."""
     if not numba_available():
         return False
-    # below the threshold numba is worth using only once loaded (≈ 13 µs vs ≈ 200 µs for the numpy
-    # reference on one Panda configuration here), and a one-off call (the CLI) never pays its import
-    return n_configs >= AUTO_MIN_BATCH or "numba" in sys.modules
+    # below the threshold numba is worth using only once loaded (≈ 2 µs vs ≈ 200 µs for the numpy
+    # reference on one Panda configuration here) or once the robot's calls add up: a one-off call
+    # (the CLI) never pays its import
+    if n_configs >= AUTO_MIN_BATCH or "numba" in sys.modules:
+        return True
+    done = robot.__dict__.get("_fk_reference_configs", 0) + n_configs
+    robot.__dict__["_fk_reference_configs"] = done  # a derived counter, like the cached properties
+    return done > AUTO_AFTER_CONFIGS
 
 
 def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
@@ -75,6 +84,11 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
     plan = plan_for(robot)
     if not (type(q) is np.ndarray and q.dtype == np.float64 and q.ndim >= 1 and q.shape[-1] == plan.nq):
         q = robot.check_configuration(q)
+    if q.ndim == 1 and not always_generated:
+        one = single_call(robot, link)
+        T = None if one is None else one(q, out)
+        if T is not None:
+            return T
     batch = q.shape[:-1]
     if link is None:
         si, sf = plan.steps_all
@@ -112,6 +126,60 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
         forward_kinematics(robot, q, link, method="reference")
         raise ConfigurationError(f"{robot.name}: invalid configuration (kernel error code {err})")
     return out
+
+
+_F64 = np.dtype(np.float64)
+
+
+def single_call(robot: Robot, link: str | None) -> Any:
+    """The robot's compiled one-configuration FK for ``link`` (None: all links), built on first use
+    and kept in ``robot.__dict__["_fk_single"]`` (looked up there first by ``forward_kinematics`` and
+    ``Robot.fk``): ``one(q, out=None) -> T`` for a float64 ``(nq,)`` array and a valid ``out``
+    (anything else: None, the caller's general path). The kernels are generic over robots
+    (:mod:`kinetree.fk._fast_single`): nothing is compiled per robot."""
+    singles = robot.__dict__.setdefault("_fk_single", {})
+    if link not in singles:
+        from kinetree.fk import _fast_single
+
+        plan = plan_for(robot)
+        if link is None:
+            (si, sf), shape, kernel = plan.steps_all, (plan.n_links, 4, 4), _fast_single.fk_one_all
+        else:
+            (si, sf), shape, kernel = plan.steps_to(plan.link_index(link)), (4, 4), _fast_single.fk_one_link
+        singles[link] = _single_wrapper(robot, link, _entry_point(kernel), si, sf, shape)
+    return singles[link]
+
+
+def _entry_point(kernel: Any) -> Any:
+    """The compiled entry point of an eagerly compiled kernel, without the dispatcher's type
+    resolution (≈ 0.3 µs a call): callers must pass exactly its signature's types."""
+    try:
+        return kernel.overloads[kernel.signatures[0]].entry_point
+    except (AttributeError, IndexError, KeyError):  # another numba: the dispatcher itself
+        return kernel
+
+
+def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray, sf: np.ndarray,
+                    shape: tuple) -> Any:
+    empty, ndarray, f64, shape_q = np.empty, np.ndarray, _F64, (robot.nq,)
+
+    def one(q: Any, out: np.ndarray | None = None) -> np.ndarray | None:
+        # exactly the kernel's types (its entry point does not check them): else the general path
+        if type(q) is not ndarray or q.dtype is not f64 or q.shape != shape_q:
+            return None
+        if out is None:
+            out = empty(shape)
+        elif not (type(out) is ndarray and out.dtype is f64 and out.shape == shape and out.flags.c_contiguous
+                  and out.flags.writeable):
+            return None  # the general path names what is wrong with it
+        if kernel(q, si, sf, out):  # non-finite q or a zero quaternion: the reference raises the exact error
+            from kinetree.fk._reference import forward_kinematics
+
+            forward_kinematics(robot, q, link, method="reference")
+            raise ConfigurationError(f"{robot.name}: invalid configuration")
+        return out
+
+    return one
 
 
 def _generated(plan, link, si, sf, n_slots, root_out, B):  # noqa: ANN001, ANN202

@@ -29,6 +29,7 @@ def _joint_values(robot: Robot, q: np.ndarray, index: int) -> np.ndarray:
 
 
 _METHODS = ("auto", "reference", "fast")
+_NO_SINGLES: dict = {}
 
 
 def forward_kinematics(robot: Robot, q: Any, link: str | None = None, out: np.ndarray | None = None,
@@ -41,6 +42,12 @@ def forward_kinematics(robot: Robot, q: Any, link: str | None = None, out: np.nd
     ``"fast"`` (compiled kernels, needs numba) or ``"auto"``: fast when numba is installed and the
     batch is large (≥ 64 configurations) or numba is already loaded, else the reference.
     """
+    if method == "auto":  # a robot's compiled single-configuration call, once built
+        one = robot.__dict__.get("_fk_single", _NO_SINGLES).get(link)
+        if one is not None:
+            T = one(q, out)
+            if T is not None:
+                return T
     if method != "reference":
         from kinetree.fk import _fast
 

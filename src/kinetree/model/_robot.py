@@ -49,6 +49,19 @@ def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
     return problems
 
 
+_NO_CALLS: dict = {}
+_FK: list = []
+
+
+def _forward_kinematics() -> Any:
+    """:func:`kinetree.fk.forward_kinematics`, imported on first use (the façade: fk sits above model)."""
+    if not _FK:
+        from kinetree.fk import forward_kinematics
+
+        _FK.append(forward_kinematics)
+    return _FK[0]
+
+
 @dataclass(frozen=True, eq=False)
 class Robot:
     """A robot as a tree of links joined by joints, in topological order.
@@ -90,6 +103,10 @@ class Robot:
         problems = _mimic_problems(self.joints)
         if problems:
             raise ModelError("; ".join(p.message for p in problems))
+
+    def __getstate__(self) -> dict:
+        # layers above keep derived caches under "_fk_" keys (compiled kernels): rebuilt, not pickled
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_fk_")}
 
     # ----- names and look-ups -------------------------------------------------------------------
     @property
@@ -306,9 +323,13 @@ class Robot:
         """Base-frame poses: ``(*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order,
         or ``(*batch, 4, 4)`` for one ``link``; ``out=`` to write into, ``method`` "auto", "reference"
         or "fast". See :func:`kinetree.fk.forward_kinematics`."""
-        from kinetree.fk import forward_kinematics  # the façade: fk sits above model
-
-        return forward_kinematics(self, q, link, out, method)
+        if method == "auto":  # the fk layer's compiled one-configuration call, if built
+            one = self.__dict__.get("_fk_single", _NO_CALLS).get(link)
+            if one is not None:
+                T = one(q, out)  # None: not a float64 (nq,) array (or a bad out), the general path below
+                if T is not None:
+                    return T
+        return _forward_kinematics()(self, q, link, out, method)
 
     def relative_pose(self, q: Any, frame: str, of: str) -> np.ndarray:
         """``T_frame_of``, the pose of link ``of`` in the frame of link ``frame``, ``(*batch, 4, 4)``."""

@@ -1,0 +1,149 @@
+"""numba kernels for ONE configuration: the plan's steps walked in scalars, no per-robot compilation.
+
+A single configuration has nothing to vectorise across, and its cost from Python is mostly the call
+itself (≈ 0.3 µs here to enter compiled code, ≈ 0.5 µs to allocate the output), so these kernels are
+generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation)
+and use libm sin/cos (exact at any angle). The current pose is carried in 12 scalars along each
+chain (reloaded from ``out`` only where the tree branches): ≈ 0.4 µs for a Panda inside numba. Compiled eagerly for one signature each: :mod:`kinetree.fk._fast` may call the compiled
+entry point directly, skipping the dispatcher's type resolution, and so passes exactly these types.
+Imported only by :mod:`kinetree.fk._fast`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+
+from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, FIXED, FLOATING, I_AXIS,
+                                    I_CHILD, I_MOTION, I_OUT, I_PARENT, I_START, PLANAR, PRISM_ALIGNED,
+                                    PRISM_GENERAL, REV_ALIGNED)
+
+__all__ = ["fk_one_all", "fk_one_link"]
+
+_FM = {"contract"}
+
+
+@nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the steps, by joint kind
+    """The plan's steps; step k's pose goes to ``out[I_OUT]`` when that is ≥ 0 (parents are read
+    back from ``out`` when a step does not continue the previous one); 0, 1 for a non-finite q, 2
+    for a zero quaternion (out then undefined)."""
+    for j in range(q.shape[0]):
+        if not math.isfinite(q[j]):
+            return 1
+    cur = 0  # the slot whose pose the scalars hold: the root (identity) before the first step
+    r00, r01, r02, t0 = 1.0, 0.0, 0.0, 0.0
+    r10, r11, r12, t1 = 0.0, 1.0, 0.0, 0.0
+    r20, r21, r22, t2 = 0.0, 0.0, 1.0, 0.0
+    for k in range(si.shape[0]):
+        par = max(si[k, I_PARENT], 0)  # -1: the root, slot 0
+        if par != cur:
+            P = out[par]
+            r00, r01, r02, t0 = P[0, 0], P[0, 1], P[0, 2], P[0, 3]
+            r10, r11, r12, t1 = P[1, 0], P[1, 1], P[1, 2], P[1, 3]
+            r20, r21, r22, t2 = P[2, 0], P[2, 1], P[2, 2], P[2, 3]
+        O = sf[k]  # the origin, 3×4 row-major
+        t0 += r00 * O[3] + r01 * O[7] + r02 * O[11]
+        t1 += r10 * O[3] + r11 * O[7] + r12 * O[11]
+        t2 += r20 * O[3] + r21 * O[7] + r22 * O[11]
+        r00, r01, r02 = r00 * O[0] + r01 * O[4] + r02 * O[8], r00 * O[1] + r01 * O[5] + r02 * O[9], \
+            r00 * O[2] + r01 * O[6] + r02 * O[10]
+        r10, r11, r12 = r10 * O[0] + r11 * O[4] + r12 * O[8], r10 * O[1] + r11 * O[5] + r12 * O[9], \
+            r10 * O[2] + r11 * O[6] + r12 * O[10]
+        r20, r21, r22 = r20 * O[0] + r21 * O[4] + r22 * O[8], r20 * O[1] + r21 * O[5] + r22 * O[9], \
+            r20 * O[2] + r21 * O[6] + r22 * O[10]
+        kind = si[k, I_MOTION]
+        if kind != FIXED:
+            start, mult, off = si[k, I_START], sf[k, F_MULT], sf[k, F_OFF]
+            v = mult * q[start] + off
+            ax = si[k, I_AXIS]
+            if kind == REV_ALIGNED:
+                v *= sf[k, F_AXSIGN]
+                s, c = math.sin(v), math.cos(v)
+                if ax == 0:
+                    r01, r02 = c * r01 + s * r02, c * r02 - s * r01
+                    r11, r12 = c * r11 + s * r12, c * r12 - s * r11
+                    r21, r22 = c * r21 + s * r22, c * r22 - s * r21
+                elif ax == 1:
+                    r02, r00 = c * r02 + s * r00, c * r00 - s * r02
+                    r12, r10 = c * r12 + s * r10, c * r10 - s * r12
+                    r22, r20 = c * r22 + s * r20, c * r20 - s * r22
+                else:
+                    r00, r01 = c * r00 + s * r01, c * r01 - s * r00
+                    r10, r11 = c * r10 + s * r11, c * r11 - s * r10
+                    r20, r21 = c * r20 + s * r21, c * r21 - s * r20
+            elif kind == PRISM_ALIGNED:
+                v *= sf[k, F_AXSIGN]
+                if ax == 0:
+                    t0, t1, t2 = t0 + v * r00, t1 + v * r10, t2 + v * r20
+                elif ax == 1:
+                    t0, t1, t2 = t0 + v * r01, t1 + v * r11, t2 + v * r21
+                else:
+                    t0, t1, t2 = t0 + v * r02, t1 + v * r12, t2 + v * r22
+            else:  # the motion as a 3×4 (m0 m1 m2 | m9 / m3 m4 m5 | m10 / m6 m7 m8 | m11)
+                m0, m1, m2, m3, m4, m5, m6, m7, m8 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+                m9, m10, m11 = 0.0, 0.0, 0.0
+                nx, ny, nz = sf[k, F_AXIS], sf[k, F_AXIS + 1], sf[k, F_AXIS + 2]
+                if kind == PRISM_GENERAL:
+                    m9, m10, m11 = v * nx, v * ny, v * nz
+                elif kind == FLOATING:
+                    qx, qy = mult * q[start + 3] + off, mult * q[start + 4] + off
+                    qz, qw = mult * q[start + 5] + off, mult * q[start + 6] + off
+                    nn = qx * qx + qy * qy + qz * qz + qw * qw
+                    if not nn > 0.0:
+                        return 2
+                    f = 2.0 / nn
+                    m0, m1, m2 = 1.0 - f * (qy * qy + qz * qz), f * (qx * qy - qz * qw), f * (qx * qz + qy * qw)
+                    m3, m4, m5 = f * (qx * qy + qz * qw), 1.0 - f * (qx * qx + qz * qz), f * (qy * qz - qx * qw)
+                    m6, m7, m8 = f * (qx * qz - qy * qw), f * (qy * qz + qx * qw), 1.0 - f * (qx * qx + qy * qy)
+                    m9, m10, m11 = v, mult * q[start + 1] + off, mult * q[start + 2] + off
+                else:  # general revolute, or planar (the rotation about its normal, then u e1 + w e2)
+                    th = mult * q[start + 2] + off if kind == PLANAR else v
+                    s, c = math.sin(th), math.cos(th)
+                    t = 1.0 - c
+                    m0, m1, m2 = c + t * nx * nx, t * nx * ny - s * nz, t * nx * nz + s * ny
+                    m3, m4, m5 = t * nx * ny + s * nz, c + t * ny * ny, t * ny * nz - s * nx
+                    m6, m7, m8 = t * nx * nz - s * ny, t * ny * nz + s * nx, c + t * nz * nz
+                    if kind == PLANAR:
+                        u, w = v, mult * q[start + 1] + off
+                        m9 = u * sf[k, F_E1] + w * sf[k, F_E2]
+                        m10 = u * sf[k, F_E1 + 1] + w * sf[k, F_E2 + 1]
+                        m11 = u * sf[k, F_E1 + 2] + w * sf[k, F_E2 + 2]
+                t0 += r00 * m9 + r01 * m10 + r02 * m11
+                t1 += r10 * m9 + r11 * m10 + r12 * m11
+                t2 += r20 * m9 + r21 * m10 + r22 * m11
+                r00, r01, r02 = r00 * m0 + r01 * m3 + r02 * m6, r00 * m1 + r01 * m4 + r02 * m7, \
+                    r00 * m2 + r01 * m5 + r02 * m8
+                r10, r11, r12 = r10 * m0 + r11 * m3 + r12 * m6, r10 * m1 + r11 * m4 + r12 * m7, \
+                    r10 * m2 + r11 * m5 + r12 * m8
+                r20, r21, r22 = r20 * m0 + r21 * m3 + r22 * m6, r20 * m1 + r21 * m4 + r22 * m7, \
+                    r20 * m2 + r21 * m5 + r22 * m8
+        cur = si[k, I_CHILD]
+        lo = si[k, I_OUT]
+        if lo >= 0:
+            A = out[lo]
+            A[0, 0], A[0, 1], A[0, 2], A[0, 3] = r00, r01, r02, t0
+            A[1, 0], A[1, 1], A[1, 2], A[1, 3] = r10, r11, r12, t1
+            A[2, 0], A[2, 1], A[2, 2], A[2, 3] = r20, r21, r22, t2
+            A[3, 0], A[3, 1], A[3, 2], A[3, 3] = 0.0, 0.0, 0.0, 1.0
+    return 0
+
+
+@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :, ::1])", cache=True, nogil=True,
+         error_model="numpy", boundscheck=False, fastmath=_FM)
+def fk_one_all(q, si, sf, out):  # noqa: ANN001, ANN201
+    """Every link of one configuration ``q (nq,)`` into ``out (n_links, 4, 4)`` by the plan's
+    ``steps_all`` (slot = link index); 0 or an error code (see ``_walk``)."""
+    for r in range(4):
+        for c in range(4):
+            out[0, r, c] = 1.0 if r == c else 0.0
+    return _walk(q, si, sf, out)
+
+
+@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, ::1])", cache=True, nogil=True,
+         error_model="numpy", boundscheck=False, fastmath=_FM)
+def fk_one_link(q, si, sf, out):  # noqa: ANN001, ANN201
+    """One link of one configuration into ``out (4, 4)`` by the plan's ``steps_to(link)`` (a chain:
+    the scalars carry the pose, only the last step is written); error codes as :func:`fk_one_all`."""
+    return _walk(q, si, sf, out.reshape((1, 4, 4)))

@@ -1,0 +1,134 @@
+"""The compiled one-configuration path (:mod:`kinetree.fk._fast_single`) against the exact reference:
+every bundled and corpus robot (all links, leaves, the root; angles within limits, large and huge),
+every joint type with mimic, what falls back to the general path, errors, pickling, auto dispatch."""
+
+from __future__ import annotations
+
+import pickle
+import subprocess
+import sys
+import zlib
+
+import numpy as np
+import pytest
+
+import kinetree
+from kinetree import ConfigurationError
+from kinetree.fk import _fast
+from kinetree.joints import JointType
+from kinetree.robots import BUNDLED, bundled_path
+
+from tests.conftest import CORPUS, corpus_id
+from tests.fk.test_fast import SKIP, TOL, _random_q, _robot_all_types
+
+pytest.importorskip("numba")
+
+
+def _configs(robot, seed: int) -> list[np.ndarray]:
+    qs = list(_random_q(robot, seed, 6))  # half of them with revolute angles in ±50 rad
+    huge = robot.neutral_configuration()
+    for joint, c in zip(robot.joints, robot.coordinates):
+        if joint.nq and joint.type in (JointType.CONTINUOUS, JointType.REVOLUTE):
+            huge[c.start] = 1e6 + c.start  # beyond the batched kernels' polynomial range: libm here
+    return qs + [robot.neutral_configuration(), huge]
+
+
+def _check_single(robot, qs, links) -> None:
+    for q in qs:
+        ref = robot.fk(q, method="reference")
+        T = robot.fk(q, method="fast")
+        assert T.shape == ref.shape and T.flags.c_contiguous
+        assert np.max(np.abs(T - ref), initial=0.0) <= TOL
+        assert robot.__dict__["_fk_single"][None] is not None  # the single path, not the batched one
+        for link in links:
+            one = robot.fk(q, link, method="fast")
+            assert one.shape == (4, 4)
+            assert np.max(np.abs(one - ref[robot.link_index(link)])) <= TOL, link
+
+
+@pytest.mark.parametrize("name", list(BUNDLED))
+def test_bundled_robots_every_link(name):
+    robot = kinetree.load(bundled_path(name))
+    _check_single(robot, _configs(robot, 11), robot.link_names)
+
+
+@pytest.mark.parametrize("path", [p for p in CORPUS if corpus_id(p) not in SKIP], ids=corpus_id)
+def test_corpus(path):
+    robot = kinetree.load(path, strict=False)
+    leaves = [link for link in robot.link_names if not robot.children(link)]
+    _check_single(robot, _configs(robot, zlib.crc32(corpus_id(path).encode())), leaves[:8] + [robot.root_link])
+
+
+def test_every_joint_type_and_mimic():
+    robot = _robot_all_types()  # planar, floating (quaternion normalised on use), prismatic, mimic
+    qs = _configs(robot, 12)
+    for q in qs:
+        q[3:7] *= 2.5
+    _check_single(robot, qs, robot.link_names)
+
+
+def test_inputs_the_kernel_cannot_take_go_the_general_way():
+    robot = kinetree.load(bundled_path("lecture_chain"))
+    q = _random_q(robot, 13, 1)[0]
+    ref = robot.fk(q, method="reference")
+    robot.fk(q, method="fast")  # builds the single call
+    one = robot.__dict__["_fk_single"][None]
+    assert one(q.tolist()) is None and one(q.astype(np.float32)) is None and one(q[None]) is None
+    assert one(q.astype(">f8")) is None  # same values, another byte order
+    for variant in (q.tolist(), q.astype(np.float32), q.astype(">f8"), np.repeat(q, 2)[::2]):
+        assert np.max(np.abs(robot.fk(variant) - ref)) <= 1e-6  # float32 input rounds q
+    strided = np.repeat(q, 2)[::2]  # a float64 view with stride 16: the kernel takes any stride
+    assert np.max(np.abs(one(strided) - ref)) <= TOL
+    out = np.full(ref.shape, np.nan)
+    assert robot.fk(q, out=out) is out and np.max(np.abs(out - ref)) <= TOL
+    with pytest.raises(ConfigurationError, match="out must be"):
+        robot.fk(q, out=np.empty(ref.shape)[:, :, ::-1])
+    with pytest.raises(ConfigurationError, match="out must be"):
+        robot.fk(q, out=np.empty(ref.shape, dtype=np.float32))
+    with pytest.raises(ConfigurationError, match="nq = "):
+        robot.fk(q[:-1])
+
+
+def test_errors_are_the_references():
+    robot = _robot_all_types()
+    q = _random_q(robot, 14, 1)[0]
+    robot.fk(q, method="fast")
+    for bad_value in (np.nan, np.inf, -np.inf):
+        bad = q.copy()
+        bad[-1] = bad_value
+        with pytest.raises(ConfigurationError, match="non-finite"):
+            robot.fk(bad)
+    zero = q.copy()
+    zero[3:7] = 0.0
+    with pytest.raises(ConfigurationError, match="floating joint 'float'"):
+        robot.fk(zero)
+    with pytest.raises(ConfigurationError, match="floating joint 'float'"):
+        robot.fk(zero, robot.link_names[-1], method="fast")
+
+
+def test_pickled_robot_leaves_the_compiled_calls_behind():
+    robot = kinetree.load(bundled_path("scara"))
+    q = _random_q(robot, 15, 1)[0]
+    T = robot.fk(q, method="fast")
+    assert "_fk_single" in robot.__dict__
+    copy = pickle.loads(pickle.dumps(robot))
+    assert not any(k.startswith("_fk_") for k in copy.__dict__)
+    assert np.max(np.abs(copy.fk(q) - T)) <= TOL
+
+
+def test_auto_switches_after_many_reference_calls():
+    code = ("import sys, numpy as np, kinetree\n"
+            "from kinetree.fk import _fast\n"
+            "from kinetree.robots import bundled_path\n"
+            "r = kinetree.load(bundled_path('planar_3r'))\n"
+            "q = np.array([0.3, -0.5, 0.8])\n"
+            "for _ in range(_fast.AUTO_AFTER_CONFIGS): r.fk(q)\n"
+            "print('numba' in sys.modules, '_fk_single' in r.__dict__)\n"
+            "T = r.fk(q)\n"
+            "print('numba' in sys.modules, r.__dict__['_fk_single'][None] is not None)\n"
+            "print(float(np.abs(T - r.fk(q, method='reference')).max()))\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    lines = result.stdout.split("\n")
+    assert lines[:2] == ["False False", "True True"]
+    assert float(lines[2]) <= TOL
+    assert _fast.AUTO_AFTER_CONFIGS <= 5000  # the reference's ≈ 0.2 ms a call has then paid the switch
