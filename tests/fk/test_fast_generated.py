@@ -31,6 +31,7 @@ CORPUS_SAMPLE = ("panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_r
 @pytest.fixture(autouse=True)
 def _always_generated(monkeypatch):
     monkeypatch.setattr(_fast, "GENERATED_MIN_BATCH", 0)
+    monkeypatch.setattr(_fast, "GENERATED_IN_BACKGROUND", False)
 
 
 def _uses_generated(robot: Robot, link: str | None) -> bool:
@@ -122,17 +123,37 @@ def test_disk_cache_fresh_process(tmp_path):
             "from kinetree.robots import bundled_path\n"
             "r = kinetree.load(bundled_path('planar_3r'))\n"
             "q = np.random.default_rng(0).uniform(-3, 3, (5000, 3))\n"
-            "a = r.fk(q, 'link3' if 'link3' in r.link_names else r.link_names[-1])\n"
-            "from kinetree.fk import _fast\n"
-            "print(any(v is not None for v in _fast.plan_for(r)._generated.values()))\n")
+            "link = 'link3' if 'link3' in r.link_names else r.link_names[-1]\n"
+            "a = r.fk(q, link)\n"
+            "from kinetree.fk import _fast, warm_up\n"
+            "warm_up(r, link)\n"
+            "print(any(v is not None for v in _fast.plan_for(r)._generated.values()))\n"
+            "print(float(np.abs(r.fk(q, link) - a).max()) <= 1e-12)\n")
     env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path))
     for _ in range(2):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-        assert out.stdout.split() == ["True"]
+        assert out.stdout.split() == ["True", "True"]
     assert list((tmp_path / "kinetree" / "kernels").glob("k_*.py"))
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
     env["XDG_CACHE_HOME"] = str(ro / "sub")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.split() == ["True"]
+    assert out.stdout.split() == ["True", "True"]
+
+
+def test_background_build_then_generated(monkeypatch):
+    monkeypatch.setattr(_fast, "GENERATED_IN_BACKGROUND", True)
+    monkeypatch.setattr(_fast, "GENERATED_MIN_BATCH", 100)
+    robot = kinetree.load(bundled_path("scara"))
+    link = robot.link_names[-1]
+    q = _random_q(robot, 21, 300)
+    ref = robot.fk(q, link, method="reference")
+    first = robot.fk(q, link, method="fast")  # returns at once: the generic kernels, the build started
+    assert np.max(np.abs(first - ref)) <= TOL
+    plan = _fast.plan_for(robot)
+    plan._building[link].join()
+    assert _uses_generated(robot, link)
+    assert np.max(np.abs(robot.fk(q, link, method="fast") - ref)) <= TOL
+    _fast.warm_up(robot)  # all links: built now, waiting for nothing
+    assert _uses_generated(robot, None)

@@ -3,6 +3,7 @@
 from kinetree.fk._planar import PlanarChain, PlanarFK, se2_to_se3
 from kinetree.fk._jacobian import spatial_jacobian, velocity_columns
 from kinetree.fk._reference import forward_kinematics, relative_pose
+from kinetree.fk._fast import warm_up
 
 __all__ = [
     "PlanarChain",
@@ -12,4 +13,5 @@ __all__ = [
     "se2_to_se3",
     "spatial_jacobian",
     "velocity_columns",
+    "warm_up",
 ]

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 import sys
+import threading
+import warnings
 from typing import Any
 
 import numpy as np
@@ -17,7 +19,8 @@ from kinetree._errors import ConfigurationError, KinetreeError
 from kinetree.fk._fast_plan import plan_for
 from kinetree.model import Robot
 
-__all__ = ["PARALLEL_MIN_BATCH", "fast_forward_kinematics", "numba_available", "single_call", "use_fast"]
+__all__ = ["PARALLEL_MIN_BATCH", "fast_forward_kinematics", "numba_available", "single_call", "use_fast",
+           "warm_up"]
 
 #: Batches at least this large run on all of numba's threads; smaller ones on one (no thread start-up).
 PARALLEL_MIN_BATCH = 2048
@@ -28,6 +31,10 @@ AUTO_MIN_BATCH = 64
 #: The first batch at least this large builds the per-robot generated kernel for its link (or all
 #: links); afterwards every call for that link uses it.
 GENERATED_MIN_BATCH = 2048
+#: Build generated kernels in a background thread, the calls meanwhile taking the generic kernels:
+#: compiling one takes seconds to minutes when it is not in the disk cache (here ≈ 20 s for a Panda's
+#: all-links kernel, ≈ 3 min for a 60-link humanoid's; one link: ≈ 2-5 s). ``warm_up`` waits for it.
+GENERATED_IN_BACKGROUND = True
 #: ``method="auto"`` also switches a robot to the compiled path once it has computed this many
 #: configurations on the numpy reference in this process (≈ 0.2 ms each for a 7-DoF arm: the loop
 #: of single calls has then paid numba's one-off import and kernel load, ≈ 0.3-0.7 s, several times).
@@ -107,7 +114,8 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
         return out
     q2 = q if q.ndim == 2 and q.flags.c_contiguous else np.ascontiguousarray(q).reshape(B, plan.nq)
     out4 = out.reshape(B, n_out, 4, 4)
-    gen = _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH if always_generated else B)
+    gen = _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH if always_generated else B,
+                     wait=always_generated)
     if gen is not None:
         if B >= PARALLEL_MIN_BATCH:
             err = gen.par(q2, out4, min((B + gen.CHUNK - 1) // gen.CHUNK, 4 * kernels.nb.get_num_threads()))
@@ -182,18 +190,66 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
     return one
 
 
-def _generated(plan, link, si, sf, n_slots, root_out, B):  # noqa: ANN001, ANN202
+def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001, ANN202
     """The plan's generated kernel module for this link, or None: the generic kernels (planar/floating
-    joints, or a small batch while it is not yet built: its compilation, ~1-3 s without a disk cache,
-    pays off only on large batches)."""
+    joints, a small batch while it is not yet built, or while it is being built in the background;
+    ``wait``: build it now, or wait for the build in progress)."""
     gens = plan.__dict__.setdefault("_generated", {})
-    if link not in gens:
-        if B < GENERATED_MIN_BATCH:
-            return None
-        from kinetree.fk._fast_codegen import kernel_module
+    if link in gens or B < GENERATED_MIN_BATCH:
+        return gens.get(link)
+    building = plan.__dict__.setdefault("_building", {})
+    if wait or not GENERATED_IN_BACKGROUND:
+        thread = building.get(link)
+        if thread is not None:
+            thread.join()
+        if link not in gens:
+            gens[link] = _build(plan, si, sf, n_slots, root_out)
+        return gens[link]
+    if link not in building:
+        def build() -> None:
+            try:
+                gens[link] = _build(plan, si, sf, n_slots, root_out)
+            except Exception as e:  # noqa: BLE001 - the generic kernels stay in use; say why once
+                gens[link] = None
+                warnings.warn(f"kinetree: building the generated FK kernel failed, the generic kernels "
+                              f"stay in use: {type(e).__name__}: {e}", RuntimeWarning, stacklevel=1)
 
-        gens[link] = kernel_module(si, sf, plan.nq, n_slots, root_out) if plan.nq else None
-    return gens[link]
+        building[link] = threading.Thread(target=build, name="kinetree-fk-compile", daemon=True)
+        building[link].start()
+    return None
+
+
+def _build(plan, si, sf, n_slots, root_out):  # noqa: ANN001, ANN202
+    """The generated module, compiled (or loaded from the disk cache) for the types of every call."""
+    if not plan.nq:
+        return None
+    from kinetree.fk._fast_codegen import kernel_module
+
+    mod = kernel_module(si, sf, plan.nq, n_slots, root_out)
+    if mod is not None:
+        q, out = np.zeros((1, plan.nq)), np.empty((1, plan.n_links if root_out else 1, 4, 4))
+        mod.run(q, out, 0, 1)
+        mod.par(q, out, 1)
+    return mod
+
+
+def warm_up(robot: Robot, link: str | None = None) -> None:
+    """Build now (or load from the disk cache) every compiled kernel FK of ``robot`` for ``link``
+    (None: all links) uses, waiting for a background build in progress: before a timing or control
+    loop, so that no call pays a compilation. Needs numba."""
+    if not numba_available():
+        raise KinetreeError("warm_up needs numba: pip install 'kinetree[fast]'")
+    plan = plan_for(robot)
+    if link is None:
+        (si, sf), n_slots, root_out = plan.steps_all, plan.n_slots_all, True
+    else:
+        (si, sf), n_slots, root_out = plan.steps_to(plan.link_index(link)), 2, False
+    kernels = _load_kernels()
+    q, out = np.zeros((1, plan.nq)), np.empty((1, plan.n_links if root_out else 1, 4, 4))
+    kernels.fk_serial(q, si, sf, n_slots, out, root_out)
+    kernels.fk_parallel(q, si, sf, n_slots, out, root_out, 1)
+    single_call(robot, link)
+    _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH, wait=True)
 
 
 def _describe(a: Any) -> str:

@@ -32,7 +32,7 @@ from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIX
 
 __all__ = ["kernel_module"]
 
-VERSION = "1"
+VERSION = "2"
 CHUNK = 64
 
 
@@ -98,15 +98,33 @@ def _origin_matrix(si: np.ndarray, sf: np.ndarray, k: int) -> np.ndarray:
     return O
 
 
-def _body(si: np.ndarray, sf: np.ndarray, n_slots: int, root_out: bool, poly: bool) -> tuple[list[str], list]:
-    """Lines computing every output pose of one configuration ``i`` (q in ``qt[:, i]``)."""
+def _body(si: np.ndarray, sf: np.ndarray, n_slots: int, root_out: bool, poly: bool,
+          nq: int = 0, split: int = 0) -> tuple[list[str], list, list[int]]:
+    """Lines computing every output pose of one configuration ``i`` (q in ``buf[j * CHUNK + i]``),
+    the outputs ``(link, entries)`` and the part each output belongs to.
+
+    ``split`` (all links only): every ``split`` steps a ``_SPLIT`` line starts a new part, in which
+    the poses of earlier parts are read back from ``buf`` where their part stored them (numba's
+    compile time grows faster than linearly with a function's length: 28 s for a Panda's 560 lines
+    in one function, 200 s for Talos' 2177 lines here).
+    """
     g = _Gen()
     eye = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]  # 3×4 row-major
     slots: dict[int, list] = {}
+    stored: dict[int, int] = {}  # slot -> its position in outs (where buf keeps it)
     outs: list[tuple[int, list]] = []
+    out_part: list[int] = []
+    part = 0
     if root_out:
         outs.append((0, eye))
+        out_part.append(0)
     for k in range(si.shape[0]):
+        if split and k and k % split == 0:
+            g.lines.append(_SPLIT)
+            part += 1
+            for sl, A in slots.items():
+                slots[sl] = [x if isinstance(x, float) else f"buf[{(nq + 12 * stored[sl] + e) * CHUNK} + i]"
+                             for e, x in enumerate(A)]
         par = si[k, I_PARENT]
         P = eye if par < 0 else slots[par]
         O = _origin_matrix(si, sf, k)
@@ -158,53 +176,59 @@ def _body(si: np.ndarray, sf: np.ndarray, n_slots: int, root_out: bool, poly: bo
                     for cc in range(3):
                         A[4 * r + cc] = g.lin([(row[j], M[j][cc]) for j in range(3)])
             else:
-                return [], []  # planar / floating: the generic kernels
+                return [], [], []  # planar / floating: the generic kernels
         slots[int(si[k, I_CHILD])] = A
         if si[k, I_OUT] >= 0:
+            stored[int(si[k, I_CHILD])] = len(outs)
             outs.append((int(si[k, I_OUT]), A))
-    return g.lines, outs
+            out_part.append(part)
+    return g.lines, outs, out_part
+
+
+_SPLIT = "# split"
+#: steps per generated function of an all-links kernel
+SPLIT = 4
 
 
 BIG = 1e5
 
 
 def _source(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool, cache: bool) -> str | None:
-    poly_lines, outs = _body(si, sf, n_slots, root_out, True)
+    poly_lines, outs, out_part = _body(si, sf, n_slots, root_out, True, nq, SPLIT if root_out else 0)
     if not outs:
         return None
     nres = 12 * len(outs)
-
-    def stores(entries: list) -> list[str]:
-        res = []
-        for slot, (_, A) in enumerate(entries):
-            for e in range(12):
-                res.append(f"buf[{(nq + 12 * slot + e) * CHUNK} + i] = {A[e]}")
-        return res
-
-    ind = " " * 16
+    parts: list[list[str]] = [[]]
+    for x in poly_lines:
+        parts.append([]) if x == _SPLIT else parts[-1].append(" " * 8 + x)
+    for slot, ((_, A), part) in enumerate(zip(outs, out_part)):
+        parts[part] += [f"        buf[{(nq + 12 * slot + e) * CHUNK} + i] = {A[e]}" for e in range(12)]
+    jit = f"@nb.njit(cache={cache}, nogil=True, error_model='numpy', boundscheck=False, fastmath=_FM)"
     assert nq > 0
     L = ["import math", "import numba as nb", "import numpy as np",
          "from kinetree.fk._fast_kernels import _sincos", "",
-         "_FM = {'contract'}", f"CHUNK = {CHUNK}", f"LINKS = {[lo for lo, _ in outs]!r}", "",
-         f"@nb.njit(cache={cache}, nogil=True, error_model='numpy', boundscheck=False, fastmath=_FM)",
-         "def run(q, out, c0, c1):",
-         "    B, nq = q.shape",
-         "    qbits = q.reshape(-1).view(np.int64)",
-         f"    buf = np.empty({(nq + nres) * CHUNK})  # q transposed, then the poses: one base, constant offsets",
-         "    for ch in range(c0, c1):",
-         "        b0 = ch * CHUNK",
-         "        n = min(CHUNK, B - b0)",
-         "        top = 0",
-         "        for j in range(b0 * nq, (b0 + n) * nq):",
-         "            top = max(top, qbits[j] & 0x7FF0000000000000)",
-         "        if top == 0x7FF0000000000000:",
-         "            return 1",
-         "        for i in range(n):",
-         "            for j in range(nq):",
-         "                buf[j * CHUNK + i] = q[b0 + i, j]",
-         "        big = 0",
-         "        for i in range(n):"]
-    L += [ind[:12] + x for x in poly_lines + stores(outs)]
+         "_FM = {'contract'}", f"CHUNK = {CHUNK}", f"LINKS = {[lo for lo, _ in outs]!r}", ""]
+    for n, body in enumerate(parts):  # each part: its steps for every configuration of the chunk
+        L += [jit, f"def _part{n}(buf, n):", "    big = 0", "    for i in range(n):"] + body
+        L += ["    return big", "", ""]
+    L += [jit,
+          "def run(q, out, c0, c1):",
+          "    B, nq = q.shape",
+          "    qbits = q.reshape(-1).view(np.int64)",
+          f"    buf = np.empty({(nq + nres) * CHUNK})  # q transposed, then the poses: one base, constant offsets",
+          "    for ch in range(c0, c1):",
+          "        b0 = ch * CHUNK",
+          "        n = min(CHUNK, B - b0)",
+          "        top = 0",
+          "        for j in range(b0 * nq, (b0 + n) * nq):",
+          "            top = max(top, qbits[j] & 0x7FF0000000000000)",
+          "        if top == 0x7FF0000000000000:",
+          "            return 1",
+          "        for i in range(n):",
+          "            for j in range(nq):",
+          "                buf[j * CHUNK + i] = q[b0 + i, j]",
+          "        big = 0"]
+    L += [f"        big += _part{n}(buf, n)" for n in range(len(parts))]
     L += ["        if big:", "            return 2  # an angle beyond the polynomial's range: the generic kernels"]
     L += ["        for i in range(n):", "            b = b0 + i"]
     for slot, (lo, _) in enumerate(outs):
