@@ -10,6 +10,33 @@ from kinetree._errors import Diagnostic
 __all__ = ["Report"]
 
 
+def _finite_floats(text: str) -> tuple[float, ...] | None:
+    """The numbers of ``text`` (whitespace-separated), or None unless every one is a finite decimal number.
+
+    Python's float() also takes "nan", "inf", "1_0" and non-ASCII digits: ASCII, no "_" and a finite
+    result leave exactly the decimal numbers of XML Schema (an overflowing "1e999" is not finite).
+    """
+    if not text.isascii() or "_" in text:
+        return None
+    if " " not in text:  # mostly one number: float() alone (it ignores surrounding whitespace, as split())
+        try:
+            value = float(text)
+        except ValueError:
+            pass
+        else:
+            return (value,) if math.isfinite(value) else None
+    parts = text.split()
+    try:
+        if len(parts) == 3:  # mostly a vector
+            x, y, z = parts
+            values: tuple[float, ...] = (float(x), float(y), float(z))
+        else:
+            values = tuple(map(float, parts))
+    except ValueError:
+        return None
+    return values if all(map(math.isfinite, values)) else None
+
+
 def _what(n: int, sign: str) -> str:
     what = "a finite number" if n == 1 else f"{n} finite numbers"
     return what + (" >= 0" if sign == "nonneg" else "")
@@ -22,6 +49,7 @@ class Report:
         self.file = file
         self.strict = strict
         self.items: list[Diagnostic] = []
+        self._parsed: dict[str, tuple[float, ...] | None] = {}  # attribute text -> _finite_floats(text)
 
     def error(self, line: int | None, message: str) -> None:
         self.items.append(Diagnostic(self.file, line or 0, "error", message))
@@ -46,6 +74,10 @@ class Report:
         return tuple(sorted(self.items, key=lambda d: (d.severity != "error", d.line)))
 
     # -- attributes -------------------------------------------------------------------------------------
+    # The valid case is the fast one: each distinct attribute text is parsed once per read (real files
+    # repeat "0 0 0", "1 1 1", "0.0" ... hundreds of times; ``_parsed`` maps it to its numbers, or None)
+    # and nothing else is computed. An absent attribute with a default costs one test; anything else
+    # (a new text, a missing required attribute, a bad value) goes to ``_floats_slow``.
 
     def floats(self, elem, attr: str, n: int, default: tuple[float, ...] | None,
                sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...] | None:
@@ -54,44 +86,46 @@ class Report:
         ``default=None`` makes the attribute required (a missing one is an error, returns None).
         """
         text = elem.get(attr)
-        if text is None:
-            if default is None:
-                self.error(elem.sourceline, f"<{elem.tag}> is missing the required attribute {attr!r}")
+        values = self._parsed.get(text)  # (None for text None too)
+        if values is not None and len(values) == n and (sign == "any" or min(values) >= 0.0):
+            return values
+        if text is None and default is not None:
             return default
-        parts = text.split()
-        # Python's float() also takes "nan", "inf", "1_0" and non-ASCII digits: ASCII, no "_" and a finite
-        # result leave exactly the decimal numbers of XML Schema (an overflowing "1e999" is not finite).
-        values = None
-        if len(parts) == n and text.isascii() and "_" not in text:
-            try:
-                values = tuple(map(float, parts))
-            except ValueError:
-                pass
-        if values is not None:
-            if all(map(math.isfinite, values)):
-                if sign == "any" or min(values) >= 0.0:
-                    return values
-                self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)} '
-                           "(negative value)")
-                return default
-        got = f", got {len(parts)}" if len(parts) != n else ""
-        self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)}{got}')
-        return default
+        return self._floats_slow(elem, attr, text, n, default, sign)
 
     def number(self, elem, attr: str, default: float | None,
                sign: Literal["any", "nonneg"] = "any") -> float | None:
         """Attribute ``attr`` of ``elem`` as one finite float (see ``floats``)."""
         text = elem.get(attr)
-        if text is not None and text.isascii() and "_" not in text:  # fast path; see floats()
-            try:
-                value = float(text)
-            except ValueError:
-                pass
-            else:
-                if math.isfinite(value) and (sign == "any" or value >= 0.0):
-                    return value
-        values = self.floats(elem, attr, 1, None if default is None else (default,), sign)
+        values = self._parsed.get(text)
+        if values is not None and len(values) == 1 and (sign == "any" or values[0] >= 0.0):
+            return values[0]
+        if text is None and default is not None:
+            return default
+        values = self._floats_slow(elem, attr, text, 1, None if default is None else (default,), sign)
         return None if values is None else values[0]
+
+    def _floats_slow(self, elem, attr: str, text: str | None, n: int, default: tuple[float, ...] | None,
+                     sign: str) -> tuple[float, ...] | None:
+        """``floats`` for a text not parsed yet, or a missing or bad attribute (with its diagnostic)."""
+        if text is None:
+            if default is None:
+                self.error(elem.sourceline, f"<{elem.tag}> is missing the required attribute {attr!r}")
+            return default
+        if text in self._parsed:
+            values = self._parsed[text]
+        else:
+            values = self._parsed[text] = _finite_floats(text)
+        if values is not None and len(values) == n:
+            if sign == "any" or min(values) >= 0.0:
+                return values
+            self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)} '
+                       "(negative value)")
+            return default
+        count = len(text.split())
+        got = f", got {count}" if count != n else ""
+        self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)}{got}')
+        return default
 
     def optional_number(self, elem, attr: str) -> float | None:
         """A numeric attribute whose absence means "not given" (None)."""
