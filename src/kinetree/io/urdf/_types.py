@@ -14,8 +14,8 @@ Spec: http://wiki.ros.org/urdf/XML (``robot``, ``link``, ``joint``, ``material``
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Literal, Union
+from dataclasses import MISSING, dataclass, field, fields
+from typing import Literal, TypeVar, Union
 
 from kinetree._errors import Diagnostic
 
@@ -54,7 +54,30 @@ def _line() -> int:
     return field(default=0, compare=False)  # type: ignore[return-value]
 
 
-@dataclass(frozen=True)
+_T = TypeVar("_T")
+
+
+def _value_type(cls: type[_T]) -> type[_T]:
+    """``@dataclass(frozen=True)``, with an ``__init__`` that fills the instance dict directly.
+
+    A frozen dataclass' own ``__init__`` calls ``object.__setattr__`` once per field, most of the cost of
+    building one, and reading a URDF builds thousands. This one has the same parameters and defaults and
+    makes the same instance; the class stays frozen (assignment raises ``FrozenInstanceError``).
+    """
+    cls = dataclass(frozen=True)(cls)
+    own = fields(cls)  # (none of these classes has a __post_init__, a default_factory or kw_only fields)
+    params = ", ".join(f.name if f.default is MISSING else f"{f.name}=_default_{f.name}" for f in own)
+    stores = "".join(f"\n    d[{f.name!r}] = {f.name}" for f in own)
+    namespace = {f"_default_{f.name}": f.default for f in own if f.default is not MISSING}
+    exec(f"def __init__(self, {params}):\n    d = self.__dict__{stores}", namespace)  # noqa: S102
+    init = namespace["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+    init.__annotations__ = cls.__init__.__annotations__
+    cls.__init__ = init  # type: ignore[misc]
+    return cls
+
+
+@_value_type
 class Origin:
     """``<origin xyz rpy>``: the pose of a child frame in its parent, ``T_parent_child``.
 
@@ -70,7 +93,7 @@ class Origin:
 IDENTITY = Origin()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Extra:
     """An element the URDF spec does not define (``<transmission>``, ``<gazebo>``, …), kept verbatim.
 
@@ -83,7 +106,7 @@ class Extra:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Inertia:
     """``<inertia>``: the rotational inertia about the centre of mass, in the inertial frame (kg m²)."""
 
@@ -96,7 +119,7 @@ class Inertia:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Inertial:
     """``<inertial>``: ``origin`` is the centre-of-mass frame in the link frame; ``mass`` in kg."""
 
@@ -106,7 +129,7 @@ class Inertial:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Box:
     """``<box size>``: side lengths (x, y, z) in metres, centred on the origin."""
 
@@ -114,7 +137,7 @@ class Box:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Cylinder:
     """``<cylinder radius length>``, centred on the origin, its axis along z."""
 
@@ -123,7 +146,7 @@ class Cylinder:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Capsule:
     """``<capsule radius length>`` (URDF 1.1 / ROS 2): a cylinder of ``length`` along z with hemispherical caps."""
 
@@ -132,7 +155,7 @@ class Capsule:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Sphere:
     """``<sphere radius>``, centred on the origin."""
 
@@ -140,7 +163,7 @@ class Sphere:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Mesh:
     """``<mesh filename scale>``: ``filename`` as written (see ``resolve_mesh_path``); ``scale`` may be negative."""
 
@@ -152,7 +175,7 @@ class Mesh:
 Geometry = Union[Box, Cylinder, Capsule, Sphere, Mesh]
 
 
-@dataclass(frozen=True)
+@_value_type
 class Material:
     """``<material name>`` with optional ``<color rgba>`` (each in [0, 1]) and ``<texture filename>``.
 
@@ -167,7 +190,7 @@ class Material:
     reference: bool = False
 
 
-@dataclass(frozen=True)
+@_value_type
 class Visual:
     """``<visual name>``: ``geometry`` placed at ``origin`` in the link frame."""
 
@@ -178,7 +201,7 @@ class Visual:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Collision:
     """``<collision name>``: ``geometry`` placed at ``origin`` in the link frame."""
 
@@ -188,7 +211,7 @@ class Collision:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class UrdfLink:
     """``<link name>``. ``extras`` holds every unknown element found anywhere inside the link, in order."""
 
@@ -200,7 +223,7 @@ class UrdfLink:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Calibration:
     """``<calibration rising falling reference_position>``: joint positions of the reference edges (None: absent)."""
 
@@ -210,7 +233,7 @@ class Calibration:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Dynamics:
     """``<dynamics damping friction>``: viscous damping (N s/m or N m s/rad) and static friction (N or N m)."""
 
@@ -219,7 +242,7 @@ class Dynamics:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Limit:
     """``<limit lower upper effort velocity>``: position bounds (rad or m, default 0), max |effort|, max |velocity|."""
 
@@ -230,7 +253,7 @@ class Limit:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class Mimic:
     """``<mimic joint multiplier offset>``: ``q_this = multiplier * q_joint + offset``."""
 
@@ -240,7 +263,7 @@ class Mimic:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class SafetyController:
     """``<safety_controller soft_lower_limit soft_upper_limit k_position k_velocity>`` (absent values: 0)."""
 
@@ -251,7 +274,7 @@ class SafetyController:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class UrdfJoint:
     """``<joint name type>`` joining ``parent`` to ``child`` (link names); ``origin`` is ``T_parent_child`` at q = 0.
 
@@ -274,7 +297,7 @@ class UrdfJoint:
     line: int = _line()
 
 
-@dataclass(frozen=True)
+@_value_type
 class UrdfRobot:
     """``<robot name version>``: every link, joint, robot-level material and unknown element, in file order.
 
