@@ -39,6 +39,12 @@ def children(elem) -> Iterator:
     return elem.iterchildren(etree.Element)
 
 
+# The readers iterate ``for child in elem[:]``: every child node, as ``iter(elem)`` gives them (a slice is
+# built in one call, much cheaper than lxml's child iterator), and dispatch on ``child.tag``, which is a
+# str for elements only (comments, processing instructions and entities have a factory function as their
+# tag): known tags are str, so only the fallback branch needs the ``type(tag) is str`` test.
+
+
 def singletons(elem, known: frozenset[str], what: str, report: Report,
                extras: list[Extra]) -> dict[str, object]:
     """Children of ``elem`` by tag for tags that may appear once; unknown children go to ``extras``.
@@ -46,24 +52,28 @@ def singletons(elem, known: frozenset[str], what: str, report: Report,
     A repeated known child is a repairable problem (the first one is used, as urdfdom does).
     """
     found: dict[str, object] = {}
-    for child in children(elem):
+    for child in elem[:]:
         tag = child.tag
-        if tag not in known:
+        if tag in known:
+            if tag in found:
+                report.repair(child.sourceline, f"{what} has a second <{tag}> (the first is at line "
+                              f"{found[tag].sourceline})", "the second is ignored")  # type: ignore[attr-defined]
+            else:
+                found[tag] = child
+        elif type(tag) is str:
             extras.append(extra(child))
-        elif tag in found:
-            report.repair(child.sourceline, f"{what} has a second <{tag}> (the first is at line "
-                          f"{found[tag].sourceline})", "the second is ignored")  # type: ignore[attr-defined]
-        else:
-            found[tag] = child
     return found
+
+
+_ZERO3 = (0.0, 0.0, 0.0)
 
 
 def read_origin(elem, report: Report) -> Origin:
     """``<origin xyz rpy>`` or ``<origin xyz quat_xyzw>``; ``elem=None`` gives the identity."""
     if elem is None:
         return IDENTITY
-    xyz = report.floats(elem, "xyz", 3, (0.0, 0.0, 0.0))
-    rpy = report.floats(elem, "rpy", 3, (0.0, 0.0, 0.0))
+    xyz = report.floats(elem, "xyz", 3, _ZERO3)
+    rpy = report.floats(elem, "rpy", 3, _ZERO3)
     if elem.get("quat_xyzw") is not None:
         if elem.get("rpy") is not None:
             report.error(elem.sourceline, "origin has both rpy and quat_xyzw; give one of them")
@@ -128,10 +138,11 @@ def read_geometry(elem, owner: str, line: int, report: Report, extras: list[Extr
         report.error(line, f"{owner} has no <geometry>")
         return None
     shapes = []
-    for child in children(elem):
-        if child.tag in _SHAPE_READERS:
+    for child in elem[:]:
+        tag = child.tag
+        if tag in _SHAPE_READERS:
             shapes.append(child)
-        else:
+        elif type(tag) is str:
             extras.append(extra(child))
     if not shapes:
         report.error(elem.sourceline, f"<geometry> of {owner} has no shape; expected one of "

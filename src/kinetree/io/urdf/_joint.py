@@ -24,6 +24,9 @@ _PARTS = frozenset(("origin", "parent", "child", "axis", "calibration", "dynamic
 _HAS_AXIS = frozenset(("revolute", "continuous", "prismatic", "planar"))
 _NEEDS_LIMIT = frozenset(("revolute", "prismatic"))
 CAN_MIMIC = frozenset(("revolute", "continuous", "prismatic"))
+_JOINT_TYPES = frozenset(JOINT_TYPES)
+_X_AXIS = (1.0, 0.0, 0.0)
+_ZERO3 = (0.0, 0.0, 0.0)
 
 
 class JointRead(NamedTuple):
@@ -38,70 +41,81 @@ class JointRead(NamedTuple):
 def read_joint(elem, report: Report) -> JointRead:
     """One ``<joint>``; always returns a joint (placeholders where required parts are missing)."""
     line = elem.sourceline or 0
-    name = report.name(elem, "name", "<joint>")
+    get = elem.get
+    name = get("name")
+    if name is None or not name.strip():
+        name = report.name(elem, "name", "<joint>")  # reports it; None
     what = f"joint {name!r}" if name is not None else "<joint>"
     extras: list[Extra] = []
     parts = singletons(elem, _PARTS, what, report, extras)
+    part = parts.get
 
-    kind = elem.get("type")
-    if kind is None:
-        report.error(line, f"{what} has no 'type' attribute; expected one of {', '.join(JOINT_TYPES)}")
-    elif kind not in JOINT_TYPES:
-        report.error(line, f'{what} type="{kind}" is not a joint type; expected one of '
-                     + ", ".join(JOINT_TYPES))
-
-    links = []
-    for role in ("parent", "child"):
-        link_elem = parts.get(role)
-        if link_elem is None:
-            report.error(line, f"{what} has no <{role}> element")
-            links.append(None)
+    kind = get("type")
+    if kind not in _JOINT_TYPES:
+        if kind is None:
+            report.error(line, f"{what} has no 'type' attribute; expected one of {', '.join(JOINT_TYPES)}")
         else:
-            links.append(report.name(link_elem, "link", f"<{role}> of {what}"))
-    parent, child = links
+            report.error(line, f'{what} type="{kind}" is not a joint type; expected one of '
+                         + ", ".join(JOINT_TYPES))
 
-    origin = read_origin(parts.get("origin"), report)
-    axis = (1.0, 0.0, 0.0)
-    axis_elem = parts.get("axis")
+    parent_elem = part("parent")
+    child_elem = part("child")
+    parent = _link_name(parent_elem, "parent", what, line, report)
+    child = _link_name(child_elem, "child", what, line, report)
+
+    origin = read_origin(part("origin"), report)
+    axis = _X_AXIS
+    axis_elem = part("axis")
     if axis_elem is not None:
         axis = report.floats(axis_elem, "xyz", 3, axis)  # type: ignore[assignment]
-        if kind in _HAS_AXIS and axis_elem.get("xyz") is not None and axis == (0.0, 0.0, 0.0):
+        if axis == _ZERO3 and kind in _HAS_AXIS and axis_elem.get("xyz") is not None:
             report.error(axis_elem.sourceline, f'{what}: axis xyz="{axis_elem.get("xyz")}": expected a '
                          "non-zero vector")
 
     calibration = dynamics = limit = mimic = safety = None
-    if (e := parts.get("calibration")) is not None:
+    if (e := part("calibration")) is not None:
         calibration = Calibration(report.optional_number(e, "rising"), report.optional_number(e, "falling"),
                                   report.optional_number(e, "reference_position"), e.sourceline or 0)
-    if (e := parts.get("dynamics")) is not None:
+    if (e := part("dynamics")) is not None:
         dynamics = Dynamics(report.number(e, "damping", 0.0), report.number(e, "friction", 0.0),  # type: ignore
                             e.sourceline or 0)
-    if (e := parts.get("limit")) is not None:
+    if (e := part("limit")) is not None:
         limit = _read_limit(e, what, kind, report)
     elif kind in _NEEDS_LIMIT:
         report.repair(line, f"{what} of type {kind} has no <limit>; a {kind} joint needs "
                       "<limit effort velocity lower upper>", "using lower=upper=effort=velocity=0 (as urdfdom)")
         limit = Limit()
-    if (e := parts.get("mimic")) is not None:
+    if (e := part("mimic")) is not None:
         leader = report.name(e, "joint", f"<mimic> of {what}")
         multiplier = report.number(e, "multiplier", 1.0)
         offset = report.number(e, "offset", 0.0)
         if leader is not None:
             mimic = Mimic(leader, multiplier, offset, e.sourceline or 0)  # type: ignore[arg-type]
-            if kind in JOINT_TYPES and kind not in CAN_MIMIC:
+            if kind in _JOINT_TYPES and kind not in CAN_MIMIC:
                 # real files do this (Talos grippers made fixed): the <mimic> has no effect on a
                 # joint without a coordinate, so it is kept in the data and ignored by the model
                 report.warn(e.sourceline, f"{what} of type {kind} has a <mimic>, which only "
                             f"{', '.join(sorted(CAN_MIMIC))} joints can use; it has no effect")
-    if (e := parts.get("safety_controller")) is not None:
+    if (e := part("safety_controller")) is not None:
         safety = _read_safety(e, what, report)
 
     joint = UrdfJoint(
         name if name is not None else f"<unnamed joint at line {line}>",
         kind if kind is not None else "", parent or "", child or "",  # type: ignore[arg-type]
         origin, axis, calibration, dynamics, limit, mimic, safety, tuple(extras), line)
-    return JointRead(joint, _line_of(parts.get("parent")), _line_of(parts.get("child")),
-                     None not in (name, parent, child))
+    return JointRead(joint, _line_of(parent_elem), _line_of(child_elem),
+                     name is not None and parent is not None and child is not None)
+
+
+def _link_name(elem, role: str, what: str, line: int, report: Report) -> str | None:
+    """The ``link`` of ``<parent>``/``<child>`` (``elem``); None, reported, when it or its name is missing."""
+    if elem is None:
+        report.error(line, f"{what} has no <{role}> element")
+        return None
+    value = elem.get("link")
+    if value is None or not value.strip():
+        return report.name(elem, "link", f"<{role}> of {what}")  # reports it; None
+    return value
 
 
 def _line_of(elem) -> int:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from ._elements import children, extra, read_geometry, read_material, read_origin, singletons
+from ._elements import extra, read_geometry, read_material, read_origin, singletons
 from ._report import Report
 from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
 
 __all__ = ["read_link"]
 
-_INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _INERTIAL_PARTS = frozenset(("origin", "mass", "inertia"))
 _VISUAL_PARTS = frozenset(("origin", "geometry", "material"))
 _COLLISION_PARTS = frozenset(("origin", "geometry"))
@@ -16,13 +15,15 @@ _COLLISION_PARTS = frozenset(("origin", "geometry"))
 
 def read_link(elem, report: Report) -> UrdfLink | None:
     """One ``<link>``; None when it has no name (reported). Materials are resolved later."""
-    name = report.name(elem, "name", "<link>")
+    name = elem.get("name")
+    if name is None or not name.strip():
+        name = report.name(elem, "name", "<link>")  # reports it; None
     what = f"link {name!r}"
     extras: list[Extra] = []
     inertial_elem = None
     visuals: list[Visual] = []
     collisions: list[Collision] = []
-    for child in children(elem):
+    for child in elem[:]:  # every node: see _elements
         tag = child.tag
         if tag == "inertial":
             if inertial_elem is not None:
@@ -38,12 +39,13 @@ def read_link(elem, report: Report) -> UrdfLink | None:
             collision = _read_collision(child, what, report, extras)
             if collision is not None:
                 collisions.append(collision)
-        else:
+        elif type(tag) is str:
             extras.append(extra(child))
     inertial = None if inertial_elem is None else _read_inertial(inertial_elem, what, report, extras)
     if name is None:
         return None
-    extras.sort(key=lambda e: e.line)  # file order (they are found element by element)
+    if len(extras) > 1:
+        extras.sort(key=lambda e: e.line)  # file order (they are found element by element)
     return UrdfLink(name, inertial, tuple(visuals), tuple(collisions), tuple(extras), elem.sourceline or 0)
 
 
@@ -61,17 +63,20 @@ def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Iner
     if inertia_elem is None:
         report.error(elem.sourceline, f"<inertial> of {what} has no <inertia>")
     else:
-        values = [report.number(inertia_elem, key, None) for key in _INERTIA]
+        number, e = report.number, inertia_elem
+        values = (number(e, "ixx", None), number(e, "ixy", None), number(e, "ixz", None),
+                  number(e, "iyy", None), number(e, "iyz", None), number(e, "izz", None))
     if mass is None or values is None or None in values:
         return None
-    inertia = Inertia(*values, line=inertia_elem.sourceline or 0)  # type: ignore[arg-type, union-attr]
+    inertia = Inertia(*values, inertia_elem.sourceline or 0)  # type: ignore[arg-type, union-attr]
     return Inertial(origin, mass, inertia, elem.sourceline or 0)
 
 
 def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual | None:
-    parts = singletons(elem, _VISUAL_PARTS, f"<visual> of {what}", report, extras)
+    owner = f"<visual> of {what}"
+    parts = singletons(elem, _VISUAL_PARTS, owner, report, extras)
     origin = read_origin(parts.get("origin"), report)
-    geometry = read_geometry(parts.get("geometry"), f"<visual> of {what}", elem.sourceline, report, extras)
+    geometry = read_geometry(parts.get("geometry"), owner, elem.sourceline, report, extras)
     material = None
     if "material" in parts:
         material = read_material(parts["material"], report, extras, top_level=False)
@@ -81,10 +86,10 @@ def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual
 
 
 def _read_collision(elem, what: str, report: Report, extras: list[Extra]) -> Collision | None:
-    parts = singletons(elem, _COLLISION_PARTS, f"<collision> of {what}", report, extras)
+    owner = f"<collision> of {what}"
+    parts = singletons(elem, _COLLISION_PARTS, owner, report, extras)
     origin = read_origin(parts.get("origin"), report)
-    geometry = read_geometry(parts.get("geometry"), f"<collision> of {what}", elem.sourceline, report,
-                             extras)
+    geometry = read_geometry(parts.get("geometry"), owner, elem.sourceline, report, extras)
     if geometry is None:
         return None
     return Collision(elem.get("name"), origin, geometry, elem.sourceline or 0)

@@ -13,7 +13,7 @@ from lxml import etree
 from kinetree._errors import Diagnostic, URDFError
 
 from ._checks import check_mimics, check_tree, resolve_materials
-from ._elements import children, extra, read_material
+from ._elements import extra, read_material
 from ._joint import read_joint
 from ._link import read_link
 from ._report import Report
@@ -122,10 +122,14 @@ def _size_ok(size: int, max_bytes: int, report: Report) -> bool:
 
 
 def _read_bytes(file: str, max_bytes: int, report: Report) -> bytes | None:
-    if not _size_ok(os.stat(file).st_size, max_bytes, report):
+    size = os.stat(file).st_size
+    if not _size_ok(size, max_bytes, report):
         return None
     with open(file, "rb") as stream:
-        data = stream.read(max_bytes + 1)
+        # at most max_bytes + 1 bytes; read(max_bytes + 1) would allocate that much (64 MiB) every time
+        data = stream.read(size + 1)
+        if len(data) > size:  # it grew since stat (or stat does not know its size): read on, to the limit
+            data += stream.read(max_bytes + 1 - len(data))
     return data if _size_ok(len(data), max_bytes, report) else None
 
 
@@ -188,7 +192,7 @@ def _read_robot(root, report: Report) -> UrdfRobot | None:
     materials: list[Material] = []
     extras: list[Extra] = []
     unnamed_links = 0
-    for child in children(root):
+    for child in root[:]:  # every node: see _elements
         tag = child.tag
         if tag == "link":
             link = read_link(child, report)
@@ -202,7 +206,7 @@ def _read_robot(root, report: Report) -> UrdfRobot | None:
             material = read_material(child, report, extras, top_level=True)
             if material is not None:
                 materials.append(material)
-        else:
+        elif type(tag) is str:
             extras.append(extra(child))
     check_tree(links, reads, root.sourceline or 0, report, unnamed_links=unnamed_links)
     joints = check_mimics([read.joint for read in reads], report)
