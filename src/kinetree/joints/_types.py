@@ -32,22 +32,22 @@ class JointType(enum.Enum):
     @property
     def nq(self) -> int:
         """Number of configuration coordinates: 0, 1, 1, 1, 3 (u, v, θ), 7 (xyz + quaternion xyzw)."""
-        return _NQ[self]
+        return _NQ[self._value_]
 
     @property
     def dof(self) -> int:
         """Degrees of freedom: 0, 1, 1, 1, 3, 6."""
-        return _DOF[self]
+        return _DOF[self._value_]
 
     @property
     def uses_axis(self) -> bool:
         """Revolute, continuous, prismatic and planar joints need an axis (planar: the normal)."""
-        return self in (JointType.REVOLUTE, JointType.CONTINUOUS, JointType.PRISMATIC, JointType.PLANAR)
+        return self._value_ in _USES_AXIS
 
     @property
     def can_mimic(self) -> bool:
         """Only one-coordinate joints (revolute, continuous, prismatic) may follow another joint."""
-        return self.nq == 1
+        return _NQ[self._value_] == 1
 
     @classmethod
     def parse(cls, text: str) -> "JointType":
@@ -59,10 +59,10 @@ class JointType(enum.Enum):
             raise ModelError(f"unknown joint type {text!r}; valid types are: {valid}") from None
 
 
-_NQ = {JointType.FIXED: 0, JointType.REVOLUTE: 1, JointType.CONTINUOUS: 1, JointType.PRISMATIC: 1,
-       JointType.PLANAR: 3, JointType.FLOATING: 7}
-_DOF = {JointType.FIXED: 0, JointType.REVOLUTE: 1, JointType.CONTINUOUS: 1, JointType.PRISMATIC: 1,
-        JointType.PLANAR: 3, JointType.FLOATING: 6}
+# keyed by value: hashing a str is cheaper than hashing an enum member (Enum.__hash__ is Python code)
+_NQ = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 7}
+_DOF = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 6}
+_USES_AXIS = frozenset(("revolute", "continuous", "prismatic", "planar"))
 
 
 @dataclass(frozen=True)
@@ -110,10 +110,9 @@ def planar_basis(axis: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
     return e1, e2
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
+def _all_finite(values: list[float]) -> bool:
+    total = sum(values)  # finite only if every value is (inf - inf is nan); else look at each one
+    return total - total == 0.0 or all(map(math.isfinite, values))
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,29 +136,36 @@ class Joint:
     mimic: Mimic | None = None
 
     def __post_init__(self) -> None:
-        T = np.asarray(self.T_parent_joint, dtype=float)
-        if T.shape != (4, 4) or not np.isfinite(T).all():
+        # This runs for every joint of every model loaded: plain Python on the few numbers, one copy of T.
+        T = np.array(self.T_parent_joint, dtype=float)  # a copy, frozen below
+        if T.shape != (4, 4) or not _all_finite(T.ravel().tolist()):
             raise ModelError(f"joint {self.name!r}: origin must be a finite 4×4 transform, got shape {T.shape}")
-        object.__setattr__(self, "T_parent_joint", _readonly(T))
-        try:  # plain floats: this runs for every joint of every model loaded
-            axis = tuple(float(x) for x in self.axis)
+        T.setflags(write=False)
+        try:
+            axis = tuple(map(float, self.axis))
         except (TypeError, ValueError):
             axis = ()
         biggest = max(map(abs, axis)) if len(axis) == 3 else math.nan
         if not math.isfinite(biggest) or (biggest == 0.0 and self.type.uses_axis):
             raise ModelError(f"joint {self.name!r}: axis must be a finite, non-zero 3-vector, got {self.axis!r}")
         if biggest > 0.0:
-            scaled = tuple(x / biggest for x in axis)  # no overflow or underflow in the norm (1e308, 1e-200 …)
-            norm = math.sqrt(sum(x * x for x in scaled))
-            axis = scaled if norm == 1.0 else tuple(x / norm for x in scaled)
-        object.__setattr__(self, "axis", axis)
-        a = np.array(axis)
+            x, y, z = axis
+            if biggest != 1.0:  # no overflow or underflow in the norm (1e308, 1e-200 …)
+                x, y, z = x / biggest, y / biggest, z / biggest
+            norm = math.sqrt(sum((x * x, y * y, z * z)))  # sum(): the same rounding on every Python
+            axis = (x, y, z) if norm == 1.0 else (x / norm, y / norm, z / norm)
         # derived once, used by every motion() call
-        a = _readonly(a)
-        nonzero = [i for i, x in enumerate(axis) if x != 0.0]
-        object.__setattr__(self, "_n", a)
-        object.__setattr__(self, "_aligned", (int(nonzero[0]), float(a[nonzero[0]])) if len(nonzero) == 1 else None)
-        object.__setattr__(self, "_basis", planar_basis(a) if self.type is JointType.PLANAR else None)
+        a = np.array(axis)
+        a.setflags(write=False)
+        x, y, z = axis
+        aligned = None  # (k, sign) for an axis along ±e_k
+        if y == 0.0 and z == 0.0:
+            aligned = (0, x) if x != 0.0 else None
+        elif x == 0.0 and (y == 0.0 or z == 0.0):
+            aligned = (1, y) if z == 0.0 else (2, z)
+        # frozen: the instance dict is filled directly (one call instead of one object.__setattr__ each)
+        self.__dict__.update(T_parent_joint=T, axis=axis, _n=a, _aligned=aligned,
+                             _basis=planar_basis(a) if self.type is JointType.PLANAR else None)
         if self.mimic is not None and not self.type.can_mimic:
             raise ModelError(f"joint {self.name!r} of type {self.type.value!r} cannot mimic; "
                              "only revolute, continuous and prismatic joints can")
