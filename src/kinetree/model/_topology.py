@@ -37,25 +37,27 @@ def tree_topology(
     Returns the topology (None when there are problems) and every problem found.
     """
     problems: list[TreeProblem] = []
-    links: set[str] = set()
-    for link in link_names:
-        if link in links:
-            problems.append(TreeProblem(f"duplicate link name {link!r}", link=link))
-        links.add(link)
+    links = set(link_names)
+    unique = link_names
+    if len(links) != len(link_names):
+        seen: set[str] = set()
+        for link in link_names:
+            if link in seen:
+                problems.append(TreeProblem(f"duplicate link name {link!r}", link=link))
+            seen.add(link)
+        unique = list(dict.fromkeys(link_names))
     joint_seen: set[str] = set()
     parent_of: dict[str, int] = {}
-    children: dict[str, list[int]] = {link: [] for link in link_names}
+    child_links: dict[str, list[str]] = {}  # parent link -> its children, in joint order
     for i, (name, parent, child) in enumerate(joints):
         if name in joint_seen:
             problems.append(TreeProblem(f"duplicate joint name {name!r}", joint=name))
         joint_seen.add(name)
-        bad = False
-        for role, link in (("parent", parent), ("child", child)):
-            if link not in links:
-                problems.append(TreeProblem(
-                    f"joint {name!r} names {role} link {link!r}, which does not exist", joint=name))
-                bad = True
-        if bad:
+        if parent not in links or child not in links:
+            for role, link in (("parent", parent), ("child", child)):
+                if link not in links:
+                    problems.append(TreeProblem(
+                        f"joint {name!r} names {role} link {link!r}, which does not exist", joint=name))
             continue
         if parent == child:
             problems.append(TreeProblem(f"joint {name!r} joins link {parent!r} to itself", joint=name))
@@ -66,21 +68,26 @@ def tree_topology(
                 f"link {child!r} has two parents: joint {first!r} and joint {name!r}", joint=name))
             continue
         parent_of[child] = i
-        children[parent].append(i)
+        if parent in child_links:
+            child_links[parent].append(child)
+        else:
+            child_links[parent] = [child]
 
-    roots = [link for link in dict.fromkeys(link_names) if link not in parent_of]
+    roots = [link for link in unique if link not in parent_of]
     reached: set[str] = set()
     link_order: list[str] = []
-    for root in roots:
+    for root in roots:  # depth first, children in joint order; the order of the first root is kept
+        order = link_order if root is roots[0] else []
         stack = [root]
         while stack:
             link = stack.pop()
-            reached.add(link)
-            if root == roots[0]:
-                link_order.append(link)
-            stack.extend(joints[i][2] for i in reversed(children[link]))
+            order.append(link)
+            kids = child_links.get(link)
+            if kids:
+                stack.extend(reversed(kids))
+        reached.update(order)
     in_cycle: set[str] = set()
-    for link in dict.fromkeys(link_names):
+    for link in (unique if len(reached) < len(links) else ()):  # every unreached link lies on or under a cycle
         if link in reached or link in in_cycle or link not in parent_of:
             continue
         path = [link]  # every unreached link has a parent; walking up must come back round
