@@ -24,6 +24,7 @@ sys.path[:0] = [str(ROOT / "src"), str(ROOT)]
 import numpy as np  # noqa: E402
 
 import kinetree  # noqa: E402
+from kinetree.fk import warm_up  # noqa: E402
 from benchmarks import _peers  # noqa: E402
 
 ROBOTS = {"Panda": ("panda_description/urdf/panda.urdf", "panda_hand"),
@@ -78,8 +79,8 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
     # single configurations: the compiled one-configuration call (what `auto` takes once numba is
     # loaded or after AUTO_AFTER_CONFIGS calls), built here first; and the numpy reference, which
     # `auto` takes for a process's first calls
-    robot.fk(q1, method="fast")
-    robot.fk(q1, link, method="fast")
+    warm_up(robot)  # every compiled kernel built (or loaded from the disk cache) first
+    warm_up(robot, link)
     out1 = np.empty((len(robot.link_names), 4, 4))
     for _ in range(_WARM):
         robot.fk(q1)
