@@ -226,10 +226,12 @@ def _build(plan, si, sf, n_slots, root_out):  # noqa: ANN001, ANN202
     from kinetree.fk._fast_codegen import kernel_module
 
     mod = kernel_module(si, sf, plan.nq, n_slots, root_out)
-    if mod is not None:
-        q, out = np.zeros((1, plan.nq)), np.empty((1, plan.n_links if root_out else 1, 4, 4))
-        mod.run(q, out, 0, 1)
-        mod.par(q, out, 1)
+    if mod is not None:  # compiled, not run: no parallel launch from this thread (not every
+        # threading layer allows two at once)
+        nb = _load_kernels().nb
+        q, out = nb.typeof(np.zeros((1, plan.nq))), nb.typeof(np.empty((1, plan.n_links if root_out else 1, 4, 4)))
+        mod.run.compile((q, out, nb.int64, nb.int64))
+        mod.par.compile((q, out, nb.int64))
     return mod
 
 

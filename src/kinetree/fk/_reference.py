@@ -40,7 +40,8 @@ def forward_kinematics(robot: Robot, q: Any, link: str | None = None, out: np.nd
     ``robot.root_link`` and ordered as ``robot.link_names``. ``out``: a C-contiguous float64 array of
     the result's shape to write into (and return). ``method``: ``"reference"`` (this numpy pass),
     ``"fast"`` (compiled kernels, needs numba) or ``"auto"``: fast when numba is installed and the
-    batch is large (≥ 64 configurations) or numba is already loaded, else the reference.
+    batch is large (≥ 64 configurations), numba is already loaded, or the robot has computed 2000
+    configurations on the reference in this process; else the reference (see docs/conventions.md).
     """
     if method == "auto":  # a robot's compiled single-configuration call, once built
         one = robot.__dict__.get("_fk_single", _NO_SINGLES).get(link)
