@@ -23,6 +23,7 @@ from ._types import (
 __all__ = ["children", "extra", "read_geometry", "read_material", "read_origin", "singletons"]
 
 SHAPES = ("box", "cylinder", "sphere", "mesh", "capsule")
+_MATERIAL_PARTS = frozenset(("color", "texture"))
 
 
 def extra(elem) -> Extra:
@@ -160,7 +161,7 @@ def read_material(elem, report: Report, extras: list[Extra], *, top_level: bool)
     if name is None:
         report.error(elem.sourceline, ("robot-level <material>" if top_level else "<material>")
                      + " has no 'name' attribute")
-    parts = singletons(elem, frozenset(("color", "texture")), f"material {name!r}", report, extras)
+    parts = singletons(elem, _MATERIAL_PARTS, f"material {name!r}", report, extras)
     color = texture = None
     if "color" in parts:
         c = parts["color"]

@@ -27,6 +27,9 @@ CAN_MIMIC = frozenset(("revolute", "continuous", "prismatic"))
 _JOINT_TYPES = frozenset(JOINT_TYPES)
 _X_AXIS = (1.0, 0.0, 0.0)
 _ZERO3 = (0.0, 0.0, 0.0)
+_DYNAMICS = ("damping", "friction")
+_LIMIT = ("lower", "upper", "effort", "velocity")
+_SAFETY = ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity")
 
 
 class JointRead(NamedTuple):
@@ -77,8 +80,10 @@ def read_joint(elem, report: Report) -> JointRead:
         calibration = Calibration(report.optional_number(e, "rising"), report.optional_number(e, "falling"),
                                   report.optional_number(e, "reference_position"), e.sourceline or 0)
     if (e := part("dynamics")) is not None:
-        dynamics = Dynamics(report.number(e, "damping", 0.0), report.number(e, "friction", 0.0),  # type: ignore
-                            e.sourceline or 0)
+        values = report.numbers(e, _DYNAMICS)
+        if values is None:  # one by one: defaults and diagnostics
+            values = [report.number(e, "damping", 0.0), report.number(e, "friction", 0.0)]
+        dynamics = Dynamics(*values, e.sourceline or 0)  # type: ignore[arg-type]
     if (e := part("limit")) is not None:
         limit = _read_limit(e, what, kind, report)
     elif kind in _NEEDS_LIMIT:
@@ -130,10 +135,14 @@ def _required_or_zero(e, attr: str, what: str, report: Report) -> float:
 
 
 def _read_limit(e, what: str, kind: str | None, report: Report) -> Limit:
-    lower = report.number(e, "lower", 0.0)
-    upper = report.number(e, "upper", 0.0)
-    effort = _required_or_zero(e, "effort", what, report)
-    velocity = _required_or_zero(e, "velocity", what, report)
+    values = report.numbers(e, _LIMIT)
+    if values is not None:
+        lower, upper, effort, velocity = values
+    else:  # one by one: defaults, repairs and diagnostics
+        lower = report.number(e, "lower", 0.0)
+        upper = report.number(e, "upper", 0.0)
+        effort = _required_or_zero(e, "effort", what, report)
+        velocity = _required_or_zero(e, "velocity", what, report)
     if kind in _NEEDS_LIMIT and lower > upper:  # type: ignore[operator]
         report.error(e.sourceline, f'<limit> of {what}: lower="{e.get("lower")}" is greater than '
                      f'upper="{e.get("upper")}"; expected lower <= upper')
@@ -141,6 +150,9 @@ def _read_limit(e, what: str, kind: str | None, report: Report) -> Limit:
 
 
 def _read_safety(e, what: str, report: Report) -> SafetyController:
+    values = report.numbers(e, _SAFETY)
+    if values is not None:
+        return SafetyController(*values, e.sourceline or 0)  # type: ignore[arg-type]
     if e.get("k_velocity") is None:
         report.repair(e.sourceline, f"<safety_controller> of {what} has no 'k_velocity' attribute (required)",
                       "using k_velocity=0")

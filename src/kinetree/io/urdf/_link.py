@@ -8,6 +8,7 @@ from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
 
 __all__ = ["read_link"]
 
+_INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _INERTIAL_PARTS = frozenset(("origin", "mass", "inertia"))
 _VISUAL_PARTS = frozenset(("origin", "geometry", "material"))
 _COLLISION_PARTS = frozenset(("origin", "geometry"))
@@ -63,9 +64,9 @@ def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Iner
     if inertia_elem is None:
         report.error(elem.sourceline, f"<inertial> of {what} has no <inertia>")
     else:
-        number, e = report.number, inertia_elem
-        values = (number(e, "ixx", None), number(e, "ixy", None), number(e, "ixz", None),
-                  number(e, "iyy", None), number(e, "iyz", None), number(e, "izz", None))
+        values = report.numbers(inertia_elem, _INERTIA)
+        if values is None:  # one by one, for the diagnostics
+            values = [report.number(inertia_elem, key, None) for key in _INERTIA]
     if mass is None or values is None or None in values:
         return None
     inertia = Inertia(*values, inertia_elem.sourceline or 0)  # type: ignore[arg-type, union-attr]

@@ -105,6 +105,25 @@ class Report:
         values = self._floats_slow(elem, attr, text, 1, None if default is None else (default,), sign)
         return None if values is None else values[0]
 
+    def numbers(self, elem, attrs: tuple[str, ...]) -> list[float] | None:
+        """The attributes ``attrs`` of ``elem``, each one finite float, when all are present and valid;
+        else None, with nothing reported (the caller then reads them one by one, for the diagnostics)."""
+        get, parsed = elem.get, self._parsed
+        out = []
+        for attr in attrs:
+            text = get(attr)
+            values = parsed.get(text)
+            if values is None:
+                if text is None or text in parsed:
+                    return None
+                values = parsed[text] = _finite_floats(text)
+                if values is None:
+                    return None
+            if len(values) != 1:
+                return None
+            out.append(values[0])
+        return out
+
     def _floats_slow(self, elem, attr: str, text: str | None, n: int, default: tuple[float, ...] | None,
                      sign: str) -> tuple[float, ...] | None:
         """``floats`` for a text not parsed yet, or a missing or bad attribute (with its diagnostic)."""
