@@ -25,14 +25,16 @@ def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line
 
     Links without a name (already reported) are left out of the tree.
     """
+    _, problems = tree_topology([link.name for link in links],
+                                [(r.joint.name, r.joint.parent, r.joint.child) for r in reads])
+    if not problems:
+        return
     link_lines: dict[str, list[int]] = defaultdict(list)
     for link in links:
         link_lines[link.name].append(link.line)
     by_joint: dict[str, list[JointRead]] = defaultdict(list)
     for read in reads:
         by_joint[read.joint.name].append(read)
-    _, problems = tree_topology([link.name for link in links],
-                                [(r.joint.name, r.joint.parent, r.joint.child) for r in reads])
     seen_duplicate: dict[tuple[str, str], int] = defaultdict(int)
     for problem in problems:
         message = problem.message
@@ -131,12 +133,13 @@ def resolve_materials(top_level: Sequence[Material], links: list[UrdfLink],
                                 f"{link.name!r} is not defined; materials are: {listed}; "
                                 "the visual has no color")
                 else:
-                    resolved = Material(material.name, defined.color, defined.texture, material.line,
-                                        reference=True)
+                    resolved = Material(material.name, defined.color, defined.texture, material.line, True)
                     visual = Visual(visual.name, visual.origin, visual.geometry, resolved, visual.line)
                     changed = True
             elif material is not None and material.name not in known:
                 known[material.name] = material
             visuals.append(visual)
-        out.append(replace(link, visuals=tuple(visuals)) if changed else link)
+        # (the constructor rather than dataclasses.replace: the same link, without replace's field walk)
+        out.append(UrdfLink(link.name, link.inertial, tuple(visuals), link.collisions, link.extras, link.line)
+                   if changed else link)
     return tuple(materials), out
