@@ -110,6 +110,9 @@ def planar_basis(axis: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
     return e1, e2
 
 
+_PLANAR = JointType.PLANAR
+
+
 def _all_finite(values: list[float]) -> bool:
     total = sum(values)  # finite only if every value is (inf - inf is nan); else look at each one
     return total - total == 0.0 or all(map(math.isfinite, values))
@@ -142,22 +145,23 @@ class Joint:
             raise ModelError(f"joint {self.name!r}: origin must be a finite 4×4 transform, got shape {T.shape}")
         T.setflags(write=False)
         try:
-            axis = tuple(map(float, self.axis))
-        except (TypeError, ValueError):
-            axis = ()
-        biggest = max(map(abs, axis)) if len(axis) == 3 else math.nan
+            x, y, z = map(float, self.axis)
+        except (TypeError, ValueError):  # not three numbers
+            biggest = math.nan
+        else:
+            biggest = max(abs(x), abs(y), abs(z))
         if not math.isfinite(biggest) or (biggest == 0.0 and self.type.uses_axis):
             raise ModelError(f"joint {self.name!r}: axis must be a finite, non-zero 3-vector, got {self.axis!r}")
         if biggest > 0.0:
-            x, y, z = axis
             if biggest != 1.0:  # no overflow or underflow in the norm (1e308, 1e-200 …)
                 x, y, z = x / biggest, y / biggest, z / biggest
             norm = math.sqrt(sum((x * x, y * y, z * z)))  # sum(): the same rounding on every Python
-            axis = (x, y, z) if norm == 1.0 else (x / norm, y / norm, z / norm)
+            if norm != 1.0:
+                x, y, z = x / norm, y / norm, z / norm
+        axis = (x, y, z)
         # derived once, used by every motion() call
         a = np.array(axis)
         a.setflags(write=False)
-        x, y, z = axis
         aligned = None  # (k, sign) for an axis along ±e_k
         if y == 0.0 and z == 0.0:
             aligned = (0, x) if x != 0.0 else None
@@ -165,7 +169,7 @@ class Joint:
             aligned = (1, y) if z == 0.0 else (2, z)
         # frozen: the instance dict is filled directly (one call instead of one object.__setattr__ each)
         self.__dict__.update(T_parent_joint=T, axis=axis, _n=a, _aligned=aligned,
-                             _basis=planar_basis(a) if self.type is JointType.PLANAR else None)
+                             _basis=planar_basis(a) if self.type is _PLANAR else None)
         if self.mimic is not None and not self.type.can_mimic:
             raise ModelError(f"joint {self.name!r} of type {self.type.value!r} cannot mimic; "
                              "only revolute, continuous and prismatic joints can")
