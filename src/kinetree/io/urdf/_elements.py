@@ -20,7 +20,7 @@ from ._types import (
     Sphere,
 )
 
-__all__ = ["children", "extra", "read_geometry", "read_material", "read_origin", "singletons"]
+__all__ = ["children", "extra", "read_geometry", "read_material", "read_origin", "repeated", "singletons"]
 
 SHAPES = ("box", "cylinder", "sphere", "mesh", "capsule")
 _MATERIAL_PARTS = frozenset(("color", "texture"))
@@ -57,13 +57,18 @@ def singletons(elem, known: frozenset[str], what: str, report: Report,
         tag = child.tag
         if tag in known:
             if tag in found:
-                report.repair(child.sourceline, f"{what} has a second <{tag}> (the first is at line "
-                              f"{found[tag].sourceline})", "the second is ignored")  # type: ignore[attr-defined]
+                repeated(child, found[tag], what, report)
             else:
                 found[tag] = child
         elif type(tag) is str:
             extras.append(extra(child))
     return found
+
+
+def repeated(child, first, what: str, report: Report) -> None:
+    """Report ``child``, a second element of the tag of ``first`` in ``what`` (repairable: it is ignored)."""
+    report.repair(child.sourceline, f"{what} has a second <{child.tag}> (the first is at line "
+                  f"{first.sourceline})", "the second is ignored")
 
 
 _ZERO3 = (0.0, 0.0, 0.0)

@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-from ._elements import extra, read_geometry, read_material, read_origin, singletons
+from ._elements import extra, read_geometry, read_material, read_origin, repeated
 from ._report import Report
 from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
 
 __all__ = ["read_link"]
 
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-_INERTIAL_PARTS = frozenset(("origin", "mass", "inertia"))
-_VISUAL_PARTS = frozenset(("origin", "geometry", "material"))
-_COLLISION_PARTS = frozenset(("origin", "geometry"))
 
 
 def read_link(elem, report: Report) -> UrdfLink | None:
@@ -28,8 +25,7 @@ def read_link(elem, report: Report) -> UrdfLink | None:
         tag = child.tag
         if tag == "inertial":
             if inertial_elem is not None:
-                report.repair(child.sourceline, f"{what} has a second <inertial> (the first is at line "
-                              f"{inertial_elem.sourceline})", "the second is ignored")
+                repeated(child, inertial_elem, what, report)
             else:
                 inertial_elem = child
         elif tag == "visual":
@@ -51,10 +47,30 @@ def read_link(elem, report: Report) -> UrdfLink | None:
 
 
 def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Inertial | None:
-    parts = singletons(elem, _INERTIAL_PARTS, f"<inertial> of {what}", report, extras)
-    origin = read_origin(parts.get("origin"), report)
-    mass_elem = parts.get("mass")
-    inertia_elem = parts.get("inertia")
+    origin_elem = mass_elem = inertia_elem = None
+    for child in elem[:]:  # the parts, each once (see singletons)
+        tag = child.tag
+        if tag == "origin":
+            if origin_elem is None:
+                origin_elem = child
+                continue
+            first = origin_elem
+        elif tag == "mass":
+            if mass_elem is None:
+                mass_elem = child
+                continue
+            first = mass_elem
+        elif tag == "inertia":
+            if inertia_elem is None:
+                inertia_elem = child
+                continue
+            first = inertia_elem
+        else:
+            if type(tag) is str:
+                extras.append(extra(child))
+            continue
+        repeated(child, first, f"<inertial> of {what}", report)
+    origin = read_origin(origin_elem, report)
     mass = None
     if mass_elem is None:
         report.error(elem.sourceline, f"<inertial> of {what} has no <mass>")
@@ -75,12 +91,34 @@ def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Iner
 
 def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual | None:
     owner = f"<visual> of {what}"
-    parts = singletons(elem, _VISUAL_PARTS, owner, report, extras)
-    origin = read_origin(parts.get("origin"), report)
-    geometry = read_geometry(parts.get("geometry"), owner, elem.sourceline, report, extras)
+    origin_elem = geometry_elem = material_elem = None
+    for child in elem[:]:  # the parts, each once (see singletons)
+        tag = child.tag
+        if tag == "origin":
+            if origin_elem is None:
+                origin_elem = child
+                continue
+            first = origin_elem
+        elif tag == "geometry":
+            if geometry_elem is None:
+                geometry_elem = child
+                continue
+            first = geometry_elem
+        elif tag == "material":
+            if material_elem is None:
+                material_elem = child
+                continue
+            first = material_elem
+        else:
+            if type(tag) is str:
+                extras.append(extra(child))
+            continue
+        repeated(child, first, owner, report)
+    origin = read_origin(origin_elem, report)
+    geometry = read_geometry(geometry_elem, owner, elem.sourceline, report, extras)
     material = None
-    if "material" in parts:
-        material = read_material(parts["material"], report, extras, top_level=False)
+    if material_elem is not None:
+        material = read_material(material_elem, report, extras, top_level=False)
     if geometry is None:
         return None
     return Visual(elem.get("name"), origin, geometry, material, elem.sourceline or 0)
@@ -88,9 +126,26 @@ def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual
 
 def _read_collision(elem, what: str, report: Report, extras: list[Extra]) -> Collision | None:
     owner = f"<collision> of {what}"
-    parts = singletons(elem, _COLLISION_PARTS, owner, report, extras)
-    origin = read_origin(parts.get("origin"), report)
-    geometry = read_geometry(parts.get("geometry"), owner, elem.sourceline, report, extras)
+    origin_elem = geometry_elem = None
+    for child in elem[:]:  # the parts, each once (see singletons)
+        tag = child.tag
+        if tag == "origin":
+            if origin_elem is None:
+                origin_elem = child
+                continue
+            first = origin_elem
+        elif tag == "geometry":
+            if geometry_elem is None:
+                geometry_elem = child
+                continue
+            first = geometry_elem
+        else:
+            if type(tag) is str:
+                extras.append(extra(child))
+            continue
+        repeated(child, first, owner, report)
+    origin = read_origin(origin_elem, report)
+    geometry = read_geometry(geometry_elem, owner, elem.sourceline, report, extras)
     if geometry is None:
         return None
     return Collision(elem.get("name"), origin, geometry, elem.sourceline or 0)
