@@ -34,7 +34,8 @@ def _finite_floats(text: str) -> tuple[float, ...] | None:
             values = tuple(map(float, parts))
     except ValueError:
         return None
-    return values if all(map(math.isfinite, values)) else None
+    total = sum(values)  # finite only if every value is (inf - inf is nan); else look at each one
+    return values if total - total == 0.0 or all(map(math.isfinite, values)) else None
 
 
 def _what(n: int, sign: str) -> str:
@@ -77,7 +78,7 @@ class Report:
     # The valid case is the fast one: each distinct attribute text is parsed once per read (real files
     # repeat "0 0 0", "1 1 1", "0.0" ... hundreds of times; ``_parsed`` maps it to its numbers, or None)
     # and nothing else is computed. An absent attribute with a default costs one test; anything else
-    # (a new text, a missing required attribute, a bad value) goes to ``_floats_slow``.
+    # (a missing required attribute, a bad value) goes to ``_floats_slow``, which writes the diagnostic.
 
     def floats(self, elem, attr: str, n: int, default: tuple[float, ...] | None,
                sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...] | None:
@@ -87,6 +88,8 @@ class Report:
         """
         text = elem.get(attr)
         values = self._parsed.get(text)  # (None for text None too)
+        if values is None and text is not None and text not in self._parsed:
+            values = self._parsed[text] = _finite_floats(text)
         if values is not None and len(values) == n and (sign == "any" or min(values) >= 0.0):
             return values
         if text is None and default is not None:
@@ -98,6 +101,8 @@ class Report:
         """Attribute ``attr`` of ``elem`` as one finite float (see ``floats``)."""
         text = elem.get(attr)
         values = self._parsed.get(text)
+        if values is None and text is not None and text not in self._parsed:
+            values = self._parsed[text] = _finite_floats(text)
         if values is not None and len(values) == 1 and (sign == "any" or values[0] >= 0.0):
             return values[0]
         if text is None and default is not None:
@@ -126,7 +131,7 @@ class Report:
 
     def _floats_slow(self, elem, attr: str, text: str | None, n: int, default: tuple[float, ...] | None,
                      sign: str) -> tuple[float, ...] | None:
-        """``floats`` for a text not parsed yet, or a missing or bad attribute (with its diagnostic)."""
+        """``floats`` for a missing or bad attribute: the default, with the diagnostic."""
         if text is None:
             if default is None:
                 self.error(elem.sourceline, f"<{elem.tag}> is missing the required attribute {attr!r}")
