@@ -37,10 +37,11 @@ def robot_from_urdf(urdf) -> Robot:  # noqa: ANN001 - an io.urdf UrdfRobot
     """
     joints = []
     for uj in urdf.joints:
-        jtype = _JOINT_TYPE.get(uj.type) if type(uj.type) is str else None
+        kind = uj.type
+        jtype = _JOINT_TYPE.get(kind) if type(kind) is str else None
         if jtype is None:
-            jtype = JointType(uj.type)  # the enum's own error for an unknown type
-        kind = jtype.value
+            jtype = JointType(kind)  # the enum's own error for an unknown type
+            kind = jtype.value
         limits = None
         limit = uj.limit
         if limit is not None:
