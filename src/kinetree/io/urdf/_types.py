@@ -65,7 +65,9 @@ def _value_type(cls: type[_T]) -> type[_T]:
     makes the same instance; the class stays frozen (assignment raises ``FrozenInstanceError``).
     """
     cls = dataclass(frozen=True)(cls)
-    own = fields(cls)  # (none of these classes has a __post_init__, a default_factory or kw_only fields)
+    own = fields(cls)
+    if hasattr(cls, "__post_init__") or any(f.default_factory is not MISSING or f.kw_only for f in own):
+        raise TypeError(f"{cls.__name__}: _value_type makes no __post_init__ call, default_factory or kw_only")
     params = ", ".join(f.name if f.default is MISSING else f"{f.name}=_default_{f.name}" for f in own)
     stores = "".join(f"\n    d[{f.name!r}] = {f.name}" for f in own)
     namespace = {f"_default_{f.name}": f.default for f in own if f.default is not MISSING}
