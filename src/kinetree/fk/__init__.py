@@ -1,9 +1,9 @@
 """Forward kinematics: poses of every link for one configuration or for a batch; planar chains in SE(2)."""
 
+from kinetree._lazy import lazy_exports
 from kinetree.fk._planar import PlanarChain, PlanarFK, se2_to_se3
 from kinetree.fk._jacobian import spatial_jacobian, velocity_columns
 from kinetree.fk._reference import forward_kinematics, relative_pose
-from kinetree.fk._fast import warm_up
 
 __all__ = [
     "PlanarChain",
@@ -15,3 +15,6 @@ __all__ = [
     "velocity_columns",
     "warm_up",
 ]
+
+# the compiled path's module loads on first use (plain FK, e.g. the CLI, never imports it)
+__getattr__, __dir__ = lazy_exports(__name__, {"warm_up": "kinetree.fk._fast"})
