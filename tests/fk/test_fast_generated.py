@@ -54,7 +54,8 @@ def test_corpus_sample(cid):
     leaves = [link for link in robot.link_names if not robot.children(link)]
     _check(robot, q, links=leaves[:3] + [robot.root_link])
     _check(robot, q[:5].reshape(5, 1, -1), links=leaves[:1])
-    assert _uses_generated(robot, None) and _uses_generated(robot, leaves[0])
+    small = len(robot.joints) <= _fast.GENERATED_MAX_STEPS  # Talos' 59 joints: the generic kernels
+    assert _uses_generated(robot, None) == small and _uses_generated(robot, leaves[0])
 
 
 def _robot_general_axes_and_mimic() -> Robot:

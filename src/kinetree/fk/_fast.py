@@ -33,8 +33,12 @@ AUTO_MIN_BATCH = 64
 GENERATED_MIN_BATCH = 2048
 #: Build generated kernels in a background thread, the calls meanwhile taking the generic kernels:
 #: compiling one takes seconds to minutes when it is not in the disk cache (here ≈ 20 s for a Panda's
-#: all-links kernel, ≈ 3 min for a 60-link humanoid's; one link: ≈ 2-5 s). ``warm_up`` waits for it.
+#: all-links kernel of 12 steps; one link: ≈ 2-5 s). ``warm_up`` waits for it.
 GENERATED_IN_BACKGROUND = True
+#: Plans of more steps (joints on the path to the link, or in the whole tree) keep the generic kernels:
+#: numba's compile time grows faster than the code (≈ 3 min for the 59 steps of Talos' all links, for
+#: a 1.3× faster kernel).
+GENERATED_MAX_STEPS = 32
 #: ``method="auto"`` also switches a robot to the compiled path once it has computed this many
 #: configurations on the numpy reference in this process (≈ 0.2 ms each for a 7-DoF arm: the loop
 #: of single calls has then paid numba's one-off import and kernel load, ≈ 0.3-0.7 s, several times).
@@ -192,11 +196,15 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
 
 def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001, ANN202
     """The plan's generated kernel module for this link, or None: the generic kernels (planar/floating
-    joints, a small batch while it is not yet built, or while it is being built in the background;
-    ``wait``: build it now, or wait for the build in progress)."""
+    joints, a plan of more than ``GENERATED_MAX_STEPS`` steps, a small batch while it is not yet
+    built, or while it is being built in the background; ``wait``: build it now, or wait for the build
+    in progress)."""
     gens = plan.__dict__.setdefault("_generated", {})
     if link in gens or B < GENERATED_MIN_BATCH:
         return gens.get(link)
+    if len(si) > GENERATED_MAX_STEPS:
+        gens[link] = None
+        return None
     building = plan.__dict__.setdefault("_building", {})
     if wait or not GENERATED_IN_BACKGROUND:
         thread = building.get(link)
