@@ -31,7 +31,7 @@ CORPUS_SAMPLE = ("panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_r
 @pytest.fixture(autouse=True)
 def _always_generated(monkeypatch):
     monkeypatch.setattr(_fast, "GENERATED_MIN_BATCH", 0)
-    monkeypatch.setattr(_fast, "GENERATED_IN_BACKGROUND", False)
+    monkeypatch.setattr(_fast, "GENERATED_BUILD_ON_USE", True)
 
 
 def _uses_generated(robot: Robot, link: str | None) -> bool:
@@ -125,36 +125,21 @@ def test_disk_cache_fresh_process(tmp_path):
             "r = kinetree.load(bundled_path('planar_3r'))\n"
             "q = np.random.default_rng(0).uniform(-3, 3, (5000, 3))\n"
             "link = 'link3' if 'link3' in r.link_names else r.link_names[-1]\n"
-            "a = r.fk(q, link)\n"
+            "a = r.fk(q, link)  # a big batch: the generated kernel only if already in the disk cache\n"
             "from kinetree.fk import _fast, warm_up\n"
+            "print(_fast.plan_for(r)._generated.get(link) is not None)\n"
             "warm_up(r, link)\n"
-            "print(any(v is not None for v in _fast.plan_for(r)._generated.values()))\n"
+            "print(_fast.plan_for(r)._generated.get(link) is not None)\n"
             "print(float(np.abs(r.fk(q, link) - a).max()) <= 1e-12)\n")
     env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path))
-    for _ in range(2):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-        assert out.stdout.split() == ["True", "True"]
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+            for _ in range(2)]
+    assert runs[0].stdout.split() == ["False", "True", "True"]  # compiled by warm_up, not by the call
+    assert runs[1].stdout.split() == ["True", "True", "True"]  # the next process loads it from the cache
     assert list((tmp_path / "kinetree" / "kernels").glob("k_*.py"))
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
-    env["XDG_CACHE_HOME"] = str(ro / "sub")
+    env["XDG_CACHE_HOME"] = str(ro / "sub")  # no disk cache: warm_up builds in memory
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.split() == ["True", "True"]
-
-
-def test_background_build_then_generated(monkeypatch):
-    monkeypatch.setattr(_fast, "GENERATED_IN_BACKGROUND", True)
-    monkeypatch.setattr(_fast, "GENERATED_MIN_BATCH", 100)
-    robot = kinetree.load(bundled_path("scara"))
-    link = robot.link_names[-1]
-    q = _random_q(robot, 21, 300)
-    ref = robot.fk(q, link, method="reference")
-    first = robot.fk(q, link, method="fast")  # returns at once: the generic kernels, the build started
-    assert np.max(np.abs(first - ref)) <= TOL
-    plan = _fast.plan_for(robot)
-    plan._building[link].join()
-    assert _uses_generated(robot, link)
-    assert np.max(np.abs(robot.fk(q, link, method="fast") - ref)) <= TOL
-    _fast.warm_up(robot)  # all links: built now, waiting for nothing
-    assert _uses_generated(robot, None)
+    assert out.stdout.split() == ["False", "True", "True"]

@@ -24,6 +24,18 @@ from tests.fk.test_fast import SKIP, TOL, _random_q, _robot_all_types
 pytest.importorskip("numba")
 
 
+@pytest.fixture(autouse=True)
+def _no_batched_kernels(monkeypatch):
+    """Every one-configuration call here must take the single kernels, never the batched ones."""
+    from kinetree.fk import _fast_kernels
+
+    def refuse(*args):
+        raise AssertionError("a batched kernel ran for one configuration")
+
+    monkeypatch.setattr(_fast_kernels, "fk_serial", refuse)
+    monkeypatch.setattr(_fast_kernels, "fk_parallel", refuse)
+
+
 def _configs(robot, seed: int) -> list[np.ndarray]:
     qs = list(_random_q(robot, seed, 6))  # half of them with revolute angles in ±50 rad
     huge = robot.neutral_configuration()
@@ -39,7 +51,6 @@ def _check_single(robot, qs, links) -> None:
         T = robot.fk(q, method="fast")
         assert T.shape == ref.shape and T.flags.c_contiguous
         assert np.max(np.abs(T - ref), initial=0.0) <= TOL
-        assert robot.__dict__["_fk_single"][None] is not None  # the single path, not the batched one
         for link in links:
             one = robot.fk(q, link, method="fast")
             assert one.shape == (4, 4)
@@ -104,6 +115,26 @@ def test_errors_are_the_references():
         robot.fk(zero)
     with pytest.raises(ConfigurationError, match="floating joint 'float'"):
         robot.fk(zero, robot.link_names[-1], method="fast")
+
+
+def test_extreme_quaternions_and_out_overlapping_q():
+    robot = _robot_all_types()
+    q = _random_q(robot, 16, 1)[0]
+    for scale in (1e-160, 1e-120, 1e120, 1e155):  # 2 / |quat|² beyond range: the reference's own answer
+        big = q.copy()
+        big[3:7] = q[3:7] * scale
+        try:
+            ref = robot.fk(big, method="reference")
+        except ConfigurationError as e:
+            with pytest.raises(ConfigurationError, match=str(e)[:40].replace("(", r"\(").replace(")", r"\)")):
+                robot.fk(big)
+        else:
+            assert np.max(np.abs(robot.fk(big) - ref)) <= TOL, scale
+    out = np.zeros((len(robot.link_names), 4, 4))
+    for offset in (0, 5):
+        shared = out.reshape(-1)[offset:offset + robot.nq]  # q is a view into out
+        shared[:] = q
+        assert np.max(np.abs(robot.fk(shared, out=out) - robot.fk(q, method="reference"))) <= TOL
 
 
 def test_pickled_robot_leaves_the_compiled_calls_behind():

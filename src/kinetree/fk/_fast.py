@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import math
 import sys
-import threading
-import warnings
 from typing import Any
 
 import numpy as np
@@ -28,13 +26,13 @@ PARALLEL_MIN_BATCH = 2048
 #: loaded: single configurations and small batches never pay numba's import (e.g. the CLI).
 AUTO_MIN_BATCH = 64
 
-#: The first batch at least this large builds the per-robot generated kernel for its link (or all
-#: links); afterwards every call for that link uses it.
+#: Batches at least this large use the robot's generated kernel for their link (or all links) when
+#: it is built: by ``warm_up``, or already in the disk cache (then it loads in ≈ 0.05 s). Calls never
+#: compile one themselves unless ``GENERATED_BUILD_ON_USE``: a compilation takes seconds to minutes
+#: (here ≈ 20 s for a Panda's all-links kernel of 12 steps; one link: ≈ 2-5 s), and the generic
+#: kernels are within ≈ 2× of it meanwhile.
 GENERATED_MIN_BATCH = 2048
-#: Build generated kernels in a background thread, the calls meanwhile taking the generic kernels:
-#: compiling one takes seconds to minutes when it is not in the disk cache (here ≈ 20 s for a Panda's
-#: all-links kernel of 12 steps; one link: ≈ 2-5 s). ``warm_up`` waits for it.
-GENERATED_IN_BACKGROUND = True
+GENERATED_BUILD_ON_USE = False
 #: Plans of more steps (joints on the path to the link, or in the whole tree) keep the generic kernels:
 #: numba's compile time grows faster than the code (≈ 3 min for the 59 steps of Talos' all links, for
 #: a 1.3× faster kernel).
@@ -96,8 +94,7 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
     if not (type(q) is np.ndarray and q.dtype == np.float64 and q.ndim >= 1 and q.shape[-1] == plan.nq):
         q = robot.check_configuration(q)
     if q.ndim == 1 and not always_generated:
-        one = single_call(robot, link)
-        T = None if one is None else one(q, out)
+        T = single_call(robot, link)(q, out)
         if T is not None:
             return T
     batch = q.shape[:-1]
@@ -132,11 +129,10 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
         err = kernels.fk_parallel(q2, si, sf, n_slots, out4, root_out, n_tasks)
     elif gen is None:
         err = kernels.fk_serial(q2, si, sf, n_slots, out4, root_out)
-    if err:  # non-finite q or a zero quaternion: the reference raises the exact error
+    if err:  # non-finite q, a zero or extreme quaternion: the reference's result, or its exact error
         from kinetree.fk._reference import forward_kinematics
 
-        forward_kinematics(robot, q, link, method="reference")
-        raise ConfigurationError(f"{robot.name}: invalid configuration (kernel error code {err})")
+        out[...] = forward_kinematics(robot, q, link, method="reference")
     return out
 
 
@@ -184,11 +180,12 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
         elif not (type(out) is ndarray and out.dtype is f64 and out.shape == shape and out.flags.c_contiguous
                   and out.flags.writeable):
             return None  # the general path names what is wrong with it
-        if kernel(q, si, sf, out):  # non-finite q or a zero quaternion: the reference raises the exact error
-            from kinetree.fk._reference import forward_kinematics
+        elif np.may_share_memory(q, out):  # the kernel reads q while writing out
+            q = q.copy()
+        if kernel(q, si, sf, out):  # non-finite q, a zero or extreme quaternion: the reference's
+            from kinetree.fk._reference import forward_kinematics  # result, or its exact error
 
-            forward_kinematics(robot, q, link, method="reference")
-            raise ConfigurationError(f"{robot.name}: invalid configuration")
+            out[...] = forward_kinematics(robot, q, link, method="reference")
         return out
 
     return one
@@ -196,46 +193,27 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
 
 def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001, ANN202
     """The plan's generated kernel module for this link, or None: the generic kernels (planar/floating
-    joints, a plan of more than ``GENERATED_MAX_STEPS`` steps, a small batch while it is not yet
-    built, or while it is being built in the background; ``wait``: build it now, or wait for the build
-    in progress)."""
+    joints, a plan of more than ``GENERATED_MAX_STEPS`` steps, a small batch, or a kernel neither built
+    nor in the disk cache; ``wait``: build it now)."""
     gens = plan.__dict__.setdefault("_generated", {})
     if link in gens or B < GENERATED_MIN_BATCH:
         return gens.get(link)
-    if len(si) > GENERATED_MAX_STEPS:
+    if len(si) > GENERATED_MAX_STEPS or not plan.nq:
         gens[link] = None
         return None
-    building = plan.__dict__.setdefault("_building", {})
-    if wait or not GENERATED_IN_BACKGROUND:
-        thread = building.get(link)
-        if thread is not None:
-            thread.join()
-        if link not in gens:
-            gens[link] = _build(plan, si, sf, n_slots, root_out)
-        return gens[link]
-    if link not in building:
-        def build() -> None:
-            try:
-                gens[link] = _build(plan, si, sf, n_slots, root_out)
-            except Exception as e:  # noqa: BLE001 - the generic kernels stay in use; say why once
-                gens[link] = None
-                warnings.warn(f"kinetree: building the generated FK kernel failed, the generic kernels "
-                              f"stay in use: {type(e).__name__}: {e}", RuntimeWarning, stacklevel=1)
+    from kinetree.fk._fast_codegen import kernel_cached
 
-        building[link] = threading.Thread(target=build, name="kinetree-fk-compile", daemon=True)
-        building[link].start()
-    return None
+    if wait or GENERATED_BUILD_ON_USE or kernel_cached(si, sf, plan.nq, n_slots, root_out):
+        gens[link] = _build(plan, si, sf, n_slots, root_out)
+    return gens.get(link)
 
 
 def _build(plan, si, sf, n_slots, root_out):  # noqa: ANN001, ANN202
-    """The generated module, compiled (or loaded from the disk cache) for the types of every call."""
-    if not plan.nq:
-        return None
+    """The generated module, compiled (or loaded from the disk cache) for the types of the calls."""
     from kinetree.fk._fast_codegen import kernel_module
 
     mod = kernel_module(si, sf, plan.nq, n_slots, root_out)
-    if mod is not None:  # compiled, not run: no parallel launch from this thread (not every
-        # threading layer allows two at once)
+    if mod is not None:  # compiled for the call's types (C-contiguous, writeable), not run
         nb = _load_kernels().nb
         q, out = nb.typeof(np.zeros((1, plan.nq))), nb.typeof(np.empty((1, plan.n_links if root_out else 1, 4, 4)))
         mod.run.compile((q, out, nb.int64, nb.int64))
@@ -245,8 +223,9 @@ def _build(plan, si, sf, n_slots, root_out):  # noqa: ANN001, ANN202
 
 def warm_up(robot: Robot, link: str | None = None) -> None:
     """Build now (or load from the disk cache) every compiled kernel FK of ``robot`` for ``link``
-    (None: all links) uses, waiting for a background build in progress: before a timing or control
-    loop, so that no call pays a compilation. Needs numba."""
+    (None: all links) uses, the generated one included: before a timing or control loop, so that no
+    call pays a compilation and big batches take the fastest kernel; later processes load it from the
+    disk cache. Needs numba."""
     if not numba_available():
         raise KinetreeError("warm_up needs numba: pip install 'kinetree[fast]'")
     plan = plan_for(robot)

@@ -20,6 +20,7 @@ import hashlib
 import importlib.util
 import os
 import sys
+import threading
 import types
 from pathlib import Path
 from typing import Any
@@ -30,7 +31,7 @@ from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIX
                                     I_OUT, I_PARENT, I_PERM, I_SRC0, I_START, PRISM_ALIGNED, PRISM_GENERAL,
                                     REV_ALIGNED, REV_GENERAL)
 
-__all__ = ["kernel_module"]
+__all__ = ["kernel_cached", "kernel_module"]
 
 VERSION = "2"
 CHUNK = 64
@@ -266,6 +267,20 @@ def _cache_dir() -> Path | None:
 _MODULES: dict[str, Any] = {}
 
 
+def kernel_cached(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool) -> bool:
+    """Whether the generated module's compiled ``run`` and ``par`` are in the disk cache (numba's
+    index files beside the source): then ``kernel_module`` loads instead of compiling."""
+    src = _source(si, sf, nq, n_slots, root_out, True)
+    d = _cache_dir() if src is not None else None
+    if d is None:
+        return False
+    key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
+    if key in _MODULES:
+        return True
+    pyc = d / "__pycache__"
+    return (d / f"k_{key}.py").exists() and all(any(pyc.glob(f"k_{key}.{fn}-*.nbi")) for fn in ("run", "par"))
+
+
 def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool) -> Any:
     """The generated module (functions ``run(q, out, c0, c1)``, ``par(q, out, n_tasks)``, ``CHUNK``) or None."""
     src = _source(si, sf, nq, n_slots, root_out, True)
@@ -280,7 +295,7 @@ def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_ou
         path = d / f"k_{key}.py"
         try:
             if not path.exists() or path.read_text() != src:
-                tmp = d / f".k_{key}.{os.getpid()}.tmp"
+                tmp = d / f".k_{key}.{os.getpid()}.{threading.get_ident()}.tmp"
                 tmp.write_text(src)
                 os.replace(tmp, path)
             spec = importlib.util.spec_from_file_location(name, path)

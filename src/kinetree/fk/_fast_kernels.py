@@ -147,7 +147,7 @@ def _general_motion(kind, sf, k, v3, n, m, bad):  # noqa: ANN001, ANN202
         if kind == FLOATING:
             x, y, z, w = v3[3, i], v3[4, i], v3[5, i], v3[6, i]
             nn = x * x + y * y + z * z + w * w
-            if not nn > 0.0:
+            if not (nn >= 1e-290 and nn <= 1e290):  # zero, or 2 / nn would lose range: the reference
                 bad[0] = 2
                 continue
             f = 2.0 / nn

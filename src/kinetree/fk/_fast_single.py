@@ -28,7 +28,7 @@ _FM = {"contract"}
 def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the steps, by joint kind
     """The plan's steps; step k's pose goes to ``out[I_OUT]`` when that is ≥ 0 (parents are read
     back from ``out`` when a step does not continue the previous one); 0, 1 for a non-finite q, 2
-    for a zero quaternion (out then undefined)."""
+    for a zero or extreme quaternion (out then undefined)."""
     for j in range(q.shape[0]):
         if not math.isfinite(q[j]):
             return 1
@@ -91,8 +91,8 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     qx, qy = mult * q[start + 3] + off, mult * q[start + 4] + off
                     qz, qw = mult * q[start + 5] + off, mult * q[start + 6] + off
                     nn = qx * qx + qy * qy + qz * qz + qw * qw
-                    if not nn > 0.0:
-                        return 2
+                    if not (nn >= 1e-290 and nn <= 1e290):  # zero, or 2 / nn would lose range: the caller
+                        return 2  # takes the reference (its result, or its error)
                     f = 2.0 / nn
                     m0, m1, m2 = 1.0 - f * (qy * qy + qz * qz), f * (qx * qy - qz * qw), f * (qx * qz + qy * qw)
                     m3, m4, m5 = f * (qx * qy + qz * qw), 1.0 - f * (qx * qx + qz * qz), f * (qy * qz - qx * qw)
