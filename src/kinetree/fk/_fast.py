@@ -30,7 +30,7 @@ AUTO_MIN_BATCH = 64
 #: it is built: by ``warm_up``, or already in the disk cache (then it loads in ≈ 0.05 s). Calls never
 #: compile one themselves unless ``GENERATED_BUILD_ON_USE``: a compilation takes seconds to minutes
 #: (here ≈ 20 s for a Panda's all-links kernel of 12 steps; one link: ≈ 2-5 s), and the generic
-#: kernels are within ≈ 2× of it meanwhile.
+#: kernels are within ≈ 1.5× of it (Panda: 268 vs 190 ns all links, 55 vs 36 ns one link).
 GENERATED_MIN_BATCH = 2048
 GENERATED_BUILD_ON_USE = False
 #: Plans of more steps (joints on the path to the link, or in the whole tree) keep the generic kernels:
