@@ -113,7 +113,10 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
     B = math.prod(batch)
     if B == 0:
         return out
-    q2 = q if q.ndim == 2 and q.flags.c_contiguous else np.ascontiguousarray(q).reshape(B, plan.nq)
+    if q.ndim == 2 and q.flags.c_contiguous and q.flags.writeable:
+        q2 = q
+    else:  # a copy: a read-only q would be another numba type, so another compilation
+        q2 = np.array(q, dtype=np.float64, order="C").reshape(B, plan.nq)
     out4 = out.reshape(B, n_out, 4, 4)
     gen = _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH if always_generated else B,
                      wait=always_generated)
@@ -177,11 +180,12 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
             return None
         if out is None:
             out = empty(shape)
-        elif not (type(out) is ndarray and out.dtype is f64 and out.shape == shape and out.flags.c_contiguous
-                  and out.flags.writeable):
+        elif type(out) is not ndarray or out.dtype is not f64 or out.shape != shape:
             return None  # the general path names what is wrong with it
-        elif np.may_share_memory(q, out):  # the kernel reads q while writing out
-            q = q.copy()
+        else:
+            flags = out.flags
+            if not (flags.c_contiguous and flags.writeable):
+                return None
         if kernel(q, si, sf, out):  # non-finite q, a zero or extreme quaternion: the reference's
             from kinetree.fk._reference import forward_kinematics  # result, or its exact error
 
@@ -203,8 +207,11 @@ def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001,
         return None
     from kinetree.fk._fast_codegen import kernel_cached
 
-    if wait or GENERATED_BUILD_ON_USE or kernel_cached(si, sf, plan.nq, n_slots, root_out):
+    looked = plan.__dict__.setdefault("_looked_in_cache", set())  # once: writing the source takes ms
+    if wait or GENERATED_BUILD_ON_USE or (link not in looked
+                                          and kernel_cached(si, sf, plan.nq, n_slots, root_out)):
         gens[link] = _build(plan, si, sf, n_slots, root_out)
+    looked.add(link)
     return gens.get(link)
 
 

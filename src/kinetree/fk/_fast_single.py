@@ -4,8 +4,9 @@ A single configuration has nothing to vectorise across, and its cost from Python
 itself (≈ 0.3 µs here to enter compiled code, ≈ 0.5 µs to allocate the output), so these kernels are
 generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation)
 and use libm sin/cos (exact at any angle). The current pose is carried in 12 scalars along each
-chain (reloaded from ``out`` only where the tree branches): ≈ 0.4 µs for a Panda inside numba. Compiled eagerly for one signature each: :mod:`kinetree.fk._fast` may call the compiled
-entry point directly, skipping the dispatcher's type resolution, and so passes exactly these types.
+chain (reloaded from ``out`` only where the tree branches): ≈ 0.4 µs for a Panda inside numba.
+Compiled eagerly for one signature each: :mod:`kinetree.fk._fast` may call the compiled entry point
+directly, skipping the dispatcher's type resolution, and so passes exactly these types.
 Imported only by :mod:`kinetree.fk._fast`.
 """
 
@@ -22,6 +23,18 @@ from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF,
 __all__ = ["fk_one_all", "fk_one_link"]
 
 _FM = {"contract"}
+
+
+@nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+def _own(q, out):  # noqa: ANN001, ANN202
+    """``q``, or a copy of it when its bytes overlap ``out``'s (``_walk`` reads q while writing out)."""
+    a = q.ctypes.data
+    b = a + (q.shape[0] - 1) * q.strides[0]
+    lo, hi = min(a, b), max(a, b) + 8
+    o = out.ctypes.data
+    if hi > o and lo < o + 8 * out.size:
+        return q.copy()
+    return q
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
@@ -135,6 +148,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
 def fk_one_all(q, si, sf, out):  # noqa: ANN001, ANN201
     """Every link of one configuration ``q (nq,)`` into ``out (n_links, 4, 4)`` by the plan's
     ``steps_all`` (slot = link index); 0 or an error code (see ``_walk``)."""
+    q = _own(q, out)
     for r in range(4):
         for c in range(4):
             out[0, r, c] = 1.0 if r == c else 0.0
@@ -146,4 +160,4 @@ def fk_one_all(q, si, sf, out):  # noqa: ANN001, ANN201
 def fk_one_link(q, si, sf, out):  # noqa: ANN001, ANN201
     """One link of one configuration into ``out (4, 4)`` by the plan's ``steps_to(link)`` (a chain:
     the scalars carry the pose, only the last step is written); error codes as :func:`fk_one_all`."""
-    return _walk(q, si, sf, out.reshape((1, 4, 4)))
+    return _walk(_own(q, out), si, sf, out.reshape((1, 4, 4)))
