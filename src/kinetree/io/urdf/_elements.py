@@ -65,6 +65,23 @@ def singletons(elem, known: frozenset[str], what: str, report: Report,
     return found
 
 
+def parts(elem, tags: tuple[str, ...], what: str, report: Report, extras: list[Extra]) -> list:
+    """As :func:`singletons` for a few known tags, in one pass without a dict: the first child of each
+    tag of ``tags`` (None where there is none), in the order of ``tags``."""
+    found: list = [None] * len(tags)
+    for child in elem[:]:
+        tag = child.tag
+        if tag in tags:
+            i = tags.index(tag)
+            if found[i] is None:
+                found[i] = child
+            else:
+                repeated(child, found[i], what, report)
+        elif type(tag) is str:
+            extras.append(extra(child))
+    return found
+
+
 def repeated(child, first, what: str, report: Report) -> None:
     """Report ``child``, a second element of the tag of ``first`` in ``what`` (repairable: it is ignored)."""
     report.repair(child.sourceline, f"{what} has a second <{child.tag}> (the first is at line "

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from ._elements import extra, read_geometry, read_material, read_origin, repeated
+from ._elements import extra, parts, read_geometry, read_material, read_origin
 from ._report import Report
 from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
 
 __all__ = ["read_link"]
 
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+_INERTIAL_PARTS, _VISUAL_PARTS, _COLLISION_PARTS = ("origin", "mass", "inertia"), ("origin", "geometry", "material"), \
+    ("origin", "geometry")
 
 
 def read_link(elem, report: Report) -> UrdfLink | None:
@@ -47,29 +49,8 @@ def read_link(elem, report: Report) -> UrdfLink | None:
 
 
 def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Inertial | None:
-    origin_elem = mass_elem = inertia_elem = None
-    for child in elem[:]:  # the parts, each once (see singletons)
-        tag = child.tag
-        if tag == "origin":
-            if origin_elem is None:
-                origin_elem = child
-                continue
-            first = origin_elem
-        elif tag == "mass":
-            if mass_elem is None:
-                mass_elem = child
-                continue
-            first = mass_elem
-        elif tag == "inertia":
-            if inertia_elem is None:
-                inertia_elem = child
-                continue
-            first = inertia_elem
-        else:
-            if type(tag) is str:
-                extras.append(extra(child))
-            continue
-        repeated(child, first, f"<inertial> of {what}", report)
+    origin_elem, mass_elem, inertia_elem = parts(elem, _INERTIAL_PARTS, f"<inertial> of {what}", report,
+                                                 extras)
     origin = read_origin(origin_elem, report)
     mass = None
     if mass_elem is None:
@@ -91,29 +72,7 @@ def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Iner
 
 def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual | None:
     owner = f"<visual> of {what}"
-    origin_elem = geometry_elem = material_elem = None
-    for child in elem[:]:  # the parts, each once (see singletons)
-        tag = child.tag
-        if tag == "origin":
-            if origin_elem is None:
-                origin_elem = child
-                continue
-            first = origin_elem
-        elif tag == "geometry":
-            if geometry_elem is None:
-                geometry_elem = child
-                continue
-            first = geometry_elem
-        elif tag == "material":
-            if material_elem is None:
-                material_elem = child
-                continue
-            first = material_elem
-        else:
-            if type(tag) is str:
-                extras.append(extra(child))
-            continue
-        repeated(child, first, owner, report)
+    origin_elem, geometry_elem, material_elem = parts(elem, _VISUAL_PARTS, owner, report, extras)
     origin = read_origin(origin_elem, report)
     geometry = read_geometry(geometry_elem, owner, elem.sourceline, report, extras)
     material = None
@@ -126,24 +85,7 @@ def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual
 
 def _read_collision(elem, what: str, report: Report, extras: list[Extra]) -> Collision | None:
     owner = f"<collision> of {what}"
-    origin_elem = geometry_elem = None
-    for child in elem[:]:  # the parts, each once (see singletons)
-        tag = child.tag
-        if tag == "origin":
-            if origin_elem is None:
-                origin_elem = child
-                continue
-            first = origin_elem
-        elif tag == "geometry":
-            if geometry_elem is None:
-                geometry_elem = child
-                continue
-            first = geometry_elem
-        else:
-            if type(tag) is str:
-                extras.append(extra(child))
-            continue
-        repeated(child, first, owner, report)
+    origin_elem, geometry_elem = parts(elem, _COLLISION_PARTS, owner, report, extras)
     origin = read_origin(origin_elem, report)
     geometry = read_geometry(geometry_elem, owner, elem.sourceline, report, extras)
     if geometry is None:
