@@ -32,7 +32,11 @@ from ._types import (
     UrdfRobot,
     Visual,
 )
-from ._write import urdf_to_string, write_urdf
+from kinetree._lazy import lazy_exports
+
+# the writer loads on first use (reading, e.g. the CLI's fk, never needs it)
+__getattr__, __dir__ = lazy_exports(__name__, {"urdf_to_string": "kinetree.io.urdf._write",
+                                               "write_urdf": "kinetree.io.urdf._write"})
 
 __all__ = [
     "Box",
