@@ -8,6 +8,7 @@ and every unknown element (``Extra``) must come back verbatim, at the same level
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections import Counter
 
 import pytest
@@ -55,6 +56,17 @@ def read_either(cid: str) -> tuple[UrdfRobot, bool] | None:
     return None
 
 
+@functools.cache
+def round_trip(cid: str) -> tuple[UrdfRobot, bool, str, UrdfRobot] | None:
+    """(robot as read, strict, its written text, that text read again), once per file for every test."""
+    got = read_either(cid)
+    if got is None:
+        return None
+    robot, strict = got
+    text = urdf_to_string(robot)
+    return robot, strict, text, parse_urdf_string(text, strict=strict)
+
+
 def raw_robot_extras(root) -> list[str]:
     """Tags of the <robot> children that are not link/joint/material, straight from the XML."""
     return [etree.QName(e).localname for e in root.iterchildren(etree.Element)
@@ -68,12 +80,10 @@ def test_the_corpus_is_round_tripped(corpus):
 
 @pytest.mark.parametrize("cid", sorted(ROBOTS))
 def test_read_write_read_is_the_identity(cid):
-    got = read_either(cid)
+    got = round_trip(cid)
     if got is None:
         return
-    robot, strict = got
-    text = urdf_to_string(robot)
-    again = parse_urdf_string(text, strict=strict)
+    robot, strict, text, again = got
     assert data(again) == data(robot)
     assert again == dataclasses.replace(robot, file="<string>", diagnostics=again.diagnostics)
     assert urdf_to_string(again) == text  # a fixed point
@@ -84,12 +94,10 @@ def test_read_write_read_is_the_identity(cid):
 
 @pytest.mark.parametrize("cid", sorted(ROBOTS))
 def test_extras_survive_verbatim(cid):
-    got = read_either(cid)
+    got = round_trip(cid)
     if got is None:
         return
-    robot, strict = got
-    text = urdf_to_string(robot)
-    again = parse_urdf_string(text, strict=strict)
+    robot, _, text, again = got
     before, after = all_extras(robot), all_extras(again)
     assert [(owner, tag, canon) for owner, tag, _, canon in after] == [
         (owner, tag, canon) for owner, tag, _, canon in before]
@@ -103,7 +111,7 @@ def test_extras_survive_verbatim(cid):
 def test_the_corpus_has_extras_at_every_level_that_has_them_in_urdf(corpus):
     counts = Counter()
     for cid in ROBOTS:
-        got = read_either(cid)
+        got = round_trip(cid)
         if got is not None:
             counts.update(owner.split()[0] for owner, *_ in all_extras(got[0]))
     assert counts["robot"] > 1000 and counts["link"] > 100  # gazebo/transmission; contact, material, ...
