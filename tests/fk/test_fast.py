@@ -88,14 +88,16 @@ def test_sincos_polynomial_accuracy():
     assert np.max(np.abs(c - np.cos(x))) <= 3.3e-16
 
 
+def T(xyz, rpy) -> np.ndarray:
+    """The 4×4 pose of a URDF origin: rotation ``rpy`` then translation ``xyz``."""
+    from kinetree.spatial import rpy_to_matrix
+
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = rpy_to_matrix(rpy), xyz
+    return M
+
+
 def _robot_all_types() -> Robot:
-    def T(xyz, rpy):
-        from kinetree.spatial import rpy_to_matrix
-
-        M = np.eye(4)
-        M[:3, :3], M[:3, 3] = rpy_to_matrix(rpy), xyz
-        return M
-
     joints = [
         Joint("float", JointType.FLOATING, "world", "base", T((0.1, 0, 0.2), (0.3, 0.2, 0.1))),
         Joint("plane", JointType.PLANAR, "base", "cart", T((0, 0.1, 0), (0, 0, 0)), axis=(0.2, 0.3, 1.0)),

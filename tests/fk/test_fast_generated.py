@@ -20,7 +20,7 @@ from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
 
 from tests.conftest import CORPUS, corpus_id
-from tests.fk.test_fast import TOL, _check, _random_q
+from tests.fk.test_fast import TOL, T, _check, _random_q
 
 pytest.importorskip("numba")
 
@@ -59,13 +59,6 @@ def test_corpus_sample(cid):
 
 
 def _robot_general_axes_and_mimic() -> Robot:
-    from kinetree.spatial import rpy_to_matrix
-
-    def T(xyz, rpy):
-        M = np.eye(4)
-        M[:3, :3], M[:3, 3] = rpy_to_matrix(rpy), xyz
-        return M
-
     joints = [
         Joint("r_gen", JointType.REVOLUTE, "base", "l1", T((0.1, 0.2, 0.3), (1.0, -0.5, 2.0)), axis=(1.0, 2.0, -0.5)),
         Joint("p_gen", JointType.PRISMATIC, "l1", "l2", T((0, 0, 0.3), (0, np.pi / 2, 0)), axis=(0.0, 1.0, 1.0)),
