@@ -104,6 +104,26 @@ def test_repeated_singleton_uses_the_first():
     assert w.line == 5 and "the second is ignored" in w.message
 
 
+@pytest.mark.parametrize("owner, inner, first, second", [
+    ("link", "", '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>',
+     '<inertial><mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'),
+    ("inertial", '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>', '<mass value="1"/>',
+     '<mass value="2"/>'),
+    ("visual", '<geometry><sphere radius="1"/></geometry>', '<origin xyz="1 0 0"/>', '<origin xyz="2 0 0"/>'),
+    ("collision", '<geometry><sphere radius="1"/></geometry>', '<origin xyz="1 0 0"/>', '<origin xyz="2 0 0"/>'),
+])
+def test_repeated_part_of_a_link_uses_the_first(owner, inner, first, second):
+    body = f"{first}\n{second}" if owner == "link" else f"<{owner}>{inner}{first}\n{second}</{owner}>"
+    robot = lenient(doc(ROBOT, f'<link name="a">{body}</link>', END))
+    link = robot.links[0]
+    if owner in ("link", "inertial"):
+        assert link.inertial.mass == 1.0
+    else:
+        assert (link.visuals or link.collisions)[0].origin.xyz == (1.0, 0.0, 0.0)
+    (w,) = warnings_of(robot)
+    assert w.line == 3 and "second <" in w.message and "line 2" in w.message and "the second is ignored" in w.message
+
+
 def test_repeated_robot_level_material_uses_the_first():
     text = doc(ROBOT, '<material name="m"><color rgba="1 0 0 1"/></material>',
                '<material name="m"><color rgba="0 1 0 1"/></material>',

@@ -118,7 +118,7 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
     else:  # a copy: a read-only q would be another numba type, so another compilation
         q2 = np.array(q, dtype=np.float64, order="C").reshape(B, plan.nq)
     out4 = out.reshape(B, n_out, 4, 4)
-    gen = _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH if always_generated else B,
+    gen = _generated(plan, link, si, sf, root_out, GENERATED_MIN_BATCH if always_generated else B,
                      wait=always_generated)
     if gen is not None:
         if B >= PARALLEL_MIN_BATCH:
@@ -195,7 +195,7 @@ def _single_wrapper(robot: Robot, link: str | None, kernel: Any, si: np.ndarray,
     return one
 
 
-def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001, ANN202
+def _generated(plan, link, si, sf, root_out, B, wait):  # noqa: ANN001, ANN202
     """The plan's generated kernel module for this link, or None: the generic kernels (planar/floating
     joints, a plan of more than ``GENERATED_MAX_STEPS`` steps, a small batch, or a kernel neither built
     nor in the disk cache; ``wait``: build it now)."""
@@ -205,21 +205,22 @@ def _generated(plan, link, si, sf, n_slots, root_out, B, wait):  # noqa: ANN001,
     if len(si) > GENERATED_MAX_STEPS or not plan.nq:
         gens[link] = None
         return None
-    from kinetree.fk._fast_codegen import kernel_cached
-
-    looked = plan.__dict__.setdefault("_looked_in_cache", set())  # once: writing the source takes ms
-    if wait or GENERATED_BUILD_ON_USE or (link not in looked
-                                          and kernel_cached(si, sf, plan.nq, n_slots, root_out)):
-        gens[link] = _build(plan, si, sf, n_slots, root_out)
-    looked.add(link)
+    build = wait or GENERATED_BUILD_ON_USE
+    looked = plan.__dict__.setdefault("_looked_in_cache", set())
+    if build or link not in looked:  # the disk cache looked in once: writing the source takes ms
+        looked.add(link)
+        mod = _build(plan, si, sf, root_out, only_cached=not build)
+        if mod is not None or build:  # built, or none to build (planar/floating); not yet: warm_up may
+            gens[link] = mod
     return gens.get(link)
 
 
-def _build(plan, si, sf, n_slots, root_out):  # noqa: ANN001, ANN202
-    """The generated module, compiled (or loaded from the disk cache) for the types of the calls."""
+def _build(plan, si, sf, root_out, only_cached):  # noqa: ANN001, ANN202
+    """The generated module, compiled (or loaded from the disk cache) for the types of the calls; None
+    when ``only_cached`` and it is not in the disk cache."""
     from kinetree.fk._fast_codegen import kernel_module
 
-    mod = kernel_module(si, sf, plan.nq, n_slots, root_out)
+    mod = kernel_module(si, sf, plan.nq, root_out, only_cached)
     if mod is not None:  # compiled for the call's types (C-contiguous, writeable), not run
         nb = _load_kernels().nb
         q, out = nb.typeof(np.zeros((1, plan.nq))), nb.typeof(np.empty((1, plan.n_links if root_out else 1, 4, 4)))
@@ -245,7 +246,7 @@ def warm_up(robot: Robot, link: str | None = None) -> None:
     kernels.fk_serial(q, si, sf, n_slots, out, root_out)
     kernels.fk_parallel(q, si, sf, n_slots, out, root_out, 1)
     single_call(robot, link)
-    _generated(plan, link, si, sf, n_slots, root_out, GENERATED_MIN_BATCH, wait=True)
+    _generated(plan, link, si, sf, root_out, GENERATED_MIN_BATCH, wait=True)
 
 
 def _describe(a: Any) -> str:

@@ -31,7 +31,7 @@ from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIX
                                     I_OUT, I_PARENT, I_PERM, I_SRC0, I_START, PRISM_ALIGNED, PRISM_GENERAL,
                                     REV_ALIGNED, REV_GENERAL)
 
-__all__ = ["kernel_cached", "kernel_module"]
+__all__ = ["kernel_module"]
 
 VERSION = "2"
 CHUNK = 64
@@ -99,8 +99,7 @@ def _origin_matrix(si: np.ndarray, sf: np.ndarray, k: int) -> np.ndarray:
     return O
 
 
-def _body(si: np.ndarray, sf: np.ndarray, n_slots: int, root_out: bool, poly: bool,
-          nq: int = 0, split: int = 0) -> tuple[list[str], list, list[int]]:
+def _body(si: np.ndarray, sf: np.ndarray, root_out: bool, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
     """Lines computing every output pose of one configuration ``i`` (q in ``buf[j * CHUNK + i]``),
     the outputs ``(link, entries)`` and the part each output belongs to.
 
@@ -142,11 +141,8 @@ def _body(si: np.ndarray, sf: np.ndarray, n_slots: int, root_out: bool, poly: bo
             if kind in (REV_ALIGNED, REV_GENERAL):
                 v = g.var(f"{v} + 0.0") if isinstance(v, float) else v
                 s, c = f"s{k}", f"c{k}"
-                if poly:
-                    g.lines.append(f"{s}, {c} = _sincos({v})")
-                    g.lines.append(f"big += 1 if abs({v}) > {BIG!r} else 0")
-                else:
-                    g.lines.append(f"{s}, {c} = math.sin({v}), math.cos({v})")  # unused
+                g.lines.append(f"{s}, {c} = _sincos({v})")
+                g.lines.append(f"big += 1 if abs({v}) > {BIG!r} else 0")
             if kind == REV_ALIGNED:
                 ax = int(si[k, I_AXIS])
                 a, b = (ax + 1) % 3, (ax + 2) % 3
@@ -194,8 +190,8 @@ SPLIT = 4
 BIG = 1e5
 
 
-def _source(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool, cache: bool) -> str | None:
-    poly_lines, outs, out_part = _body(si, sf, n_slots, root_out, True, nq, SPLIT if root_out else 0)
+def _source(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, cache: bool) -> str | None:
+    poly_lines, outs, out_part = _body(si, sf, root_out, nq, SPLIT if root_out else 0)
     if not outs:
         return None
     nres = 12 * len(outs)
@@ -267,28 +263,23 @@ def _cache_dir() -> Path | None:
 _MODULES: dict[str, Any] = {}
 
 
-def kernel_cached(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool) -> bool:
-    """Whether the generated module's compiled ``run`` and ``par`` are in the disk cache (numba's
-    index files beside the source): then ``kernel_module`` loads instead of compiling."""
-    src = _source(si, sf, nq, n_slots, root_out, True)
-    d = _cache_dir() if src is not None else None
-    if d is None:
-        return False
-    key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
-    if key in _MODULES:
-        return True
-    pyc = d / "__pycache__"
-    return (d / f"k_{key}.py").exists() and all(any(pyc.glob(f"k_{key}.{fn}-*.nbi")) for fn in ("run", "par"))
-
-
-def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_out: bool) -> Any:
-    """The generated module (functions ``run(q, out, c0, c1)``, ``par(q, out, n_tasks)``, ``CHUNK``) or None."""
-    src = _source(si, sf, nq, n_slots, root_out, True)
+def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, only_cached: bool = False) -> Any:
+    """The generated module (functions ``run(q, out, c0, c1)``, ``par(q, out, n_tasks)``, ``CHUNK``) or
+    None (planar/floating joints). ``only_cached``: None too unless it is loaded in this process or its
+    compiled ``run`` and ``par`` are in the disk cache (numba's index files beside the source), i.e.
+    unless using it costs no compilation."""
+    src = _source(si, sf, nq, root_out, True)
     if src is None:
         return None
     key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
     if key in _MODULES:
         return _MODULES[key]
+    if only_cached:
+        d = _cache_dir()
+        pyc = None if d is None else d / "__pycache__"
+        if pyc is None or not ((d / f"k_{key}.py").exists()
+                               and all(any(pyc.glob(f"k_{key}.{fn}-*.nbi")) for fn in ("run", "par"))):
+            return None
     d = _cache_dir()
     name = f"kinetree_fk_kernel_{key}"
     if d is not None:
@@ -307,6 +298,6 @@ def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, n_slots: int, root_ou
         except OSError:
             sys.modules.pop(name, None)
     mod = types.ModuleType(name)
-    exec(compile(_source(si, sf, nq, n_slots, root_out, False), f"<{name}>", "exec"), mod.__dict__)
+    exec(compile(_source(si, sf, nq, root_out, False), f"<{name}>", "exec"), mod.__dict__)
     _MODULES[key] = mod
     return mod

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._elements import extra, parts, read_geometry, read_material, read_origin
+from ._elements import extra, parts, read_geometry, read_material, read_origin, repeated
 from ._report import Report
 from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
 
