@@ -179,3 +179,17 @@ def test_auto_dispatch_by_size_keeps_single_calls_light():
             "print('numba' in sys.modules)\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.split() == ["False", "True"]
+
+
+def test_a_robot_is_freed_with_its_compiled_plan():
+    import gc
+    import weakref
+
+    robot = kinetree.load(bundled_path("scara"))
+    robot.fk(_random_q(robot, 9, 100), method="fast")
+    robot.fk(_random_q(robot, 9, 100), "tool", method="fast")
+    robot.fk(robot.neutral_configuration(), method="fast")
+    alive = weakref.ref(robot)
+    del robot
+    gc.collect()
+    assert alive() is None  # the plan cache is weak-keyed: nothing in it may hold the robot

@@ -98,12 +98,9 @@ def fast_forward_kinematics(robot: Robot, q: Any, link: str | None = None,
         if T is not None:
             return T
     batch = q.shape[:-1]
-    if link is None:
-        si, sf = plan.steps_all
-        n_slots, n_out, root_out, tail = plan.n_slots_all, plan.n_links, True, (plan.n_links, 4, 4)
-    else:
-        si, sf = plan.steps_to(plan.link_index(link))
-        n_slots, n_out, root_out, tail = 2, 1, False, (4, 4)
+    si, sf, n_slots, root_out = plan.target(link)
+    n_out = plan.n_links if root_out else 1
+    tail = (n_out, 4, 4) if root_out else (4, 4)
     if out is None:
         out = np.empty(batch + tail)
     elif not (isinstance(out, np.ndarray) and out.shape == batch + tail and out.dtype == np.float64
@@ -153,10 +150,11 @@ def single_call(robot: Robot, link: str | None) -> Any:
         from kinetree.fk import _fast_single
 
         plan = plan_for(robot)
-        if link is None:
-            (si, sf), shape, kernel = plan.steps_all, (plan.n_links, 4, 4), _fast_single.fk_one_all
+        si, sf, _, root_out = plan.target(link)
+        if root_out:
+            shape, kernel = (plan.n_links, 4, 4), _fast_single.fk_one_all
         else:
-            (si, sf), shape, kernel = plan.steps_to(plan.link_index(link)), (4, 4), _fast_single.fk_one_link
+            shape, kernel = (4, 4), _fast_single.fk_one_link
         singles[link] = _single_wrapper(robot, link, _entry_point(kernel), si, sf, shape)
     return singles[link]
 
@@ -237,10 +235,7 @@ def warm_up(robot: Robot, link: str | None = None) -> None:
     if not numba_available():
         raise KinetreeError("warm_up needs numba: pip install 'kinetree[fast]'")
     plan = plan_for(robot)
-    if link is None:
-        (si, sf), n_slots, root_out = plan.steps_all, plan.n_slots_all, True
-    else:
-        (si, sf), n_slots, root_out = plan.steps_to(plan.link_index(link)), 2, False
+    si, sf, n_slots, root_out = plan.target(link)
     kernels = _load_kernels()
     q, out = np.zeros((1, plan.nq)), np.empty((1, plan.n_links if root_out else 1, 4, 4))
     kernels.fk_serial(q, si, sf, n_slots, out, root_out)

@@ -39,19 +39,23 @@ class FKPlan:
     def __init__(self, robot: Robot) -> None:
         self.nq = robot.nq
         self.n_links = len(robot.link_names)
-        self.link_index = robot.link_index
-        self._robot = weakref.ref(robot)
-        self._rows = [_joint_row(robot, i) for i in range(len(robot.joints))]
+        self._robot = weakref.ref(robot)  # not a strong reference: the plan is the robot's weak-keyed value
         ints, floats = [], []
-        for i, (ri, rf) in enumerate(self._rows):
-            ri = ri.copy()
+        for i in range(len(robot.joints)):
+            ri, rf = _joint_row(robot, i)
             parent = robot.parent_indices[i]
             ri[I_PARENT], ri[I_CHILD], ri[I_OUT] = (parent if parent > 0 else -1), i + 1, i + 1
             ints.append(ri)
             floats.append(rf)
         self.steps_all = _pack(ints, floats)
-        self.n_slots_all = self.n_links
         self._paths: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def target(self, link: str | None) -> tuple[np.ndarray, np.ndarray, int, bool]:
+        """``(si, sf, n_slots, root_out)`` of the steps computing ``link`` (None: every link, the root's
+        identity included; a link: its root path, slots ping-ponging 0/1)."""
+        if link is None:
+            return (*self.steps_all, self.n_links, True)
+        return (*self.steps_to(self._robot().link_index(link)), 2, False)
 
     def steps_to(self, link_index: int) -> tuple[np.ndarray, np.ndarray]:
         """Steps from the root to ``link_index``, fixed joints folded, slots ping-ponging 0/1."""

@@ -60,14 +60,6 @@ class TaskSamples(NamedTuple):
     R_root_link: np.ndarray | None
 
 
-def _path_joints(robot: Robot, link: str) -> list[int]:
-    path, i = [], robot.link_index(link)
-    while i > 0:
-        path.append(i - 1)
-        i = robot.parent_indices[i - 1]
-    return path[::-1]
-
-
 def default_link(robot: Robot) -> str:
     """The end of the trunk: from the root, follow the only child link until the tree branches or ends.
 
@@ -82,7 +74,7 @@ def default_link(robot: Robot) -> str:
 def motion_plane(robot: Robot, link: str | None = None) -> Plane | None:
     """The plane ``link`` (default :func:`default_link`) moves in, or None when its motion is spatial."""
     link = default_link(robot) if link is None else link
-    path = _path_joints(robot, link)
+    path = robot.path_to(link)
     Ts_root_link = robot.fk(robot.neutral_configuration())
     normals, directions = [], []
     for i in path:
@@ -131,7 +123,7 @@ def reach_bound(robot: Robot, link: str | None = None) -> float:
     plus the largest |limit| of each prismatic joint (1 m per translation of a planar/floating joint)."""
     link = default_link(robot) if link is None else link
     total = 0.0
-    for i in _path_joints(robot, link):
+    for i in robot.path_to(link):
         joint = robot.joints[i]
         total += float(np.linalg.norm(joint.T_parent_joint[:3, 3]))
         if joint.type is JointType.PRISMATIC:
