@@ -83,6 +83,9 @@ def load(source: PathLike | Robot, *, strict: bool = True, args: Mapping[str, ob
     """
     if isinstance(source, Robot):
         return source
-    from kinetree.io import robot_from_urdf
+    from kinetree.io import load_dh, robot_from_urdf
 
-    return robot_from_urdf(read_description(source, strict=strict, args=args, package_roots=package_roots))
+    path = resolve_source(source)
+    if path.suffix == ".toml":  # a DH table builds its robot itself
+        return load_dh(path)
+    return robot_from_urdf(read_description(path, strict=strict, args=args, package_roots=package_roots))
