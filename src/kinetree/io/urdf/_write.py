@@ -17,6 +17,8 @@ from lxml import etree
 
 from kinetree._errors import KinetreeError
 
+from ._joint import _HAS_AXIS
+from ._joint import _PARTS as _JOINT_PARTS
 from ._types import (
     Box,
     Calibration,
@@ -43,13 +45,11 @@ DECLARATION = '<?xml version="1.0" encoding="utf-8"?>\n'
 INDENT = "  "
 DEFAULT_AXIS = (1.0, 0.0, 0.0)
 DEFAULT_SCALE = (1.0, 1.0, 1.0)
-_HAS_AXIS = frozenset(("revolute", "continuous", "prismatic", "planar"))
 #: Tags an extra must not have where it is written: the reader would take it for a URDF element.
 _KNOWN_IN = {
     "robot": frozenset(("link", "joint", "material")),
     "link": frozenset(("inertial", "visual", "collision")),
-    "joint": frozenset(("origin", "parent", "child", "axis", "calibration", "dynamics", "limit", "mimic",
-                        "safety_controller")),
+    "joint": _JOINT_PARTS,
 }
 
 
