@@ -41,7 +41,7 @@ def _translation(d: np.ndarray) -> np.ndarray:
 def _joint_twists(joint, T_root_joint: np.ndarray, T_root_child: np.ndarray) -> list[np.ndarray]:  # noqa: ANN001
     """The unit twists ``(*batch, 6)`` of ``joint``'s freedoms in the base frame."""
     R_j, R_c, p = T_root_joint[..., :3, :3], T_root_child[..., :3, :3], T_root_child[..., :3, 3]
-    n = np.array(joint.axis)
+    n = joint._n  # the unit axis, as an array
     if joint.type in (JointType.REVOLUTE, JointType.CONTINUOUS):
         return [_rotation(p, R_c @ n)]  # the axis is the same in the joint and the child frame
     if joint.type is JointType.PRISMATIC:
