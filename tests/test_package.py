@@ -15,11 +15,11 @@ import kinetree
 
 SRC = Path(kinetree.__file__).parent
 PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.joints", "kinetree.model",
-          "kinetree.io", "kinetree.io.urdf", "kinetree.fk", "kinetree.robots", "kinetree.cli",
+          "kinetree.io", "kinetree.io.urdf", "kinetree.planar", "kinetree.fk", "kinetree.robots", "kinetree.cli",
           "kinetree.mobility", "kinetree.spaces", "kinetree.viz", "kinetree.viewer"]
 
 #: Layers, lowest first: a module may import kinetree modules of its own layer or below only.
-LAYERS = ["_errors", "_lazy", "spatial", "joints", "model", "robots", "io", "_load", "fk", "mobility", "spaces", "viz", "viewer",
+LAYERS = ["_errors", "_lazy", "spatial", "joints", "model", "robots", "io", "_load", "planar", "fk", "mobility", "spaces", "viz", "viewer",
           "cli", "__init__", "__main__"]
 #: The one sanctioned upward import: Robot.fk / Robot.relative_pose delegate to kinetree.fk, inside the
 #: method (the façade), so that `robot.fk(q)` works while the model itself never depends on fk at import.

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.fk import PlanarChain
+from kinetree.planar import PlanarChain
 from kinetree.spaces import DaskError, dask_client, workspace
 
 distributed = pytest.importorskip("distributed")

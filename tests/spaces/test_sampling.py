@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.fk import PlanarChain
+from kinetree.planar import PlanarChain
 from kinetree.spaces import (
     BLOCK,
     METHODS,

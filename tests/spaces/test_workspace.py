@@ -10,7 +10,7 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.fk import PlanarChain
+from kinetree.planar import PlanarChain
 from kinetree.spaces import (
     OrientationConstraint,
     boundary_cells,

@@ -9,7 +9,7 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError, ModelError
-from kinetree.fk import PlanarChain
+from kinetree.planar import PlanarChain
 from kinetree.spaces import workspace
 from kinetree.viz import (
     animate_robot,

@@ -76,7 +76,7 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
 
         return robot_from_expression(expr, pairs("--param", params, True), name=name or "expression")
     if planar is not None:
-        from kinetree.fk import PlanarChain
+        from kinetree.planar import PlanarChain
 
         chain = PlanarChain.from_structure(planar, _numbers("--lengths", lengths) or [],
                                            base=tuple(_numbers("--base", base) or (0.0, 0.0, 0.0)),

@@ -1,20 +1,16 @@
-"""Forward kinematics: poses of every link for one configuration or for a batch; planar chains in SE(2)."""
+"""Forward kinematics: poses of every link for one configuration or for a batch."""
 
 from kinetree._lazy import lazy_exports
 from kinetree.fk._jacobian import spatial_jacobian, velocity_columns
 from kinetree.fk._reference import forward_kinematics, relative_pose
 
 __all__ = [
-    "PlanarChain",
-    "PlanarFK",
     "forward_kinematics",
     "relative_pose",
-    "se2_to_se3",
     "spatial_jacobian",
     "velocity_columns",
     "warm_up",
 ]
 
-# loaded on first use: the compiled path (plain FK, e.g. the CLI, never imports it) and planar chains
-__getattr__, __dir__ = lazy_exports(__name__, {"warm_up": "kinetree.fk._fast", "PlanarChain": "kinetree.fk._planar",
-                                               "PlanarFK": "kinetree.fk._planar", "se2_to_se3": "kinetree.fk._planar"})
+# loaded on first use: the compiled path (plain FK, e.g. the CLI, never imports it)
+__getattr__, __dir__ = lazy_exports(__name__, {"warm_up": "kinetree.fk._fast"})

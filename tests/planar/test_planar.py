@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree import ConfigurationError, ModelError
-from kinetree.fk._planar import PlanarChain, PlanarFK, se2_to_se3
+from kinetree.planar import PlanarChain, PlanarFK, se2_to_se3
 from kinetree.spatial import plane, se2_to_xyphi
 
 rng = np.random.default_rng(20260313)

@@ -175,7 +175,7 @@ class PlanarChain:
         motion: for P it is frame i, for R frame i = link i @ Tx(l_i). ``fk`` of the end link
         (``link_names[-1]``) is ``se2_to_se3(T_base_flange)``.
         """
-        from kinetree.io._factors import Factor, robot_from_factors  # io sits above fk: import on use
+        from kinetree.io._factors import Factor, robot_from_factors
 
         x0, y0, phi0 = self.base
         factors = [Factor("T", "x", x0), Factor("T", "y", y0), Factor("R", "z", phi0)]
