@@ -24,8 +24,7 @@ sys.path[:0] = [str(ROOT / "src"), str(ROOT)]
 import numpy as np  # noqa: E402
 
 import kinetree  # noqa: E402
-from kinetree.fk import warm_up  # noqa: E402
-from benchmarks import _peers  # noqa: E402
+from benchmarks import _loaded, _peers  # noqa: E402
 
 ROBOTS = {"Panda": ("panda_description/urdf/panda.urdf", "panda_hand"),
           "UR5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
@@ -68,7 +67,7 @@ def fmt(s: float) -> str:
     return f"{s / 1e-9:.3g} ns"
 
 
-def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: list) -> None:
+def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: list, loaded: bool = False) -> None:
     path = corpus_path(cid)
     robot = kinetree.load(path)
     to_pin, pin_fk, pin_frames, pin_one = _peers.pinocchio(path, robot, link)
@@ -76,22 +75,30 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
     reps = 5 if quick else 11
     q1 = robot.random_configuration(rng)
     (qp1,) = to_pin([q1])
-    # single configurations: the compiled one-configuration call (what `auto` takes once numba is
-    # loaded or after AUTO_AFTER_CONFIGS calls), built here first; and the numpy reference, which
-    # `auto` takes for a process's first calls
-    warm_up(robot)  # every compiled kernel built (or loaded from the disk cache) first
-    warm_up(robot, link)
+    # single configurations: plain robot.fk (auto: the compiled one-configuration kernel), the engine a
+    # loop holds (kinetree.compile) into out=, and the numpy reference
+    engine_all = kinetree.compile(robot, generated=True).warm_up()  # built, or loaded from the disk cache
+    engine_one = kinetree.compile(robot, link, generated=True).warm_up()
     out1 = np.empty((len(robot.link_names), 4, 4))
+    out1_one = np.empty((4, 4))
     for _ in range(_WARM):
         robot.fk(q1)
+        robot.fk(q1, link)
     t = interleave({"kt_all": lambda: robot.fk(q1), "pin_fk": lambda: pin_fk(qp1),
                     "pin_frames": lambda: pin_frames(qp1), "kt_one": lambda: robot.fk(q1, link),
-                    "pin_one": lambda: pin_one(qp1), "kt_all_out": lambda: robot.fk(q1, out=out1)},
+                    "pin_one": lambda: pin_one(qp1), "kt_all_out": lambda: robot.fk(q1, out=out1),
+                    "eng_all_out": lambda: engine_all.fk(q1, out1), "eng_all": lambda: engine_all.fk(q1),
+                    "eng_one_out": lambda: engine_one.fk(q1, out1_one)},
                    reps, 2000 if not quick else 200)
     ref = interleave({"kt": lambda: robot.fk(q1, method="reference"), "pin": lambda: pin_frames(qp1)},
                      reps, 200 if not quick else 20)
-    rows.append((name, "single config, all links", t["kt_all"], t["pin_frames"], "pin fk+frames"))
-    rows.append((name, "single config, all links, out=", t["kt_all_out"], t["pin_frames"], "pin fk+frames"))
+    rows.append((name, "single config, all links, engine.fk(q, out)", t["eng_all_out"], t["pin_frames"],
+                 "pin fk+frames"))
+    rows.append((name, "single config, all links, engine.fk(q)", t["eng_all"], t["pin_frames"], "pin fk+frames"))
+    rows.append((name, "single config, one link, engine.fk(q, out)", t["eng_one_out"], t["pin_one"],
+                 "pin fk+1 frame"))
+    rows.append((name, "single config, all links, robot.fk(q)", t["kt_all"], t["pin_frames"], "pin fk+frames"))
+    rows.append((name, "single config, all links, robot.fk(q, out=)", t["kt_all_out"], t["pin_frames"], "pin fk+frames"))
     rows.append((name, "single config, all links", t["kt_all"], t["pin_fk"], "pin fk (joints only)"))
     rows.append((name, "single config, one link", t["kt_one"], t["pin_one"], "pin fk+1 frame"))
     rows.append((name, "single config, all links, numpy reference", ref["kt"], ref["pin"], "pin fk+frames"))
@@ -101,18 +108,29 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
         qps = to_pin(q[:n_pin])
         out_all = np.empty((B, len(robot.link_names), 4, 4)) if B <= 100_000 else None
         out_one = np.empty((B, 4, 4))
-        fns = {"one_fresh": lambda: robot.fk(q, link), "one_out": lambda: robot.fk(q, link, out=out_one),
+        fns = {"one_fresh": lambda: engine_one.fk(q), "one_out": lambda: engine_one.fk(q, out_one),
+               "one_plain": lambda: robot.fk(q, link),
                "pin_one": lambda: [pin_one(x) for x in qps], "pin_frames": lambda: [pin_frames(x) for x in qps]}
         if out_all is not None:
-            fns["all_out"] = lambda: robot.fk(q, out=out_all)
-            fns["all_fresh"] = lambda: robot.fk(q)
+            fns["all_out"] = lambda: engine_all.fk(q, out_all)
+            fns["all_fresh"] = lambda: engine_all.fk(q)
+            fns["all_plain_out"] = lambda: robot.fk(q, out=out_all)
         t = interleave(fns, 3 if B >= 1_000_000 else reps, 1)
         pin1, pinf = t["pin_one"] / n_pin, t["pin_frames"] / n_pin
-        rows.append((name, f"B={B:.0e}, one link, fresh", t["one_fresh"] / B, pin1, "pin loop fk+1 frame"))
-        rows.append((name, f"B={B:.0e}, one link, out=", t["one_out"] / B, pin1, "pin loop fk+1 frame"))
+        rows.append((name, f"B={B:.0e}, one link, generated engine, fresh", t["one_fresh"] / B, pin1,
+                     "pin loop fk+1 frame"))
+        rows.append((name, f"B={B:.0e}, one link, generated engine, out=", t["one_out"] / B, pin1,
+                     "pin loop fk+1 frame"))
+        rows.append((name, f"B={B:.0e}, one link, robot.fk (generic)", t["one_plain"] / B, pin1, "pin loop fk+1 frame"))
         if out_all is not None:
-            rows.append((name, f"B={B:.0e}, all links, out=", t["all_out"] / B, pinf, "pin loop fk+frames"))
-            rows.append((name, f"B={B:.0e}, all links, fresh", t["all_fresh"] / B, pinf, "pin loop fk+frames"))
+            rows.append((name, f"B={B:.0e}, all links, generated engine, out=", t["all_out"] / B, pinf,
+                         "pin loop fk+frames"))
+            rows.append((name, f"B={B:.0e}, all links, generated engine, fresh", t["all_fresh"] / B, pinf,
+                         "pin loop fk+frames"))
+            rows.append((name, f"B={B:.0e}, all links, robot.fk(out=) (generic)", t["all_plain_out"] / B, pinf,
+                         "pin loop fk+frames"))
+    if loaded:
+        _loaded.loaded_rows(name, robot, link, pin_one, to_pin, quick, interleave, rows, notes)
     if not quick:  # peak memory of the 1e6 batch (all links, fresh output) in chunks of 1e5 vs at once
         q = robot.random_configuration(rng, (1_000_000,))
         tracemalloc.start()
@@ -168,7 +186,7 @@ def cold(quick: bool) -> list:
             subprocess.run(cmd, env=env, check=True, capture_output=True)
             ts.append(time.perf_counter() - t)
         out.append((label, statistics.median(ts)))
-    single = first.replace("np.zeros((1000, r.nq)); ", "np.zeros(r.nq); ").replace("r.fk(q)", "r.fk(q, method='fast')")
+    single = first.replace("np.zeros((1000, r.nq)); ", "np.zeros(r.nq); ")
     for label, code in (("first batched call in a fresh process (numba import + disk-cache load)", first),
                         ("first compiled single call in a fresh process (numba import + disk-cache load)", single)):
         ts = [float(subprocess.run([py, "-c", code], env=env, check=True, capture_output=True, text=True).stdout)
@@ -185,6 +203,8 @@ def machine() -> str:
                platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
     import numba
 
+    from kinetree.engine._threads import available_cores
+
     try:
         import pinocchio as pin
         pv = pin.__version__
@@ -192,7 +212,7 @@ def machine() -> str:
         pv = "not installed"
     return (f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; Python "
             f"{platform.python_version()}, numpy {np.__version__}, numba {numba.__version__} "
-            f"({numba.get_num_threads()} threads, layer {numba.config.THREADING_LAYER}), Pinocchio {pv}")
+            f"(kinetree's own threads: {available_cores()}), Pinocchio {pv}")
 
 
 def main(argv=None) -> int:
@@ -201,11 +221,18 @@ def main(argv=None) -> int:
     ap.add_argument("--robots", default=",".join(ROBOTS), help="comma-separated subset of " + ", ".join(ROBOTS))
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results.md"))
     ap.add_argument("--no-cold", action="store_true", help="skip the fresh-process timings")
+    ap.add_argument("--no-loaded", action="store_true", help="skip the rows measured with every core busy")
+    ap.add_argument("--only-loaded", action="store_true", help="only the Panda rows measured under load")
     args = ap.parse_args(argv)
     rows, notes = [], []
-    for name in args.robots.split(","):
+    if args.only_loaded:
+        robot = kinetree.load(corpus_path(ROBOTS["Panda"][0]))
+        to_pin, _, _, pin_one = _peers.pinocchio(corpus_path(ROBOTS["Panda"][0]), robot, ROBOTS["Panda"][1])
+        _loaded.loaded_rows("Panda", robot, ROBOTS["Panda"][1], pin_one, to_pin, args.quick, interleave, rows, notes)
+        args.no_cold = True
+    for name in [] if args.only_loaded else args.robots.split(","):
         cid, link = ROBOTS[name]
-        bench_robot(name, cid, link, args.quick, rows, notes)
+        bench_robot(name, cid, link, args.quick, rows, notes, loaded=name == "Panda" and not args.no_loaded)
     colds = [] if args.no_cold else cold(args.quick)
     text = report(rows, notes, colds, args.quick)
     Path(args.out).write_text(text)

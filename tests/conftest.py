@@ -1,11 +1,20 @@
-"""Shared fixtures: the example-robot-data corpus, located through its installed package files."""
+"""Shared fixtures: the example-robot-data corpus, located through its installed package files; every
+compiled kernel the suite builds goes to a temporary cache, never the user's (``~/.cache``)."""
 
 from __future__ import annotations
 
+import os
+import tempfile
 from importlib import metadata
 from pathlib import Path
 
 import pytest
+
+#: set before anything imports numba, and inherited by the subprocesses tests start; kept between runs
+#: (a temporary directory per user) so that a second run does not compile again
+TEST_CACHE = Path(tempfile.gettempdir()) / f"kinetree-test-cache-{os.getuid() if hasattr(os, 'getuid') else 0}"
+os.environ["KINETREE_CACHE_DIR"] = str(TEST_CACHE / "kernels")
+os.environ["NUMBA_CACHE_DIR"] = str(TEST_CACHE / "numba")
 
 
 def corpus_urdfs() -> list[Path]:

@@ -14,16 +14,17 @@ import pytest
 import kinetree
 
 SRC = Path(kinetree.__file__).parent
-PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.joints", "kinetree.model",
+PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.joints", "kinetree.engine", "kinetree.model",
           "kinetree.io", "kinetree.io.urdf", "kinetree.planar", "kinetree.fk", "kinetree.robots", "kinetree.cli",
           "kinetree.mobility", "kinetree.spaces", "kinetree.viz", "kinetree.viewer"]
 
 #: Layers, lowest first: a module may import kinetree modules of its own layer or below only.
-LAYERS = ["_errors", "_lazy", "spatial", "joints", "model", "robots", "io", "_load", "planar", "fk", "mobility", "spaces", "viz", "viewer",
+LAYERS = ["_errors", "_lazy", "spatial", "joints", "engine", "model", "robots", "io", "_load", "planar", "fk", "mobility", "spaces", "viz", "viewer",
           "cli", "__init__", "__main__"]
-#: The one sanctioned upward import: Robot.fk / Robot.relative_pose delegate to kinetree.fk, inside the
-#: method (the façade), so that `robot.fk(q)` works while the model itself never depends on fk at import.
-FACADE = {("model", "fk")}
+#: The sanctioned upward imports: the named constructors Robot.from_urdf / from_expression / from_dh /
+#: from_planar call the readers above the model, inside the classmethod. Kinematics never goes upward:
+#: Robot.fk runs kinetree.engine, below the model (no model↔fk or model↔engine cycle).
+FACADE = {("model", "io"), ("model", "planar")}
 
 
 @pytest.mark.parametrize("module", PUBLIC)
@@ -70,6 +71,21 @@ def test_layers_import_only_downward(path):
         mine, theirs = _layer(me), _layer(target)
         pair = (LAYERS[mine], LAYERS[theirs])
         assert theirs <= mine or pair in FACADE, f"{me} imports {target}: {pair[0]} is below {pair[1]}"
+
+
+def test_no_import_cycle_between_packages():
+    edges: dict[str, set[str]] = {}
+    for path in SRC.rglob("*.py"):
+        me = LAYERS[_layer("kinetree." + ".".join(path.relative_to(SRC).with_suffix("").parts))]
+        for target, _ in _imports(path):
+            them = LAYERS[_layer(target)]
+            if them != me and (me, them) not in FACADE:
+                edges.setdefault(me, set()).add(them)
+    for a, targets in edges.items():
+        for b in targets:
+            assert a not in edges.get(b, set()), f"{a} and {b} import each other"
+    assert not any("fk" in pair or "engine" in pair for pair in FACADE)
+    assert "fk" not in edges.get("model", set()) and "model" not in edges.get("engine", set())
 
 
 def test_module_size():

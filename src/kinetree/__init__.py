@@ -1,6 +1,7 @@
 """kinetree: exact, batched forward kinematics of robot mechanisms.
 
-``kinetree.load(source)`` gives a :class:`Robot`; ``robot.fk(q)`` the base-frame pose of every link.
+``kinetree.load(source)`` gives a :class:`Robot`; ``robot.fk(q)`` the base-frame pose of every link;
+``kinetree.compile(robot, link)`` the compiled engine a control or optimisation loop holds.
 Names are imported on first use, so ``import kinetree`` stays light (no numpy until needed).
 Conventions (frames, q layout per joint type, quaternion order, units): docs/conventions.md.
 """
@@ -31,12 +32,14 @@ __all__ = [
     "NameNotFoundError",
     "Robot",
     "URDFError",
+    "compile",
     "load",
     "view",
 ]
 
 _LAZY = {
     "load": "kinetree._load",
+    "compile": "kinetree.engine._engine",
     "Robot": "kinetree.model",
     "Joint": "kinetree.joints",
     "JointType": "kinetree.joints",
@@ -45,6 +48,7 @@ _LAZY = {
 
 if TYPE_CHECKING:
     from kinetree._load import load
+    from kinetree.engine._engine import compile
     from kinetree.joints import Joint, JointType
     from kinetree.model import Robot
     from kinetree.viewer import view

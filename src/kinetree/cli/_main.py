@@ -134,7 +134,8 @@ def fk(q_text: str | None, link: str | None, as_json: bool, **source: Any) -> No
     robot = robot_from_options(**source)
     q = _parse_q(robot, q_text)
     names = list(robot.link_names) if link is None else [robot.link_names[robot.link_index(link)]]
-    poses = robot.fk(q) if link is None else robot.fk(q, link)[None]
+    # one configuration, printed: the exact reference (the compiled path would cost numba's import)
+    poses = robot.fk(q, method="reference") if link is None else robot.fk(q, link, method="reference")[None]
     q_named = {}
     for name in robot.joint_names:
         s = robot.q_slice(name)

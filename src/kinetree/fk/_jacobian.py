@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from kinetree.joints import JointType
+from kinetree.engine import KinematicArrays
+from kinetree.joints import MotionKind
 from kinetree.model import Robot
 
 __all__ = ["spatial_jacobian", "velocity_columns"]
@@ -22,12 +23,9 @@ __all__ = ["spatial_jacobian", "velocity_columns"]
 
 def velocity_columns(robot: Robot) -> dict[str, slice]:
     """The columns of each actuated joint in a Jacobian (its velocity coordinates)."""
-    out, start = {}, 0
-    for joint in robot.joints:
-        if joint.nq:
-            out[joint.name] = slice(start, start + joint.type.dof)
-            start += joint.type.dof
-    return out
+    arrays = robot.arrays
+    return {arrays.joint_names[i]: slice(int(arrays.v_start[i]), int(arrays.v_start[i]) + robot.joints[i].type.dof)
+            for i in range(arrays.n_joints) if robot.joints[i].nq}
 
 
 def _rotation(p: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -38,18 +36,20 @@ def _translation(d: np.ndarray) -> np.ndarray:
     return np.concatenate([d, np.zeros_like(d)], axis=-1)
 
 
-def _joint_twists(joint, T_root_joint: np.ndarray, T_root_child: np.ndarray) -> list[np.ndarray]:  # noqa: ANN001
-    """The unit twists ``(*batch, 6)`` of ``joint``'s freedoms in the base frame."""
+def _joint_twists(arrays: KinematicArrays, i: int, T_root_joint: np.ndarray, T_root_child: np.ndarray
+                  ) -> list[np.ndarray]:
+    """The unit twists ``(*batch, 6)`` of joint i's freedoms in the base frame."""
     R_j, R_c, p = T_root_joint[..., :3, :3], T_root_child[..., :3, :3], T_root_child[..., :3, 3]
-    n = joint._n  # the unit axis, as an array
-    if joint.type in (JointType.REVOLUTE, JointType.CONTINUOUS):
+    n = arrays.axis[i]
+    kind = arrays.kind[i]
+    if kind == MotionKind.REVOLUTE:
         return [_rotation(p, R_c @ n)]  # the axis is the same in the joint and the child frame
-    if joint.type is JointType.PRISMATIC:
+    if kind == MotionKind.PRISMATIC:
         return [_translation(R_c @ n)]
-    if joint.type is JointType.PLANAR:
-        e1, e2 = joint._basis
-        return [_translation(R_j @ e1), _translation(R_j @ e2), _rotation(p, R_c @ n)]
-    if joint.type is JointType.FLOATING:
+    if kind == MotionKind.PLANAR:
+        return [_translation(R_j @ arrays.planar_e1[i]), _translation(R_j @ arrays.planar_e2[i]),
+                _rotation(p, R_c @ n)]
+    if kind == MotionKind.FLOATING:
         return ([_translation(R_j[..., :, k]) for k in range(3)]
                 + [_rotation(p, R_c[..., :, k]) for k in range(3)])
     return []
@@ -58,18 +58,16 @@ def _joint_twists(joint, T_root_joint: np.ndarray, T_root_child: np.ndarray) -> 
 def spatial_jacobian(robot: Robot, q: Any, link: str) -> np.ndarray:
     """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v`` (see the module docstring)."""
     q = robot.check_configuration(q)
-    path = robot.path_to(link)
+    arrays = robot.arrays
+    path = arrays.path_to(arrays.link_index(link))
     Ts = robot.fk(q)
-    J = np.zeros(q.shape[:-1] + (6, robot.dof))
-    columns = velocity_columns(robot)
-    for index in path:
-        joint = robot.joints[index]
-        if joint.type is JointType.FIXED:
+    J = np.zeros(q.shape[:-1] + (6, arrays.nv))
+    for i in path:
+        kind = arrays.kind[i]
+        if kind == MotionKind.FIXED:
             continue
-        T_root_joint = Ts[..., robot.parent_indices[index], :, :] @ joint.T_parent_joint
-        twists = np.stack(_joint_twists(joint, T_root_joint, Ts[..., index + 1, :, :]), axis=-1)
-        leader = joint
-        while leader.mimic is not None:
-            leader = robot.joint(leader.mimic.joint)
-        J[..., :, columns[leader.name]] += robot.coordinates[index].multiplier * twists
+        T_root_joint = Ts[..., arrays.parent_indices[i], :, :] @ arrays.T_parent_joint[i]
+        twists = np.stack(_joint_twists(arrays, i, T_root_joint, Ts[..., i + 1, :, :]), axis=-1)
+        v0 = int(arrays.v_start[i])
+        J[..., :, v0:v0 + twists.shape[-1]] += arrays.multiplier[i] * twists
     return J

@@ -1,15 +1,17 @@
 """Joints: types, limits, mimic relations, motion, and the lecture's table of kinematic pairs."""
 
 from kinetree.joints._table import PairFreedom, PairType, Space, pair_freedom, pair_of_joint_type
-from kinetree.joints._types import Joint, JointType, Limits, Mimic, planar_basis
+from kinetree.joints._types import Joint, JointType, Limits, Mimic, MotionKind, aligned_axis, planar_basis
 
 __all__ = [
     "Joint",
     "JointType",
     "Limits",
     "Mimic",
+    "MotionKind",
     "PairFreedom",
     "PairType",
+    "aligned_axis",
     "Space",
     "pair_freedom",
     "pair_of_joint_type",

@@ -16,7 +16,18 @@ import numpy as np
 from kinetree._errors import ConfigurationError, ModelError
 from kinetree.spatial import axis_angle_to_matrix, quat_xyzw_to_matrix
 
-__all__ = ["Joint", "JointType", "Limits", "Mimic", "planar_basis"]
+__all__ = ["Joint", "JointType", "Limits", "Mimic", "MotionKind", "aligned_axis", "motion_matrix",
+           "planar_basis"]
+
+
+class MotionKind(enum.IntEnum):
+    """The motion ``M(q)`` a joint allows, as the integer code of the array form (continuous = revolute)."""
+
+    FIXED = 0
+    REVOLUTE = 1
+    PRISMATIC = 2
+    PLANAR = 3
+    FLOATING = 4
 
 
 class JointType(enum.Enum):
@@ -38,6 +49,11 @@ class JointType(enum.Enum):
     def dof(self) -> int:
         """Degrees of freedom: 0, 1, 1, 1, 3, 6."""
         return _DOF[self._value_]
+
+    @property
+    def motion_kind(self) -> MotionKind:
+        """The motion this type allows (continuous and revolute joints share ``MotionKind.REVOLUTE``)."""
+        return _MOTION_KIND[self._value_]
 
     @property
     def uses_axis(self) -> bool:
@@ -63,6 +79,8 @@ class JointType(enum.Enum):
 _NQ = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 7}
 _DOF = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "planar": 3, "floating": 6}
 _USES_AXIS = frozenset(("revolute", "continuous", "prismatic", "planar"))
+_MOTION_KIND = {"fixed": MotionKind.FIXED, "revolute": MotionKind.REVOLUTE, "continuous": MotionKind.REVOLUTE,
+                "prismatic": MotionKind.PRISMATIC, "planar": MotionKind.PLANAR, "floating": MotionKind.FLOATING}
 
 
 @dataclass(frozen=True)
@@ -108,6 +126,16 @@ def planar_basis(axis: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
     if np.count_nonzero(n) == 1:  # aligned: exact basis vectors, no rounding
         e1, e2 = np.round(e1), np.round(e2)
     return e1, e2
+
+
+def aligned_axis(axis: Sequence[float]) -> tuple[int, float] | None:
+    """``(k, sign)`` for a unit axis exactly along ``sign · e_k`` (k = 0, 1, 2 for x, y, z), else None."""
+    x, y, z = axis
+    if y == 0.0 and z == 0.0:
+        return (0, x) if x != 0.0 else None
+    if x == 0.0 and (y == 0.0 or z == 0.0):
+        return (1, y) if z == 0.0 else (2, z)
+    return None
 
 
 _PLANAR = JointType.PLANAR
@@ -162,11 +190,7 @@ class Joint:
         # derived once, used by every motion() call
         a = np.array(axis)
         a.setflags(write=False)
-        aligned = None  # (k, sign) for an axis along ±e_k
-        if y == 0.0 and z == 0.0:
-            aligned = (0, x) if x != 0.0 else None
-        elif x == 0.0 and (y == 0.0 or z == 0.0):
-            aligned = (1, y) if z == 0.0 else (2, z)
+        aligned = aligned_axis(axis)  # (k, sign) for an axis along ±e_k
         # frozen: the instance dict is filled directly (one call instead of one object.__setattr__ each)
         self.__dict__.update(T_parent_joint=T, axis=axis, _n=a, _aligned=aligned,
                              _basis=planar_basis(a) if self.type is _PLANAR else None)
@@ -196,43 +220,49 @@ class Joint:
         if q.shape[-1:] != (nq,):
             raise ConfigurationError(f"joint {self.name!r} ({self.type.value}) takes {nq} coordinates, "
                                      f"got an array of shape {q.shape}")
-        out = np.zeros(q.shape[:-1] + (4, 4))
-        out[..., 3, 3] = 1.0
-        n = self._n
-        if self.type in (JointType.REVOLUTE, JointType.CONTINUOUS):
-            out[..., :3, :3] = self._rotation(q[..., 0])
-        elif self.type is JointType.PRISMATIC:
-            out[..., :3, :3] = np.eye(3)
-            out[..., :3, 3] = q[..., :1] * n
-        elif self.type is JointType.PLANAR:
-            e1, e2 = self._basis
-            out[..., :3, :3] = self._rotation(q[..., 2])
-            out[..., :3, 3] = q[..., :1] * e1 + q[..., 1:2] * e2
-        elif self.type is JointType.FLOATING:
-            try:
-                out[..., :3, :3] = quat_xyzw_to_matrix(q[..., 3:7])
-            except ConfigurationError as e:
-                raise ConfigurationError(f"floating joint {self.name!r}: {e}") from None
-            out[..., :3, 3] = q[..., :3]
-        else:
-            out[..., :3, :3] = np.eye(3)
-        return out
+        return motion_matrix(self.type.motion_kind, self._n, self._aligned, self._basis, q, self.name)
 
-    def _rotation(self, theta: np.ndarray) -> np.ndarray:
-        """Rotation by θ about the axis; about ±x, ±y, ±z the exact elementary rotation (its on-axis
-        entry exactly 1), about any other axis the Rodrigues formula."""
-        if self._aligned is not None:  # the entries of rot_x/rot_y/rot_z, written in place (fewer numpy calls)
-            k, sign = self._aligned
-            i, j = (k + 1) % 3, (k + 2) % 3
-            c, s = np.cos(theta), np.sin(theta)
-            if sign < 0:
-                s = -s
-            R = np.zeros(np.shape(theta) + (3, 3))
-            R[..., k, k] = 1.0
-            R[..., i, i] = c
-            R[..., j, j] = c
-            R[..., i, j] = -s
-            R[..., j, i] = s
-            return R
-        return axis_angle_to_matrix(self._n, theta)
 
+def motion_matrix(kind: MotionKind, axis: np.ndarray, aligned: tuple[int, float] | None,
+                  basis: tuple[np.ndarray, np.ndarray] | None, q: np.ndarray, name: str = "") -> np.ndarray:
+    """``M(q)``: ``q (*batch, nq of kind) -> (*batch, 4, 4)`` for a unit ``axis (3,)``, its
+    :func:`aligned_axis` and, for a planar joint, its :func:`planar_basis`; ``name`` for errors."""
+    out = np.zeros(q.shape[:-1] + (4, 4))
+    out[..., 3, 3] = 1.0
+    if kind == MotionKind.REVOLUTE:
+        out[..., :3, :3] = _rotation(axis, aligned, q[..., 0])
+    elif kind == MotionKind.PRISMATIC:
+        out[..., :3, :3] = np.eye(3)
+        out[..., :3, 3] = q[..., :1] * axis
+    elif kind == MotionKind.PLANAR:
+        e1, e2 = basis
+        out[..., :3, :3] = _rotation(axis, aligned, q[..., 2])
+        out[..., :3, 3] = q[..., :1] * e1 + q[..., 1:2] * e2
+    elif kind == MotionKind.FLOATING:
+        try:
+            out[..., :3, :3] = quat_xyzw_to_matrix(q[..., 3:7])
+        except ConfigurationError as e:
+            raise ConfigurationError(f"floating joint {name!r}: {e}") from None
+        out[..., :3, 3] = q[..., :3]
+    else:
+        out[..., :3, :3] = np.eye(3)
+    return out
+
+
+def _rotation(axis: np.ndarray, aligned: tuple[int, float] | None, theta: np.ndarray) -> np.ndarray:
+    """Rotation by θ about the unit axis; about ±x, ±y, ±z the exact elementary rotation (its on-axis
+    entry exactly 1), about any other axis the Rodrigues formula."""
+    if aligned is not None:  # the entries of rot_x/rot_y/rot_z, written in place (fewer numpy calls)
+        k, sign = aligned
+        i, j = (k + 1) % 3, (k + 2) % 3
+        c, s = np.cos(theta), np.sin(theta)
+        if sign < 0:
+            s = -s
+        R = np.zeros(np.shape(theta) + (3, 3))
+        R[..., k, k] = 1.0
+        R[..., i, i] = c
+        R[..., j, j] = c
+        R[..., i, j] = -s
+        R[..., j, i] = s
+        return R
+    return axis_angle_to_matrix(axis, theta)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Mapping, Sequence
@@ -10,8 +11,11 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
+from kinetree.engine import FKMethod, KinematicArrays, forward_kinematics
+from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._topology import TreeProblem, mimic_problems, tree_topology
+from kinetree.spatial import inverse_transform
 
 __all__ = ["JointCoordinates", "Robot", "structure_problems"]
 
@@ -49,27 +53,17 @@ def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
     return problems
 
 
-_NO_CALLS: dict = {}
-_FK: list = []
-
-
-def _forward_kinematics() -> Any:
-    """:func:`kinetree.fk.forward_kinematics`, imported on first use (the façade: fk sits above model)."""
-    if not _FK:
-        from kinetree.fk import forward_kinematics
-
-        _FK.append(forward_kinematics)
-    return _FK[0]
-
-
 @dataclass(frozen=True, eq=False)
 class Robot:
     """A robot as a tree of links joined by joints, in topological order.
 
     ``joints[i]`` moves ``link_names[i + 1]`` relative to its parent; ``link_names[0]`` is the root
     and the base frame of every pose. ``joint_names`` are the joints that own coordinates, in q order.
-    Build with :meth:`from_joints` (which checks and orders) or :func:`kinetree.load`. ``source``
-    keeps the description the robot was read from (e.g. the parsed URDF), when there is one.
+    Build with :func:`kinetree.load` (a file or bundled name) or a named constructor: :meth:`from_urdf`,
+    :meth:`from_expression`, :meth:`from_dh`, :meth:`from_planar`, :meth:`from_joints` (which checks and
+    orders). ``source`` keeps the description the robot was read from (e.g. the parsed URDF), when there is
+    one. A plain value: derived data (names, limits, :attr:`arrays`) is computed once on first use; compiled
+    state lives in the engine the caller holds (:func:`kinetree.compile`).
     """
 
     name: str
@@ -104,9 +98,49 @@ class Robot:
         if problems:
             raise ModelError("; ".join(p.message for p in problems))
 
-    def __getstate__(self) -> dict:
-        # layers above keep derived caches under "_fk_" keys (compiled kernels): rebuilt, not pickled
-        return {k: v for k, v in self.__dict__.items() if not k.startswith("_fk_")}
+    @classmethod
+    def from_urdf(cls, source: Any, *, strict: bool = True) -> "Robot":
+        """From a URDF file (path), URDF text (a str starting with ``<``) or a parsed
+        :class:`kinetree.io.urdf.UrdfRobot`; ``strict=False`` repairs as docs/conventions.md says."""
+        from kinetree.io import parse_urdf_string, read_urdf, robot_from_urdf
+
+        if isinstance(source, str) and source.lstrip().startswith("<"):
+            source = parse_urdf_string(source, strict=strict)
+        elif not hasattr(source, "joints"):
+            source = read_urdf(source, strict=strict)
+        return robot_from_urdf(source)
+
+    @classmethod
+    def from_expression(cls, expression: str, params: Mapping[str, float] | None = None,
+                        **kwargs: Any) -> "Robot":
+        """From the lecture's product of elementary transforms, e.g. ``"Rz(θ1) Tz(−L) Rx(θ2)"``
+        (see :func:`kinetree.io.robot_from_expression` for ``name``, ``limits``, ``link_names``)."""
+        from kinetree.io import robot_from_expression
+
+        return robot_from_expression(expression, params, **kwargs)
+
+    @classmethod
+    def from_dh(cls, rows: Any, *, convention: str | None = None, **kwargs: Any) -> "Robot":
+        """From a DH table: rows (:class:`kinetree.io.DHRow`, with ``convention`` "standard" or
+        "modified") or the path of a DH TOML file (which names its convention)."""
+        from kinetree.io import load_dh, robot_from_dh
+
+        if isinstance(rows, (str, os.PathLike)):
+            if convention is not None or kwargs:
+                raise ConfigurationError("a DH TOML file names its own convention, base and tool; "
+                                         "give only the path")
+            return load_dh(rows)
+        if convention is None:
+            raise ConfigurationError('from_dh(rows) needs convention="standard" or convention="modified"')
+        return robot_from_dh(rows, convention=convention, **kwargs)
+
+    @classmethod
+    def from_planar(cls, structure: str, lengths: Sequence[float], **kwargs: Any) -> "Robot":
+        """A planar chain in the course convention (``"RPR"``, one length or angle per joint; ``base``,
+        ``gripper``, ``name`` as :meth:`kinetree.planar.PlanarChain.from_structure`) as a spatial robot."""
+        from kinetree.planar import PlanarChain
+
+        return PlanarChain.from_structure(structure, lengths, **kwargs).robot()
 
     # ----- names and look-ups -------------------------------------------------------------------
     @property
@@ -304,38 +338,33 @@ class Robot:
 
     def check_configuration(self, q: Any) -> np.ndarray:
         """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout."""
-        try:
-            arr = np.asarray(q, dtype=float)
-        except (TypeError, ValueError) as e:
-            raise ConfigurationError(f"{self.name}: q must be an array of numbers of shape (*batch, nq) with "
-                                     f"nq = {self.nq}: {e}") from None
-        if arr.ndim == 0 or arr.shape[-1] != self.nq:
-            raise ConfigurationError(
-                f"{self.name}: q must have shape (nq,) or (*batch, nq) with nq = {self.nq} "
-                f"({', '.join(self.joint_names) or 'no actuated joints'}), got shape {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ConfigurationError(f"{self.name}: q contains non-finite values (nan or inf)")
-        return arr
+        return check_configuration(self.arrays, q)
 
-    # ----- kinematics (façade over kinetree.fk, imported on first use) --------------------------
+    @cached_property
+    def arrays(self) -> KinematicArrays:
+        """The array form every kinematics kernel reads (built once, read-only)."""
+        coordinates = [(c.start, c.nq, c.multiplier, c.offset) for c in self.coordinates]
+        leaders = []
+        for j in self.joints:
+            leader = j
+            while leader.mimic is not None:
+                leader = self._joint_by_name[leader.mimic.joint]
+            leaders.append(leader.name)
+        return KinematicArrays.build(self.name, self.link_names, self.joints, self.parent_indices, coordinates,
+                                     leaders)
+
+    # ----- kinematics (kinetree.engine, on the array form) --------------------------------------
     def fk(self, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
-           method: str = "auto") -> np.ndarray:
-        """Base-frame poses: ``(*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order,
-        or ``(*batch, 4, 4)`` for one ``link``; ``out=`` to write into, ``method`` "auto", "reference"
-        or "fast". See :func:`kinetree.fk.forward_kinematics`."""
-        if method == "auto":  # the fk layer's compiled one-configuration call, if built
-            one = self.__dict__.get("_fk_single", _NO_CALLS).get(link)
-            if one is not None:
-                T = one(q, out)  # None: not a float64 (nq,) array (or a bad out), the general path below
-                if T is not None:
-                    return T
-        return _forward_kinematics()(self, q, link, out, method)
+           method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
+        """Base-frame poses: ``(*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
+        ``(*batch, 4, 4)`` for one ``link``; ``out=`` to write into. ``method`` (:class:`FKMethod` or its
+        name): "auto" runs the compiled kernels when numba is installed, else the numpy reference;
+        "reference"; "fast" (docs/conventions.md, "FK paths")."""
+        return forward_kinematics(self, q, link, out, method)
 
     def relative_pose(self, q: Any, frame: str, of: str) -> np.ndarray:
         """``T_frame_of``, the pose of link ``of`` in the frame of link ``frame``, ``(*batch, 4, 4)``."""
-        from kinetree.fk import relative_pose
-
-        return relative_pose(self, q, frame, of)
+        return inverse_transform(self.fk(q, frame)) @ self.fk(q, of)
 
     def __repr__(self) -> str:
         return (f"Robot({self.name!r}, links={len(self.link_names)}, joints={len(self.joints)}, "

@@ -138,8 +138,8 @@ def reach_bound(robot: Robot, link: str | None = None) -> float:
 def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool = False) -> TaskSamples:
     """Map configurations ``q: (n, nq)`` to the link's position ``(n, 3)`` (and orientation ``(n, 3, 3)``).
 
-    Every configuration is computed by the same FK code whatever ``n`` (the compiled, generated kernel
-    when numba is installed, else the numpy reference), so that a sample stream gives bit-identical
+    Every configuration is computed by the same FK code whatever ``n`` (``robot.fk``'s batched path: the
+    compiled generic kernel when numba is installed, else the numpy reference), so that a sample stream gives bit-identical
     poses under any chunking or number of workers.
     """
     link = default_link(robot) if link is None else link
@@ -161,8 +161,5 @@ def sample_task_space(robot: Robot, samples: int, link: str | None = None, *, me
 
 
 def _fk_same_for_any_batch(robot: Robot, q: Any, link: str) -> np.ndarray:
-    from kinetree.fk import _fast
-
-    if _fast.numba_available():
-        return _fast.fast_forward_kinematics(robot, robot.check_configuration(q), link, always_generated=True)
-    return robot.fk(q, link, method="reference")
+    q = robot.check_configuration(q)  # as a batch: one configuration runs the batched code too
+    return robot.fk(q.reshape(-1, robot.nq), link).reshape(q.shape[:-1] + (4, 4))

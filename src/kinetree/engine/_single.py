@@ -1,13 +1,13 @@
 """numba kernels for ONE configuration: the plan's steps walked in scalars, no per-robot compilation.
 
 A single configuration has nothing to vectorise across, and its cost from Python is mostly the call
-itself (≈ 0.3 µs here to enter compiled code, ≈ 0.5 µs to allocate the output), so these kernels are
+itself (entering compiled code, allocating the output; benchmarks/results.md), so these kernels are
 generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation)
 and use libm sin/cos (exact at any angle). The current pose is carried in 12 scalars along each
-chain (reloaded from ``out`` only where the tree branches): ≈ 0.4 µs for a Panda inside numba.
-Compiled eagerly for one signature each: :mod:`kinetree.fk._fast` may call the compiled entry point
+chain (reloaded from ``out`` only where the tree branches).
+Compiled eagerly for one signature each: :mod:`kinetree.engine._engine` may call the compiled entry point
 directly, skipping the dispatcher's type resolution, and so passes exactly these types.
-Imported only by :mod:`kinetree.fk._fast`.
+Imported only by :mod:`kinetree.engine._engine`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import math
 
 import numba as nb
 
-from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, FIXED, FLOATING, I_AXIS,
+from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, FIXED, FLOATING, I_AXIS,
                                     I_CHILD, I_MOTION, I_OUT, I_PARENT, I_START, PLANAR, PRISM_ALIGNED,
                                     PRISM_GENERAL, REV_ALIGNED)
 

@@ -5,12 +5,12 @@ in which every pose entry is a scalar local (constants of the origins inlined as
 and ones folded away, aligned axes touching two columns, signed-permutation origins as sign flips),
 one configuration per iteration of an inner loop over a chunk (LLVM vectorises it across
 configurations); a chunk with an angle beyond 1e5 (or a non-finite q) returns an error code and the
-caller reruns the batch with the generic kernels. The source is written under ``$XDG_CACHE_HOME/kinetree/kernels/<hash>.py`` (or
-``~/.cache/...``) and imported as a module so numba's ``cache=True`` works across processes; when
+caller reruns the batch with the generic kernels. The source is written under ``$KINETREE_CACHE_DIR/<hash>.py``
+(default ``$XDG_CACHE_HOME/kinetree/kernels``, or ``~/.cache/kinetree/kernels``) and imported as a module so numba's ``cache=True`` works across processes; when
 that directory is not writable the module is built in memory without a disk cache.
 
 Plans with planar or floating joints return ``None`` (the generic kernels of
-:mod:`kinetree.fk._fast_kernels` handle them). numpy only here; numba is imported by the generated
+kinetree.engine._kernels handle them). numpy only here; numba is imported by the generated
 module.
 """
 
@@ -27,13 +27,13 @@ from typing import Any
 
 import numpy as np
 
-from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIXED, I_AXIS, I_CHILD, I_MOTION,
+from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIXED, I_AXIS, I_CHILD, I_MOTION,
                                     I_OUT, I_PARENT, I_PERM, I_SRC0, I_START, PRISM_ALIGNED, PRISM_GENERAL,
                                     REV_ALIGNED, REV_GENERAL)
 
-__all__ = ["kernel_module"]
+__all__ = ["cache_dir", "kernel_module"]
 
-VERSION = "2"
+VERSION = "3"
 CHUNK = 64
 
 
@@ -99,14 +99,14 @@ def _origin_matrix(si: np.ndarray, sf: np.ndarray, k: int) -> np.ndarray:
     return O
 
 
-def _body(si: np.ndarray, sf: np.ndarray, root_out: bool, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
+def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
     """Lines computing every output pose of one configuration ``i`` (q in ``buf[j * CHUNK + i]``),
     the outputs ``(link, entries)`` and the part each output belongs to.
 
     ``split`` (all links only): every ``split`` steps a ``_SPLIT`` line starts a new part, in which
     the poses of earlier parts are read back from ``buf`` where their part stored them (numba's
     compile time grows faster than linearly with a function's length: 28 s for a Panda's 560 lines
-    in one function, 200 s for Talos' 2177 lines here).
+    in one function is already slow to compile; see benchmarks/results.md).
     """
     g = _Gen()
     eye = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]  # 3×4 row-major
@@ -115,8 +115,8 @@ def _body(si: np.ndarray, sf: np.ndarray, root_out: bool, nq: int, split: int = 
     outs: list[tuple[int, list]] = []
     out_part: list[int] = []
     part = 0
-    if root_out:
-        outs.append((0, eye))
+    if root_pos >= 0:
+        outs.append((root_pos, eye))
         out_part.append(0)
     for k in range(si.shape[0]):
         if split and k and k % split == 0:
@@ -190,8 +190,8 @@ SPLIT = 4
 BIG = 1e5
 
 
-def _source(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, cache: bool) -> str | None:
-    poly_lines, outs, out_part = _body(si, sf, root_out, nq, SPLIT if root_out else 0)
+def _source(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: int, cache: bool) -> str | None:
+    poly_lines, outs, out_part = _body(si, sf, root_pos, nq, SPLIT if all_links else 0)
     if not outs:
         return None
     nres = 12 * len(outs)
@@ -203,7 +203,7 @@ def _source(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, cache: bool
     jit = f"@nb.njit(cache={cache}, nogil=True, error_model='numpy', boundscheck=False, fastmath=_FM)"
     assert nq > 0
     L = ["import math", "import numba as nb", "import numpy as np",
-         "from kinetree.fk._fast_kernels import _sincos", "",
+         "from kinetree.engine._kernels import _sincos", "",
          "_FM = {'contract'}", f"CHUNK = {CHUNK}", f"LINKS = {[lo for lo, _ in outs]!r}", ""]
     for n, body in enumerate(parts):  # each part: its steps for every configuration of the chunk
         L += [jit, f"def _part{n}(buf, n):", "    big = 0", "    for i in range(n):"] + body
@@ -236,20 +236,19 @@ def _source(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, cache: bool
         L.append(f"            out[b, {lo}, 3, 1] = 0.0")
         L.append(f"            out[b, {lo}, 3, 2] = 0.0")
         L.append(f"            out[b, {lo}, 3, 3] = 1.0")
-    L += ["    return 0", "",
-          f"@nb.njit(cache={cache}, parallel=True, nogil=True, error_model='numpy', boundscheck=False, fastmath=_FM)",
-          "def par(q, out, n_tasks):",
-          "    n_chunks = (q.shape[0] + CHUNK - 1) // CHUNK",
-          "    errs = np.zeros(n_tasks, dtype=np.int64)",
-          "    for t in nb.prange(n_tasks):",
-          "        errs[t] = run(q, out, t * n_chunks // n_tasks, (t + 1) * n_chunks // n_tasks)",
-          "    return errs.max()", ""]
+    L += ["    return 0", ""]
     return "\n".join(L)
 
 
-def _cache_dir() -> Path | None:
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    d = Path(base) / "kinetree" / "kernels"
+def cache_dir() -> Path | None:
+    """Where generated kernels are kept: ``$KINETREE_CACHE_DIR``, else ``$XDG_CACHE_HOME/kinetree/kernels``,
+    else ``~/.cache/kinetree/kernels``; None when it cannot be written."""
+    explicit = os.environ.get("KINETREE_CACHE_DIR")
+    if explicit:
+        d = Path(explicit)
+    else:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        d = Path(base) / "kinetree" / "kernels"
     try:
         d.mkdir(parents=True, exist_ok=True)
         probe = d / f".probe{os.getpid()}"
@@ -263,24 +262,16 @@ def _cache_dir() -> Path | None:
 _MODULES: dict[str, Any] = {}
 
 
-def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, only_cached: bool = False) -> Any:
-    """The generated module (functions ``run(q, out, c0, c1)``, ``par(q, out, n_tasks)``, ``CHUNK``) or
-    None (planar/floating joints). ``only_cached``: None too unless it is loaded in this process or its
-    compiled ``run`` and ``par`` are in the disk cache (numba's index files beside the source), i.e.
-    unless using it costs no compilation."""
-    src = _source(si, sf, nq, root_out, True)
+def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: int) -> Any:
+    """The generated module (function ``run(q, out, c0, c1)``, releasing the GIL, and ``CHUNK``) or None
+    (planar/floating joints), loaded from the disk cache when it is there."""
+    src = _source(si, sf, nq, all_links, root_pos, True)
     if src is None:
         return None
     key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
     if key in _MODULES:
         return _MODULES[key]
-    if only_cached:
-        d = _cache_dir()
-        pyc = None if d is None else d / "__pycache__"
-        if pyc is None or not ((d / f"k_{key}.py").exists()
-                               and all(any(pyc.glob(f"k_{key}.{fn}-*.nbi")) for fn in ("run", "par"))):
-            return None
-    d = _cache_dir()
+    d = cache_dir()
     name = f"kinetree_fk_kernel_{key}"
     if d is not None:
         path = d / f"k_{key}.py"
@@ -298,6 +289,6 @@ def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, root_out: bool, only_
         except OSError:
             sys.modules.pop(name, None)
     mod = types.ModuleType(name)
-    exec(compile(_source(si, sf, nq, root_out, False), f"<{name}>", "exec"), mod.__dict__)
+    exec(compile(_source(si, sf, nq, all_links, root_pos, False), f"<{name}>", "exec"), mod.__dict__)
     _MODULES[key] = mod
     return mod

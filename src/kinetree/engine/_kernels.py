@@ -1,4 +1,4 @@
-"""numba kernels of the fast FK (imported only by :mod:`kinetree.fk._fast`, never at ``import kinetree``).
+"""numba kernels of the compiled batched FK (imported only by :mod:`kinetree.engine._engine`, on first use).
 
 Configurations are processed in chunks of ``CHUNK``, the pose of every slot kept structure-of-arrays
 ``(12, CHUNK)`` (3×3 rotation row-major, then translation) so that each step is a loop over the
@@ -14,12 +14,12 @@ import math
 import numba as nb
 import numpy as np
 
-from kinetree.fk._fast_plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING,
+from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING,
                                     I_AXIS, I_CHILD, I_MOTION, I_OUT, I_PARENT, I_PERM, I_SRC0, I_SRC1,
                                     I_SRC2, I_START, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED,
                                     REV_GENERAL)
 
-__all__ = ["CHUNK", "fk_parallel", "fk_serial", "sincos_array"]
+__all__ = ["CHUNK", "fk_range", "fk_serial", "sincos_array"]
 
 CHUNK = 128
 _EXP = 0x7FF0000000000000
@@ -179,7 +179,7 @@ def _apply_general(A, m, n):  # noqa: ANN001, ANN202
 
 
 @_jit
-def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_out, bad):  # noqa: ANN001, ANN202
+def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_pos, bad):  # noqa: ANN001, ANN202
     nq = q.shape[1]
     top = 0  # the largest exponent field: all ones only for inf and nan (integer max vectorises)
     for j in range(b0 * nq, (b0 + n) * nq):
@@ -234,9 +234,9 @@ def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_out, bad):  # noqa:
                 out[b, lo, 2, 0], out[b, lo, 2, 1], out[b, lo, 2, 2], out[b, lo, 2, 3] = A[6, i], A[7, i], A[8, i], A[11, i]
                 out[b, lo, 3, 0] = out[b, lo, 3, 1] = out[b, lo, 3, 2] = 0.0
                 out[b, lo, 3, 3] = 1.0
-    if root_out:
+    if root_pos >= 0:
         for i in range(n):
-            o = out[b0 + i, 0]
+            o = out[b0 + i, root_pos]
             for rr in range(4):
                 for cc in range(4):
                     o[rr, cc] = 1.0 if rr == cc else 0.0
@@ -244,7 +244,10 @@ def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_out, bad):  # noqa:
 
 
 @_jit
-def _run(q, si, sf, n_slots, out, root_out, c0, c1):  # noqa: ANN001, ANN202
+def fk_range(q, si, sf, n_slots, out, root_pos, c0, c1):  # noqa: ANN001, ANN201
+    """FK of the configurations of chunks ``c0 … c1 − 1`` of ``q (B, nq)`` into ``out (B, L, 4, 4)``
+    (``root_pos`` ≥ 0: the root's identity goes to that output); 0 or an error code. Releases the GIL:
+    :mod:`kinetree.engine._threads` runs ranges of one batch on several threads."""
     B = q.shape[0]
     qbits = q.reshape(-1).view(np.int64)
     bad = np.zeros(1, dtype=np.int64)
@@ -256,24 +259,11 @@ def _run(q, si, sf, n_slots, out, root_out, c0, c1):  # noqa: ANN001, ANN202
     err = 0
     for c in range(c0, c1):
         b0 = c * CHUNK
-        err |= _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_out, bad)
+        err |= _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_pos, bad)
     return err
 
 
 @_jit
-def fk_serial(q, si, sf, n_slots, out, root_out):  # noqa: ANN001, ANN201
+def fk_serial(q, si, sf, n_slots, out, root_pos):  # noqa: ANN001, ANN201
     """FK of every configuration in ``q (B, nq)`` into ``out (B, L, 4, 4)``, one thread; 0 or an error code."""
-    return _run(q, si, sf, n_slots, out, root_out, 0, (q.shape[0] + CHUNK - 1) // CHUNK)
-
-
-@nb.njit(cache=True, parallel=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
-def fk_parallel(q, si, sf, n_slots, out, root_out, n_tasks):  # noqa: ANN001, ANN201
-    """As :func:`fk_serial`, the chunks split into ``n_tasks`` runs spread over numba's threads."""
-    n_chunks = (q.shape[0] + CHUNK - 1) // CHUNK
-    errs = np.zeros(n_tasks, dtype=np.int64)
-    for t in nb.prange(n_tasks):
-        errs[t] = _run(q, si, sf, n_slots, out, root_out, t * n_chunks // n_tasks, (t + 1) * n_chunks // n_tasks)
-    err = 0
-    for t in range(n_tasks):
-        err |= errs[t]
-    return err
+    return fk_range(q, si, sf, n_slots, out, root_pos, 0, (q.shape[0] + CHUNK - 1) // CHUNK)

@@ -1,4 +1,4 @@
-"""The compiled one-configuration path (:mod:`kinetree.fk._fast_single`) against the exact reference:
+"""The compiled one-configuration path (:mod:`kinetree.engine._single`) against the exact reference:
 every bundled and corpus robot (all links, leaves, the root; angles within limits, large and huge),
 every joint type with mimic, what falls back to the general path, errors, pickling, auto dispatch."""
 
@@ -14,12 +14,11 @@ import pytest
 
 import kinetree
 from kinetree import ConfigurationError
-from kinetree.fk import _fast
 from kinetree.joints import JointType
 from kinetree.robots import BUNDLED, bundled_path
 
 from tests.conftest import CORPUS, corpus_id
-from tests.fk.test_fast import SKIP, TOL, _random_q, _robot_all_types
+from tests.engine.test_compiled import SKIP, TOL, _random_q, _robot_all_types
 
 pytest.importorskip("numba")
 
@@ -27,13 +26,13 @@ pytest.importorskip("numba")
 @pytest.fixture(autouse=True)
 def _no_batched_kernels(monkeypatch):
     """Every one-configuration call here must take the single kernels, never the batched ones."""
-    from kinetree.fk import _fast_kernels
+    from kinetree.engine import _kernels
 
     def refuse(*args):
         raise AssertionError("a batched kernel ran for one configuration")
 
-    monkeypatch.setattr(_fast_kernels, "fk_serial", refuse)
-    monkeypatch.setattr(_fast_kernels, "fk_parallel", refuse)
+    monkeypatch.setattr(_kernels, "fk_serial", refuse)
+    monkeypatch.setattr(_kernels, "fk_range", refuse)
 
 
 def _configs(robot, seed: int) -> list[np.ndarray]:
@@ -82,14 +81,10 @@ def test_inputs_the_kernel_cannot_take_go_the_general_way():
     robot = kinetree.load(bundled_path("lecture_chain"))
     q = _random_q(robot, 13, 1)[0]
     ref = robot.fk(q, method="reference")
-    robot.fk(q, method="fast")  # builds the single call
-    one = robot.__dict__["_fk_single"][None]
-    assert one(q.tolist()) is None and one(q.astype(np.float32)) is None and one(q[None]) is None
-    assert one(q.astype(">f8")) is None  # same values, another byte order
     for variant in (q.tolist(), q.astype(np.float32), q.astype(">f8"), np.repeat(q, 2)[::2]):
         assert np.max(np.abs(robot.fk(variant) - ref)) <= 1e-6  # float32 input rounds q
     strided = np.repeat(q, 2)[::2]  # a float64 view with stride 16: the kernel takes any stride
-    assert np.max(np.abs(one(strided) - ref)) <= TOL
+    assert np.max(np.abs(robot.fk(strided) - ref)) <= TOL
     out = np.full(ref.shape, np.nan)
     assert robot.fk(q, out=out) is out and np.max(np.abs(out - ref)) <= TOL
     with pytest.raises(ConfigurationError, match="out must be"):
@@ -135,31 +130,3 @@ def test_extreme_quaternions_and_out_overlapping_q():
         shared = out.reshape(-1)[offset:offset + robot.nq]  # q is a view into out
         shared[:] = q
         assert np.max(np.abs(robot.fk(shared, out=out) - robot.fk(q, method="reference"))) <= TOL
-
-
-def test_pickled_robot_leaves_the_compiled_calls_behind():
-    robot = kinetree.load(bundled_path("scara"))
-    q = _random_q(robot, 15, 1)[0]
-    T = robot.fk(q, method="fast")
-    assert "_fk_single" in robot.__dict__
-    copy = pickle.loads(pickle.dumps(robot))
-    assert not any(k.startswith("_fk_") for k in copy.__dict__)
-    assert np.max(np.abs(copy.fk(q) - T)) <= TOL
-
-
-def test_auto_switches_after_many_reference_calls():
-    code = ("import sys, numpy as np, kinetree\n"
-            "from kinetree.fk import _fast\n"
-            "from kinetree.robots import bundled_path\n"
-            "r = kinetree.load(bundled_path('planar_3r'))\n"
-            "q = np.array([0.3, -0.5, 0.8])\n"
-            "for _ in range(_fast.AUTO_AFTER_CONFIGS): r.fk(q)\n"
-            "print('numba' in sys.modules, '_fk_single' in r.__dict__)\n"
-            "T = r.fk(q)\n"
-            "print('numba' in sys.modules, r.__dict__['_fk_single'][None] is not None)\n"
-            "print(float(np.abs(T - r.fk(q, method='reference')).max()))\n")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    lines = result.stdout.split("\n")
-    assert lines[:2] == ["False False", "True True"]
-    assert float(lines[2]) <= TOL
-    assert _fast.AUTO_AFTER_CONFIGS <= 5000  # the reference's ≈ 0.2 ms a call has then paid the switch

@@ -12,7 +12,7 @@ import pytest
 
 import kinetree
 from kinetree import ConfigurationError, KinetreeError
-from kinetree.fk import _fast
+from kinetree.engine import _dispatch, _engine
 from kinetree.joints import Joint, JointType, Mimic
 from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
@@ -66,7 +66,7 @@ def test_corpus(path):
 
 def test_parallel_kernel_and_batch_shapes():
     robot = kinetree.load(next(p for p in CORPUS if corpus_id(p) == "panda_description/urdf/panda.urdf"))
-    q = _random_q(robot, 7, 3 * (_fast.PARALLEL_MIN_BATCH + 41)).reshape(3, -1, robot.nq)  # parallel, ragged tail
+    q = _random_q(robot, 7, 3 * (_engine.PARALLEL_MIN_BATCH + 41)).reshape(3, -1, robot.nq)  # parallel, ragged tail
     _check(robot, q, links=["panda_hand", "panda_link4"])
     assert robot.fk(q[:, :0], method="fast").shape == (3, 0, len(robot.link_names), 4, 4)
 
@@ -78,7 +78,7 @@ def test_huge_angles_use_libm():
 
 
 def test_sincos_polynomial_accuracy():
-    from kinetree.fk._fast_kernels import sincos_array
+    from kinetree.engine._kernels import sincos_array
 
     x = np.concatenate([np.random.default_rng(0).uniform(-1e5, 1e5, 200_000),
                         np.arange(-400, 400) * (np.pi / 2), [0.0, -0.0, 1e-300, 5e-324]])
@@ -161,24 +161,11 @@ def test_invalid_configurations_raise_as_reference():
 def test_without_numba_falls_back_to_reference(monkeypatch):
     robot = kinetree.load(bundled_path("scara"))
     q = _random_q(robot, 8, 300)
-    monkeypatch.setattr(_fast, "_available", False)
-    assert not _fast.use_fast(robot, 10**6)
+    monkeypatch.setattr(_engine, "_available", [False])
     assert np.array_equal(robot.fk(q), robot.fk(q, method="reference"))  # auto: the reference itself
+    assert np.array_equal(robot.fk(q[0]), robot.fk(q[0], method="reference"))
     with pytest.raises(KinetreeError, match=r"kinetree\[fast\]"):
         robot.fk(q, method="fast")
-
-
-def test_auto_dispatch_by_size_keeps_single_calls_light():
-    code = ("import sys, numpy as np, kinetree\n"
-            "from kinetree.robots import bundled_path\n"
-            "r = kinetree.load(bundled_path('planar_3r'))\n"
-            "for _ in range(20): r.fk(np.zeros(3))\n"
-            "r.fk(np.zeros((5, 3)))\n"
-            "print('numba' in sys.modules)\n"
-            "r.fk(np.zeros((100, 3)))\n"
-            "print('numba' in sys.modules)\n")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert result.stdout.split() == ["False", "True"]
 
 
 def test_a_robot_is_freed_with_its_compiled_plan():
@@ -193,3 +180,33 @@ def test_a_robot_is_freed_with_its_compiled_plan():
     del robot
     gc.collect()
     assert alive() is None  # the plan cache is weak-keyed: nothing in it may hold the robot
+
+
+def test_the_suite_compiles_into_a_temporary_cache():
+    import tempfile
+    from pathlib import Path
+
+    from kinetree.engine._codegen import cache_dir
+
+    tmp = Path(tempfile.gettempdir()).resolve()
+    assert tmp in cache_dir().resolve().parents
+    import numba
+
+    assert tmp in Path(numba.config.CACHE_DIR).resolve().parents
+
+
+def test_a_robot_stays_a_plain_value():
+    import pickle
+
+    robot = kinetree.load(bundled_path("scara"))
+    q = _random_q(robot, 15, 1)[0]
+    before = set(robot.__dict__)
+    T = robot.fk(q, method="fast")
+    robot.fk(q[None].repeat(3000, 0))
+    robot.fk(q, "tool")
+    from functools import cached_property
+
+    derived = {name for name, v in vars(Robot).items() if isinstance(v, cached_property)}
+    assert set(robot.__dict__) - before <= derived  # memoised derivations only: no compiled state, no counters
+    copy = pickle.loads(pickle.dumps(robot))
+    assert np.array_equal(copy.fk(q), T)

@@ -1,5 +1,5 @@
-"""The per-robot generated kernels (:mod:`kinetree.fk._fast_codegen`) against the exact reference:
-forced on for every batch size, bundled robots (every link), corpus robots (leaves), general axes and
+"""The per-robot generated kernels (:mod:`kinetree.engine._codegen`, ``kinetree.compile(..., generated=True)``)
+against the exact reference: for every batch size, bundled robots (every link), corpus robots (leaves), general axes and
 mimic, large angles (the generic fallback), non-finite q, the disk cache in a fresh process."""
 
 from __future__ import annotations
@@ -8,19 +8,20 @@ import os
 import subprocess
 import sys
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import kinetree
 from kinetree import ConfigurationError
-from kinetree.fk import _fast
+from kinetree.engine import _engine
 from kinetree.joints import Joint, JointType, Mimic
 from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
 
 from tests.conftest import CORPUS, corpus_id
-from tests.fk.test_fast import TOL, T, _check, _random_q
+from tests.engine.test_compiled import TOL, T, _random_q
 
 pytest.importorskip("numba")
 
@@ -28,14 +29,18 @@ CORPUS_SAMPLE = ("panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_r
                  "talos_data/robots/talos_reduced.urdf")
 
 
-@pytest.fixture(autouse=True)
-def _always_generated(monkeypatch):
-    monkeypatch.setattr(_fast, "GENERATED_MIN_BATCH", 0)
-    monkeypatch.setattr(_fast, "GENERATED_BUILD_ON_USE", True)
+def _check(robot: Robot, q: np.ndarray, links=None) -> None:
+    """Generated engines (all links, and each of ``links``) against the reference."""
+    ref = robot.fk(q, method="reference")
+    engine = kinetree.compile(robot, generated=True)
+    assert np.max(np.abs(engine.fk(q) - ref), initial=0.0) <= TOL
+    for link in links if links is not None else robot.link_names:
+        one = kinetree.compile(robot, link, generated=True).fk(q)
+        assert np.max(np.abs(one - ref[..., robot.link_index(link), :, :]), initial=0.0) <= TOL, link
 
 
 def _uses_generated(robot: Robot, link: str | None) -> bool:
-    return _fast.plan_for(robot).__dict__.get("_generated", {}).get(link) is not None
+    return kinetree.compile(robot, link, generated=True).uses_generated
 
 
 @pytest.mark.parametrize("name", list(BUNDLED))
@@ -50,11 +55,11 @@ def test_bundled_robots_every_link(name):
 def test_corpus_sample(cid):
     path = next(p for p in CORPUS if corpus_id(p) == cid)
     robot = kinetree.load(path, strict=False)
-    q = _random_q(robot, zlib.crc32(cid.encode()), 3 * _fast.PARALLEL_MIN_BATCH + 77)  # parallel + ragged tail
+    q = _random_q(robot, zlib.crc32(cid.encode()), 3 * _engine.PARALLEL_MIN_BATCH + 77)  # parallel + ragged tail
     leaves = [link for link in robot.link_names if not robot.children(link)]
     _check(robot, q, links=leaves[:3] + [robot.root_link])
     _check(robot, q[:5].reshape(5, 1, -1), links=leaves[:1])
-    small = len(robot.joints) <= _fast.GENERATED_MAX_STEPS  # Talos' 59 joints: the generic kernels
+    small = len(robot.joints) <= _engine.GENERATED_MAX_STEPS  # Talos' 59 joints: the generic kernels
     assert _uses_generated(robot, None) == small and _uses_generated(robot, leaves[0])
 
 
@@ -81,7 +86,7 @@ def test_general_axes_and_mimic():
 
 
 def test_planar_and_floating_use_the_generic_kernels():
-    from tests.fk.test_fast import _robot_all_types
+    from tests.engine.test_compiled import _robot_all_types
 
     robot = _robot_all_types()
     q = _random_q(robot, 3, 50)
@@ -99,40 +104,42 @@ def test_huge_angles_and_non_finite():
         bad = q.copy()
         bad[3000, 0] = bad_value
         with pytest.raises(ConfigurationError, match="non-finite"):
-            robot.fk(bad, method="fast")
+            kinetree.compile(robot, generated=True).fk(bad)
         with pytest.raises(ConfigurationError, match="non-finite"):
-            robot.fk(bad[2990:3010], robot.link_names[-1], method="fast")
+            kinetree.compile(robot, robot.link_names[-1], generated=True).fk(bad[2990:3010])
 
 
 def test_out_parameter():
     robot = kinetree.load(bundled_path("scara"))
     q = _random_q(robot, 5, 3000)
     out = np.full((3000, len(robot.link_names), 4, 4), np.nan)
-    assert robot.fk(q, out=out, method="fast") is out
+    assert kinetree.compile(robot, generated=True).fk(q, out=out) is out
     assert np.max(np.abs(out - robot.fk(q, method="reference"))) <= TOL
 
 
 def test_disk_cache_fresh_process(tmp_path):
     code = ("import numpy as np, kinetree\n"
             "from kinetree.robots import bundled_path\n"
+            "from kinetree.engine import _codegen\n"
             "r = kinetree.load(bundled_path('planar_3r'))\n"
             "q = np.random.default_rng(0).uniform(-3, 3, (5000, 3))\n"
-            "link = 'link3' if 'link3' in r.link_names else r.link_names[-1]\n"
-            "a = r.fk(q, link)  # a big batch: the generated kernel only if already in the disk cache\n"
-            "from kinetree.fk import _fast, warm_up\n"
-            "print(_fast.plan_for(r)._generated.get(link) is not None)\n"
-            "warm_up(r, link)\n"
-            "print(_fast.plan_for(r)._generated.get(link) is not None)\n"
-            "print(float(np.abs(r.fk(q, link) - a).max()) <= 1e-12)\n")
-    env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path))
+            "a = r.fk(q, 'link3')\n"
+            "engine = kinetree.compile(r, 'link3', generated=True)\n"
+            "print(len(_codegen._MODULES))\n"
+            "engine.warm_up()\n"
+            "print(len(_codegen._MODULES), engine.uses_generated)\n"
+            "print(float(np.abs(engine.fk(q) - a).max()) <= 1e-12)\n")
+    env = dict(os.environ, KINETREE_CACHE_DIR=str(tmp_path / "kernels"))
     runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
             for _ in range(2)]
-    assert runs[0].stdout.split() == ["False", "True", "True"]  # compiled by warm_up, not by the call
-    assert runs[1].stdout.split() == ["True", "True", "True"]  # the next process loads it from the cache
-    assert list((tmp_path / "kinetree" / "kernels").glob("k_*.py"))
+    assert runs[0].stdout.split() == ["0", "1", "True", "True"]  # built by warm_up, not by compile
+    assert runs[1].stdout.split() == ["0", "1", "True", "True"]
+    assert list((tmp_path / "kernels").glob("k_*.py"))
+    numba_cache = Path(os.environ.get("NUMBA_CACHE_DIR") or tmp_path / "kernels" / "__pycache__")
+    assert list(numba_cache.rglob("k_*.nbi"))  # numba's index: the next process loads the compiled code
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
-    env["XDG_CACHE_HOME"] = str(ro / "sub")  # no disk cache: warm_up builds in memory
+    env["KINETREE_CACHE_DIR"] = str(ro / "sub")  # no disk cache: warm_up builds in memory
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.split() == ["False", "True", "True"]
+    assert out.stdout.split() == ["0", "1", "True", "True"]

@@ -1,0 +1,16 @@
+"""The kinematics engine over a robot's array form: the reference FK and the compiled kernels.
+
+``kinetree.compile(robot, link)`` gives an :class:`Engine`, the compiled state a control or optimisation
+loop holds (``engine.fk(q, out=buf)``); ``Robot.fk`` dispatches here by the rule of docs/conventions.md
+("FK paths"). Below the model: this package reads :class:`KinematicArrays` and never a ``Robot``'s
+internals. numba is imported when an engine is made, never when this package is.
+"""
+
+from kinetree._lazy import lazy_exports
+from kinetree.engine._arrays import KinematicArrays
+from kinetree.engine._dispatch import FKMethod, forward_kinematics
+
+__all__ = ["Engine", "FKMethod", "KinematicArrays", "compile", "forward_kinematics"]
+
+__getattr__, __dir__ = lazy_exports(__name__, {"Engine": "kinetree.engine._engine",
+                                               "compile": "kinetree.engine._engine"})

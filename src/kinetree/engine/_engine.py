@@ -1,0 +1,227 @@
+"""The compiled kinematics engine: ``kinetree.compile(robot, link)``, an object the caller holds.
+
+An :class:`Engine` owns everything compiled FK of one robot and one target (a link, a list of links, or
+every link) needs: the plan built from the robot's array form, the generic numba kernels (compiled once for
+all robots, cached on disk) and, with ``generated=True``, the robot's generated straight-line kernel. Its
+results depend only on the engine and ``q``: the same code runs for a configuration whatever the batch
+size, the number of threads, earlier calls or the state of the disk cache. numba is imported when an
+engine is made, never at ``import kinetree``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from kinetree._errors import ConfigurationError, KinetreeError
+from kinetree.engine._arrays import KinematicArrays
+from kinetree.engine._plan import plan_steps
+from kinetree.engine._reference import check_configuration, check_out, reference_fk
+from kinetree.engine._threads import available_cores, run_tasks
+
+__all__ = ["Engine", "GENERATED_MAX_STEPS", "PARALLEL_MIN_BATCH", "compile", "numba_available"]
+
+#: Batches at least this large run on several threads (smaller ones: the thread hand-off costs more).
+PARALLEL_MIN_BATCH = 2048
+#: ``generated=True`` builds a generated kernel only for plans of at most this many steps, without planar
+#: or floating joints (numba's compile time grows faster than the code); others keep the generic kernels.
+GENERATED_MAX_STEPS = 32
+_TASKS_PER_THREAD = 8  # more tasks than threads: a descheduled thread holds up one small task, not a share
+
+_available: list[bool] = []
+
+
+def numba_available() -> bool:
+    """Whether numba is installed (looked up once, without importing it)."""
+    if not _available:
+        from importlib.util import find_spec
+
+        _available.append(find_spec("numba") is not None)
+    return _available[0]
+
+
+def _require_numba(what: str) -> None:
+    if not numba_available():
+        raise KinetreeError(f"{what} needs numba: pip install \"kinetree[fast]\"")
+
+
+def _entry_point(kernel: Any) -> Any:
+    """The compiled entry point of an eagerly compiled kernel, without the dispatcher's type
+    resolution: callers must pass exactly its signature's types."""
+    try:
+        return kernel.overloads[kernel.signatures[0]].entry_point
+    except (AttributeError, IndexError, KeyError):  # another numba: the dispatcher itself
+        return kernel
+
+
+_F64 = np.dtype(np.float64)
+_ndarray, _empty = np.ndarray, np.empty
+
+
+class Engine:
+    """Compiled FK of ``arrays`` (a robot's array form) for one target; make it with :func:`compile`.
+
+    ``engine.fk(q, out=None)``: ``q (nq,)`` or ``(*batch, nq)`` → ``(*batch, 4, 4)`` for one link,
+    ``(*batch, len(links), 4, 4)`` for a list of links, ``(*batch, n_links, 4, 4)`` for every link;
+    poses ``T_root_link`` as ``Robot.fk``. Immutable and picklable (unpickling rebuilds the kernels).
+    """
+
+    __slots__ = ("arrays", "link", "links", "generated", "threads", "_target", "_si", "_sf", "_n_slots",
+                 "_root_pos", "_tail", "_shape_q", "_kernels", "_single", "_gen")
+
+    def __init__(self, arrays: KinematicArrays, link: str | None = None, links: Sequence[str] | None = None,
+                 generated: bool = False, threads: int | None = None) -> None:
+        _require_numba("kinetree.compile (compiled kinematics)")
+        if link is not None and links is not None:
+            raise ConfigurationError(f"give link={link!r} or links=[...], not both")
+        if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+            raise ConfigurationError(f"threads must be a positive integer or None (every core), got {threads!r}")
+        if links is not None:
+            if isinstance(links, str):
+                raise ConfigurationError(f"links must be a sequence of link names, got the string {links!r}; "
+                                         f"use link={links!r} for one link")
+            links = tuple(links)
+            target: Any = tuple(arrays.link_index(name) for name in links)
+            n_out: int | None = len(links)
+        elif link is not None:
+            target, n_out = arrays.link_index(link), None
+        else:
+            target, n_out = None, arrays.n_links
+        si, sf, n_slots, root_pos = plan_steps(arrays, target)
+        from kinetree.engine import _kernels, _single
+
+        set_ = object.__setattr__
+        for name, value in (("arrays", arrays), ("link", link), ("links", links), ("generated", bool(generated)),
+                            ("threads", threads or available_cores()), ("_target", target), ("_si", si),
+                            ("_sf", sf), ("_n_slots", n_slots), ("_root_pos", root_pos),
+                            ("_tail", (4, 4) if n_out is None else (n_out, 4, 4)), ("_shape_q", (arrays.nq,)),
+                            ("_kernels", _kernels), ("_gen", []),
+                            ("_single", None if isinstance(target, tuple) else _entry_point(
+                                _single.fk_one_all if target is None else _single.fk_one_link))):
+            set_(self, name, value)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Engine is immutable: cannot set {name!r}; compile another one")
+
+    def __reduce__(self) -> tuple:
+        return (Engine, (self.arrays, self.link, self.links, self.generated, self.threads))
+
+    def __repr__(self) -> str:
+        target = (f"link={self.link!r}" if self.link is not None else
+                  f"links={list(self.links)!r}" if self.links is not None else "all links")
+        return (f"Engine({self.arrays.name!r}, {target}, generated={self.generated}, threads={self.threads}, "
+                f"steps={len(self._si)})")
+
+    @property
+    def uses_generated(self) -> bool:
+        """Whether batches run a generated kernel: ``generated=True`` and a plan it can take (at most
+        ``GENERATED_MAX_STEPS`` steps, no planar or floating joint)."""
+        return self._generated() is not None
+
+    def fk(self, q: Any, out: np.ndarray | None = None) -> np.ndarray:
+        """Base-frame poses of the engine's target for ``q (*batch, nq)``; ``out`` (a writeable,
+        C-contiguous float64 array of the result's shape) is filled and returned."""
+        one = self._single
+        if one is None:
+            return self._batch(q, out)
+        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape_q):
+            if type(q) is _ndarray and q.ndim >= 2:
+                return self._batch(q, out)
+            q = check_configuration(self.arrays, q)  # a list, another dtype or byte order: float64 (nq,)
+            if q.ndim != 1:
+                return self._batch(q, out)
+        # q: exactly the entry point's types now (it does not check them itself); out likewise
+        if out is None:
+            out = _empty(self._tail)
+        elif not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._tail
+                  and out.flags.c_contiguous and out.flags.writeable):
+            check_out(out, self._tail)  # raises unless a valid array of a subclass: computed, then copied
+            out[...] = self.fk(q)
+            return out
+        if one(q, self._si, self._sf, out):  # non-finite q, a zero or extreme quaternion
+            out[...] = reference_fk(self.arrays, q, self._reference_target())
+        return out
+
+    def warm_up(self) -> "Engine":
+        """Compile now (or load from the disk cache) every kernel this engine's calls use, the
+        generated one included, so that no later call pays a compilation; returns the engine."""
+        q = np.zeros((1, self.arrays.nq))
+        self._batch(q, None)
+        self.fk(q[0])
+        return self
+
+    # ----- batches -----------------------------------------------------------------------------
+    def _reference_target(self) -> Any:
+        return self._target if not isinstance(self._target, tuple) else None
+
+    def _reference(self, q: np.ndarray) -> np.ndarray:
+        T = reference_fk(self.arrays, q, self._reference_target())
+        if isinstance(self._target, tuple):
+            T = T[..., list(self._target), :, :]
+        return T
+
+    def _batch(self, q: Any, out: np.ndarray | None) -> np.ndarray:
+        nq = self.arrays.nq
+        if not (type(q) is np.ndarray and q.dtype == np.float64 and q.ndim >= 1 and q.shape[-1] == nq):
+            q = check_configuration(self.arrays, q)
+        batch = q.shape[:-1]
+        shape = batch + self._tail
+        out = np.empty(shape) if out is None else check_out(out, shape)
+        B = math.prod(batch)
+        if B == 0:
+            return out
+        if q.ndim == 2 and q.flags.c_contiguous and q.flags.writeable:
+            q2 = q
+        else:  # a copy: a read-only or strided q would be another numba type, so another compilation
+            q2 = np.array(q, dtype=np.float64, order="C").reshape(B, nq)
+        out4 = out.reshape((B,) + self._tail) if len(self._tail) == 3 else out.reshape(B, 1, 4, 4)
+        threads = self.threads if B >= PARALLEL_MIN_BATCH else 1
+        err = 2
+        gen = self._generated()
+        if gen is not None:
+            run = gen.run
+            err = _split(lambda c0, c1: run(q2, out4, c0, c1), B, gen.CHUNK, threads)
+        if err == 2:  # no generated kernel, or an angle beyond its polynomial's range: the generic kernels
+            fk_range, si, sf, n_slots, root_pos = self._kernels.fk_range, self._si, self._sf, self._n_slots, self._root_pos
+            err = _split(lambda c0, c1: fk_range(q2, si, sf, n_slots, out4, root_pos, c0, c1), B,
+                         self._kernels.CHUNK, threads)
+        if err:  # non-finite q, a zero or extreme quaternion: the reference's result, or its exact error
+            out[...] = self._reference(q)
+        return out
+
+    def _generated(self) -> Any:
+        """The generated kernel module, built on first use (None: not asked for, or not possible)."""
+        if not self.generated:
+            return None
+        if not self._gen:
+            mod = None
+            if len(self._si) <= GENERATED_MAX_STEPS and self.arrays.nq:
+                from kinetree.engine._codegen import kernel_module
+
+                mod = kernel_module(self._si, self._sf, self.arrays.nq, self._target is None, self._root_pos)
+            self._gen.append(mod)
+        return self._gen[0]
+
+
+def _split(run: Any, B: int, chunk: int, threads: int) -> int:
+    """``run(c0, c1)`` over the chunks of a batch of ``B``, as tasks on up to ``threads`` threads."""
+    n_chunks = (B + chunk - 1) // chunk
+    if threads <= 1:
+        return run(0, n_chunks)
+    n_tasks = min(n_chunks, _TASKS_PER_THREAD * threads)
+    return run_tasks(lambda t: run(t * n_chunks // n_tasks, (t + 1) * n_chunks // n_tasks), n_tasks, threads)
+
+
+def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001
+            generated: bool = False, threads: int | None = None) -> Engine:
+    """The compiled FK engine of ``robot`` for ``link`` (None: every link) or ``links=[...]``.
+
+    ``generated=True``: batches run the robot's generated straight-line kernel (the fastest; built on the
+    first batched call or by ``engine.warm_up()``, then loaded from the disk cache by later processes;
+    plans of at most ``GENERATED_MAX_STEPS`` steps without planar/floating joints, else the generic
+    kernels). ``threads``: batches of ``PARALLEL_MIN_BATCH`` or more run on this many threads (default:
+    every core this process may use). Needs numba (``pip install "kinetree[fast]"``).
+    """
+    return Engine(robot.arrays, link, links, generated, threads)
