@@ -13,7 +13,7 @@ SRC = Path(urdf.__file__).parent
 
 EXPECTED = {
     "JOINT_TYPES", "Box", "Calibration", "Capsule", "Collision", "Cylinder", "Dynamics", "Extra", "Geometry",
-    "Inertia", "Inertial", "JointType", "Limit", "Material", "Mesh", "Mimic", "Origin", "SafetyController",
+    "Inertia", "Inertial", "UrdfJointType", "UrdfLimit", "Material", "Mesh", "UrdfMimic", "Origin", "SafetyController",
     "Sphere", "UrdfJoint", "UrdfLink", "UrdfRobot", "Visual", "check_urdf", "check_urdf_string",
     "parse_urdf_string", "read_urdf", "resolve_mesh_path", "find_package", "write_urdf", "urdf_to_string",
 }
@@ -23,7 +23,7 @@ def test_all_is_the_documented_surface():
     assert set(urdf.__all__) == EXPECTED
     for name in urdf.__all__:
         value = getattr(urdf, name)
-        if callable(value) and not name.isupper() and name not in ("Geometry", "JointType"):
+        if callable(value) and not name.isupper() and name not in ("Geometry", "UrdfJointType"):
             assert value.__doc__ and value.__doc__.strip(), name
 
 
@@ -33,7 +33,7 @@ def test_joint_types_are_the_spec_types():
 
 def test_read_urdf_documents_lenient_repairs():
     doc = urdf.read_urdf.__doc__
-    assert "strict=False" in doc and "Limit(0, 0, 0, 0)" in doc and "mimic" in doc
+    assert "strict=False" in doc and "UrdfLimit(0, 0, 0, 0)" in doc and "mimic" in doc
 
 
 def test_io_reexports_the_readers():

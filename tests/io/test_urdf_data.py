@@ -18,15 +18,15 @@ from kinetree.io.urdf import (
     Extra,
     Inertia,
     Inertial,
-    Limit,
     Material,
     Mesh,
-    Mimic,
     Origin,
     SafetyController,
     Sphere,
     UrdfJoint,
+    UrdfLimit,
     UrdfLink,
+    UrdfMimic,
     UrdfRobot,
     Visual,
     parse_urdf_string,
@@ -108,9 +108,9 @@ def test_every_element_is_read(full):
     assert full.links == (base, UrdfLink("arm"), UrdfLink("hand"))
     shoulder = UrdfJoint(
         "shoulder", "revolute", "base", "arm", Origin((0.0, 0.0, 1.0), (0.0, 0.0, 1.5)), (0.0, 0.0, 1.0),
-        Calibration(0.5, -0.5, 0.25), Dynamics(0.7, 0.1), Limit(-2.0, 2.0, 30.0, 1.5), None,
+        Calibration(0.5, -0.5, 0.25), Dynamics(0.7, 0.1), UrdfLimit(-2.0, 2.0, 30.0, 1.5), None,
         SafetyController(-1.9, 1.9, 15.0, 10.0))
-    wrist = UrdfJoint("wrist", "continuous", "arm", "hand", mimic=Mimic("shoulder", -2.0, 0.5))
+    wrist = UrdfJoint("wrist", "continuous", "arm", "hand", mimic=UrdfMimic("shoulder", -2.0, 0.5))
     assert full.joints == (shoulder, wrist)
     assert full.extras == () and full.diagnostics == ()
 
@@ -183,11 +183,11 @@ def test_defaults():
     assert j.origin == Origin((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)) and j.origin.line == 0  # absent
     assert j.axis == (1.0, 0.0, 0.0) and k.axis == (1.0, 0.0, 0.0)
     assert k.origin == Origin() and k.origin.line == 6  # present, empty
-    assert j.limit == Limit(0.0, 0.0, 1.0, 2.0)
+    assert j.limit == UrdfLimit(0.0, 0.0, 1.0, 2.0)
     assert j.dynamics == Dynamics(0.0, 0.0)
     assert j.calibration == Calibration(None, None, None)
     assert j.safety_controller == SafetyController(0.0, 0.0, 0.0, 1.0)
-    assert k.mimic == Mimic("j", 1.0, 0.0)
+    assert k.mimic == UrdfMimic("j", 1.0, 0.0)
     assert (j.mimic, k.calibration, k.dynamics, k.safety_controller) == (None, None, None, None)
     visual = robot.links[0].visuals[0]
     assert visual.name is None and visual.material is None and visual.origin == Origin()

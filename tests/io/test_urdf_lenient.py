@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from kinetree import URDFError
-from kinetree.io.urdf import Limit, Material, parse_urdf_string, read_urdf
+from kinetree.io.urdf import UrdfLimit, Material, parse_urdf_string, read_urdf
 
 from tests.io._urdf_helpers import END, ROBOT, doc, fixed, revolute
 
@@ -26,7 +26,7 @@ def test_missing_limit_becomes_zero_limit(kind):
     with pytest.raises(URDFError):
         parse_urdf_string(text)
     robot = lenient(text)
-    assert robot.joints[0].limit == Limit(0.0, 0.0, 0.0, 0.0)
+    assert robot.joints[0].limit == UrdfLimit(0.0, 0.0, 0.0, 0.0)
     (w,) = warnings_of(robot)
     assert w.line == 4 and "<limit>" in w.message and "lower=upper=effort=velocity=0" in w.message
 

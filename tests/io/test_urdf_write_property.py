@@ -23,15 +23,15 @@ from kinetree.io.urdf import (
     Extra,
     Inertia,
     Inertial,
-    Limit,
     Material,
     Mesh,
-    Mimic,
     Origin,
     SafetyController,
     Sphere,
     UrdfJoint,
+    UrdfLimit,
     UrdfLink,
+    UrdfMimic,
     UrdfRobot,
     Visual,
     parse_urdf_string,
@@ -156,11 +156,11 @@ def joints(draw, name: str, parent: str, child: str, earlier: list[UrdfJoint]) -
         axis = draw(vec3 | st.just((1.0, 0.0, 0.0)))
     if kind in NEEDS_LIMIT:
         lower, upper = sorted(draw(st.tuples(numbers, numbers)))
-        limit = Limit(lower, upper, draw(numbers), draw(numbers))
+        limit = UrdfLimit(lower, upper, draw(numbers), draw(numbers))
     else:
-        limit = draw(st.none() | st.builds(Limit, numbers, numbers, numbers, numbers))
+        limit = draw(st.none() | st.builds(UrdfLimit, numbers, numbers, numbers, numbers))
     leaders = [j.name for j in earlier if j.type in CAN_MIMIC]  # earlier joints only: no mimic loops
-    mimic = draw(st.none() | st.builds(Mimic, st.sampled_from(leaders), numbers, numbers)) if leaders else None
+    mimic = draw(st.none() | st.builds(UrdfMimic, st.sampled_from(leaders), numbers, numbers)) if leaders else None
     maybe = st.none() | numbers
     return UrdfJoint(
         name, kind, parent, child, draw(origins), axis,

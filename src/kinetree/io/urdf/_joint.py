@@ -11,10 +11,10 @@ from ._types import (
     Calibration,
     Dynamics,
     Extra,
-    Limit,
-    Mimic,
     SafetyController,
     UrdfJoint,
+    UrdfLimit,
+    UrdfMimic,
 )
 
 __all__ = ["JointRead", "read_joint"]
@@ -89,13 +89,13 @@ def read_joint(elem, report: Report) -> JointRead:
     elif kind in _NEEDS_LIMIT:
         report.repair(line, f"{what} of type {kind} has no <limit>; a {kind} joint needs "
                       "<limit effort velocity lower upper>", "using lower=upper=effort=velocity=0 (as urdfdom)")
-        limit = Limit()
+        limit = UrdfLimit()
     if (e := part("mimic")) is not None:
         leader = report.name(e, "joint", f"<mimic> of {what}")
         multiplier = report.number(e, "multiplier", 1.0)
         offset = report.number(e, "offset", 0.0)
         if leader is not None:
-            mimic = Mimic(leader, multiplier, offset, e.sourceline or 0)  # type: ignore[arg-type]
+            mimic = UrdfMimic(leader, multiplier, offset, e.sourceline or 0)  # type: ignore[arg-type]
             if kind in _JOINT_TYPES and kind not in CAN_MIMIC:
                 # real files do this (Talos grippers made fixed): the <mimic> has no effect on a
                 # joint without a coordinate, so it is kept in the data and ignored by the model
@@ -134,7 +134,7 @@ def _required_or_zero(e, attr: str, what: str, report: Report) -> float:
     return report.number(e, attr, 0.0)  # type: ignore[return-value]
 
 
-def _read_limit(e, what: str, kind: str | None, report: Report) -> Limit:
+def _read_limit(e, what: str, kind: str | None, report: Report) -> UrdfLimit:
     values = report.numbers(e, _LIMIT)
     if values is not None:
         lower, upper, effort, velocity = values
@@ -146,7 +146,7 @@ def _read_limit(e, what: str, kind: str | None, report: Report) -> Limit:
     if kind in _NEEDS_LIMIT and lower > upper:  # type: ignore[operator]
         report.error(e.sourceline, f'<limit> of {what}: lower="{e.get("lower")}" is greater than '
                      f'upper="{e.get("upper")}"; expected lower <= upper')
-    return Limit(lower, upper, effort, velocity, e.sourceline or 0)  # type: ignore[arg-type]
+    return UrdfLimit(lower, upper, effort, velocity, e.sourceline or 0)  # type: ignore[arg-type]
 
 
 def _read_safety(e, what: str, report: Report) -> SafetyController:

@@ -37,7 +37,7 @@ def read_urdf(source: PathLike, *, strict: bool = True, max_bytes: int = DEFAULT
     ``strict=False`` these repairable problems become warnings (kept in ``UrdfRobot.diagnostics``) and are
     repaired deterministically:
 
-    * revolute/prismatic joint without ``<limit>`` -> ``Limit(0, 0, 0, 0)`` (as urdfdom);
+    * revolute/prismatic joint without ``<limit>`` -> ``UrdfLimit(0, 0, 0, 0)`` (as urdfdom);
     * ``<limit>`` without ``effort`` or ``velocity``, ``<safety_controller>`` without ``k_velocity`` -> 0;
     * ``<mimic>`` naming an unknown joint or following a fixed/planar/floating joint -> the mimic is
       removed; the joint stays an independent joint (no joint is ever dropped);

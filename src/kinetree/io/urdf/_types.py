@@ -31,22 +31,22 @@ __all__ = [
     "Geometry",
     "Inertia",
     "Inertial",
-    "JointType",
-    "Limit",
     "Material",
     "Mesh",
-    "Mimic",
     "Origin",
     "SafetyController",
     "Sphere",
     "UrdfJoint",
+    "UrdfJointType",
+    "UrdfLimit",
     "UrdfLink",
+    "UrdfMimic",
     "UrdfRobot",
     "Visual",
 ]
 
 Vec3 = tuple[float, float, float]
-JointType = Literal["fixed", "revolute", "continuous", "prismatic", "planar", "floating"]
+UrdfJointType = Literal["fixed", "revolute", "continuous", "prismatic", "planar", "floating"]
 JOINT_TYPES: tuple[str, ...] = ("fixed", "revolute", "continuous", "prismatic", "planar", "floating")
 
 
@@ -245,7 +245,7 @@ class Dynamics:
 
 
 @_value_type
-class Limit:
+class UrdfLimit:
     """``<limit lower upper effort velocity>``: position bounds (rad or m, default 0), max |effort|, max |velocity|."""
 
     lower: float = 0.0
@@ -256,7 +256,7 @@ class Limit:
 
 
 @_value_type
-class Mimic:
+class UrdfMimic:
     """``<mimic joint multiplier offset>``: ``q_this = multiplier * q_joint + offset``."""
 
     joint: str
@@ -285,15 +285,15 @@ class UrdfJoint:
     """
 
     name: str
-    type: JointType
+    type: UrdfJointType
     parent: str
     child: str
     origin: Origin = IDENTITY
     axis: Vec3 = (1.0, 0.0, 0.0)
     calibration: Calibration | None = None
     dynamics: Dynamics | None = None
-    limit: Limit | None = None
-    mimic: Mimic | None = None
+    limit: UrdfLimit | None = None
+    mimic: UrdfMimic | None = None
     safety_controller: SafetyController | None = None
     extras: tuple[Extra, ...] = ()
     line: int = _line()
