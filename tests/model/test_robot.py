@@ -117,11 +117,11 @@ def test_invalid_trees_are_rejected(links, joints, message):
 
 
 def test_cycle_detected():
-    from kinetree.model import tree_topology
+    from kinetree.model import TreeProblemKind, tree_topology
 
     topo, problems = tree_topology(["a", "b", "c", "d"], [("j", "a", "b"), ("k", "c", "d"), ("l", "d", "c")])
     assert topo is None
-    assert [p.message for p in problems if "cycle" in p.message]
+    assert [p for p in problems if p.kind is TreeProblemKind.CYCLE and "cycle" in p.message]
     assert any(p.joint in ("k", "l") for p in problems)
 
 

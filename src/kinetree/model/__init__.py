@@ -1,13 +1,14 @@
 """The kinematic model: an immutable tree of links and joints in topological order."""
 
 from kinetree.model._robot import JointCoordinates, Robot, structure_problems
-from kinetree.model._topology import Topology, TreeProblem, mimic_problems, tree_topology
+from kinetree.model._topology import Topology, TreeProblem, TreeProblemKind, mimic_problems, tree_topology
 
 __all__ = [
     "JointCoordinates",
     "Robot",
     "Topology",
     "TreeProblem",
+    "TreeProblemKind",
     "mimic_problems",
     "structure_problems",
     "tree_topology",

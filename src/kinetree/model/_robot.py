@@ -38,12 +38,15 @@ def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> li
 
 
 def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
+    from kinetree.model._topology import TreeProblemKind
+
     leaders = {j.name: j.mimic.joint for j in joints if j.mimic is not None}
     problems = mimic_problems([j.name for j in joints], leaders)
     by_name = {j.name: j for j in joints}
     for follower, leader in leaders.items():
         if leader in by_name and not by_name[leader].type.can_mimic:
             problems.append(TreeProblem(
+                TreeProblemKind.UNMIMICKABLE_LEADER,
                 f"joint {follower!r} mimics joint {leader!r} of type {by_name[leader].type.value!r}; "
                 "a leader must be revolute, continuous or prismatic", joint=follower))
     return problems

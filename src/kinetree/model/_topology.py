@@ -5,19 +5,46 @@ Pure Python over names only, so that a reader can attach ``file:line`` to each p
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-__all__ = ["TreeProblem", "Topology", "mimic_problems", "tree_topology"]
+__all__ = ["TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
+
+
+class TreeProblemKind(enum.Enum):
+    """What is wrong, one member per check: locate and test a problem by its kind, never by its message."""
+
+    DUPLICATE_LINK = "duplicate_link"  # a link name given twice; ``link`` names it (once per repeat)
+    DUPLICATE_JOINT = "duplicate_joint"  # a joint name given twice; ``joint`` names it (once per repeat)
+    MISSING_PARENT_LINK = "missing_parent_link"  # ``joint``'s parent link does not exist
+    MISSING_CHILD_LINK = "missing_child_link"  # ``joint``'s child link does not exist
+    SAME_PARENT_AND_CHILD = "same_parent_and_child"  # ``joint`` joins a link to itself
+    TWO_PARENTS = "two_parents"  # ``joint`` is a second joint with the same child link
+    CYCLE = "cycle"  # joints form a cycle; ``joint`` is the one the message starts from
+    MULTIPLE_ROOTS = "multiple_roots"  # more than one link is no joint's child; ``link`` is the second
+    NO_LINKS = "no_links"  # the robot has no links (neither ``joint`` nor ``link`` is set)
+    MISSING_MIMIC_LEADER = "missing_mimic_leader"  # ``joint`` mimics a joint that does not exist
+    MIMIC_LOOP = "mimic_loop"  # mimic relations form a loop; ``joint`` is the one the message starts from
+    UNMIMICKABLE_LEADER = "unmimickable_leader"  # ``joint`` mimics a joint of a type without one coordinate
 
 
 @dataclass(frozen=True)
 class TreeProblem:
-    """One structural problem; ``joint`` or ``link`` names the element to blame."""
+    """One structural problem: its ``kind``, a message for people, and the element to blame.
 
+    ``joint`` or ``link`` names that element (see :class:`TreeProblemKind` for which one each kind sets).
+    """
+
+    kind: TreeProblemKind
     message: str
     joint: str | None = None
     link: str | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.kind, TreeProblemKind):
+            raise TypeError(f"TreeProblem kind must be a TreeProblemKind, got {self.kind!r}; kinds are: "
+                            + ", ".join(k.name for k in TreeProblemKind))
 
 
 @dataclass(frozen=True)
@@ -43,7 +70,8 @@ def tree_topology(
         seen: set[str] = set()
         for link in link_names:
             if link in seen:
-                problems.append(TreeProblem(f"duplicate link name {link!r}", link=link))
+                problems.append(TreeProblem(TreeProblemKind.DUPLICATE_LINK, f"duplicate link name {link!r}",
+                                            link=link))
             seen.add(link)
         unique = list(dict.fromkeys(link_names))
     joint_seen: set[str] = set()
@@ -51,21 +79,25 @@ def tree_topology(
     child_links: dict[str, list[str]] = {}  # parent link -> its children, in joint order
     for i, (name, parent, child) in enumerate(joints):
         if name in joint_seen:
-            problems.append(TreeProblem(f"duplicate joint name {name!r}", joint=name))
+            problems.append(TreeProblem(TreeProblemKind.DUPLICATE_JOINT, f"duplicate joint name {name!r}",
+                                        joint=name))
         joint_seen.add(name)
         if parent not in links or child not in links:
-            for role, link in (("parent", parent), ("child", child)):
+            for kind, role, link in ((TreeProblemKind.MISSING_PARENT_LINK, "parent", parent),
+                                     (TreeProblemKind.MISSING_CHILD_LINK, "child", child)):
                 if link not in links:
                     problems.append(TreeProblem(
-                        f"joint {name!r} names {role} link {link!r}, which does not exist", joint=name))
+                        kind, f"joint {name!r} names {role} link {link!r}, which does not exist", joint=name))
             continue
         if parent == child:
-            problems.append(TreeProblem(f"joint {name!r} joins link {parent!r} to itself", joint=name))
+            problems.append(TreeProblem(TreeProblemKind.SAME_PARENT_AND_CHILD,
+                                        f"joint {name!r} joins link {parent!r} to itself", joint=name))
             continue
         if child in parent_of:
             first = joints[parent_of[child]][0]
             problems.append(TreeProblem(
-                f"link {child!r} has two parents: joint {first!r} and joint {name!r}", joint=name))
+                TreeProblemKind.TWO_PARENTS, f"link {child!r} has two parents: joint {first!r} and joint {name!r}",
+                joint=name))
             continue
         parent_of[child] = i
         if parent in child_links:
@@ -101,15 +133,14 @@ def tree_topology(
         loop = path[path.index(up):]
         names = [joints[parent_of[x]][0] for x in reversed(loop)]
         problems.append(TreeProblem(
-            "joints form a cycle: " + " -> ".join(repr(j) for j in names), joint=names[0]))
+            TreeProblemKind.CYCLE, "joints form a cycle: " + " -> ".join(repr(j) for j in names), joint=names[0]))
     if len(roots) > 1:
         problems.append(TreeProblem(
-            f"more than one root link: {', '.join(repr(r) for r in roots)}; "
+            TreeProblemKind.MULTIPLE_ROOTS, f"more than one root link: {', '.join(repr(r) for r in roots)}; "
             "every link but one must be the child of a joint", link=roots[1]))
     if not link_names:
-        problems.append(TreeProblem("the robot has no links"))
-    elif not roots and not problems:
-        problems.append(TreeProblem("the robot has no root link"))
+        problems.append(TreeProblem(TreeProblemKind.NO_LINKS, "the robot has no links"))
+    # links but no root: every link has a parent, so walking up from any comes back round, a cycle (reported)
     if problems:
         return None, problems
     order = tuple(parent_of[link] for link in link_order[1:])
@@ -123,6 +154,7 @@ def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> 
     for follower, leader in leader_of.items():
         if leader not in known:
             problems.append(TreeProblem(
+                TreeProblemKind.MISSING_MIMIC_LEADER,
                 f"joint {follower!r} mimics joint {leader!r}, which does not exist", joint=follower))
     done: set[str] = set()
     for start in leader_of:
@@ -136,6 +168,7 @@ def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> 
         if node in on_path:  # walked back onto this walk: a loop (each loop is found once)
             loop = path[path.index(node):] + [node]
             problems.append(TreeProblem(
-                "mimic joints form a loop: " + " -> ".join(repr(j) for j in loop), joint=loop[0]))
+                TreeProblemKind.MIMIC_LOOP, "mimic joints form a loop: " + " -> ".join(repr(j) for j in loop),
+                joint=loop[0]))
         done.update(path)
     return problems
