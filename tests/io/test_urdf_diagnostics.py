@@ -76,6 +76,23 @@ def test_joint_naming_a_missing_link_is_reported_at_that_element(role):
     assert f"{role} link 'x'" in found[0].message
 
 
+def test_joint_naming_two_missing_links_reports_each_at_its_element():
+    text = doc(ROBOT, '<link name="a"/>', '<joint name="j" type="fixed">', '<parent link="x"/>',
+               '<child link="y"/>', "</joint>", END)
+    found = [(d.line, d.message) for d in errors(text)]
+    assert found == [(4, "joint 'j' names parent link 'x', which does not exist"),
+                     (5, "joint 'j' names child link 'y', which does not exist")]
+
+
+def test_missing_link_line_does_not_depend_on_the_joint_name():
+    # a joint named like a message: its line comes from the problem's kind, not from matching its text
+    name = "names child link"
+    text = doc(ROBOT, '<link name="a"/>', f'<joint name="{name}" type="fixed">', '<parent link="x"/>',
+               '<child link="a"/>', "</joint>", END)
+    (d,) = [d for d in errors(text) if "does not exist" in d.message]
+    assert d.line == 4 and "parent link 'x'" in d.message
+
+
 @pytest.mark.parametrize("role", ["parent", "child"])
 def test_missing_parent_or_child_element(role):
     other = "child" if role == "parent" else "parent"

@@ -10,7 +10,7 @@ from collections import defaultdict
 from dataclasses import replace
 from typing import Sequence
 
-from kinetree.model._topology import mimic_problems, tree_topology
+from kinetree.model._topology import TreeProblemKind, mimic_problems, tree_topology
 
 from ._joint import CAN_MIMIC, JointRead
 from ._report import Report
@@ -19,9 +19,16 @@ from ._types import JOINT_TYPES, Material, UrdfJoint, UrdfLink, Visual
 __all__ = ["check_mimics", "check_tree", "resolve_materials"]
 
 
+_LINK_OF = {  # a missing link is reported at the <parent>/<child> element that names it
+    TreeProblemKind.MISSING_PARENT_LINK: lambda read: (read.joint.parent, read.parent_line),
+    TreeProblemKind.MISSING_CHILD_LINK: lambda read: (read.joint.child, read.child_line),
+}
+_DUPLICATE = frozenset((TreeProblemKind.DUPLICATE_JOINT, TreeProblemKind.DUPLICATE_LINK))
+
+
 def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line: int,
                report: Report, *, unnamed_links: int = 0) -> None:
-    """Report every problem ``tree_topology`` finds, at the line of the element it names.
+    """Report every problem ``tree_topology`` finds, at the line of the element it names (by its kind).
 
     Links without a name (already reported) are left out of the tree.
     """
@@ -35,39 +42,31 @@ def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line
     by_joint: dict[str, list[JointRead]] = defaultdict(list)
     for read in reads:
         by_joint[read.joint.name].append(read)
-    seen_duplicate: dict[tuple[str, str], int] = defaultdict(int)
+    repeats: dict[tuple[TreeProblemKind, str], int] = defaultdict(int)
     for problem in problems:
-        message = problem.message
-        duplicate = message.startswith("duplicate ")
+        kind = problem.kind
+        nth = 0  # which element of that name: the k-th duplicate is reported at occurrence k (0 is the first)
+        if kind in _DUPLICATE:
+            key = (kind, problem.joint if kind is TreeProblemKind.DUPLICATE_JOINT else problem.link)
+            repeats[key] += 1
+            nth = repeats[key]
         if problem.joint is not None and problem.joint in by_joint:
             occurrences = by_joint[problem.joint]
-            index = 0
-            if duplicate:
-                seen_duplicate[("joint", problem.joint)] += 1
-                index = min(seen_duplicate[("joint", problem.joint)], len(occurrences) - 1)
-            read = occurrences[index]
+            read = occurrences[min(nth, len(occurrences) - 1)]
             line = read.joint.line
-            for role, link_line, link in (("parent", read.parent_line, read.joint.parent),
-                                          ("child", read.child_line, read.joint.child)):
-                if f"names {role} link" in message:
-                    if not link:  # the missing <parent>/<child> is already reported
-                        line = -1
-                    elif link_line:
-                        line = link_line
-            if line < 0:
-                continue
+            if kind in _LINK_OF:
+                link, link_line = _LINK_OF[kind](read)
+                if not link:
+                    continue  # the missing <parent>/<child> (or its link attribute) is already reported
+                line = link_line or line
         elif problem.link is not None and problem.link in link_lines:
             occurrences_l = link_lines[problem.link]
-            index = 0
-            if duplicate:
-                seen_duplicate[("link", problem.link)] += 1
-                index = min(seen_duplicate[("link", problem.link)], len(occurrences_l) - 1)
-            line = occurrences_l[index]
-        elif unnamed_links and not links:
-            continue  # "the robot has no links": it has, but none with a name (already reported)
+            line = occurrences_l[min(nth, len(occurrences_l) - 1)]
+        elif kind is TreeProblemKind.NO_LINKS and unnamed_links:
+            continue  # it has links, but none with a name (already reported)
         else:
             line = robot_line
-        report.error(line, message)
+        report.error(line, problem.message)
 
 
 def check_mimics(joints: list[UrdfJoint], report: Report) -> list[UrdfJoint]:
@@ -84,10 +83,10 @@ def check_mimics(joints: list[UrdfJoint], report: Report) -> list[UrdfJoint]:
     for problem in mimic_problems([joint.name for joint in joints], leader_of):
         follower = problem.joint
         line = mimic_line.get(follower, 0) if follower is not None else 0
-        if follower is not None and leader_of.get(follower) not in kind_of:
+        if problem.kind is TreeProblemKind.MISSING_MIMIC_LEADER and follower is not None:
             report.repair(line, problem.message, "the <mimic> is ignored and the joint is independent")
             remove.add(follower)
-        else:
+        else:  # a loop
             report.error(line, problem.message)
     for follower, leader in leader_of.items():
         kind = kind_of.get(leader)
