@@ -2,7 +2,7 @@
 
 from kinetree.engine import KinematicArrays
 from kinetree.model._robot import JointCoordinates, Robot, structure_problems
-from kinetree.model._topology import Topology, TreeProblem, mimic_problems, tree_topology
+from kinetree.model._topology import Topology, TreeProblem, TreeProblemKind, mimic_problems, tree_topology
 
 __all__ = [
     "JointCoordinates",
@@ -10,6 +10,7 @@ __all__ = [
     "Robot",
     "Topology",
     "TreeProblem",
+    "TreeProblemKind",
     "mimic_problems",
     "structure_problems",
     "tree_topology",
