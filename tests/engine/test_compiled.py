@@ -162,6 +162,7 @@ def test_without_numba_falls_back_to_reference(monkeypatch):
     robot = kinetree.load(bundled_path("scara"))
     q = _random_q(robot, 8, 300)
     monkeypatch.setattr(_engine, "_available", [False])
+    monkeypatch.setattr(_dispatch, "_COMPILED", None)
     assert np.array_equal(robot.fk(q), robot.fk(q, method="reference"))  # auto: the reference itself
     assert np.array_equal(robot.fk(q[0]), robot.fk(q[0], method="reference"))
     with pytest.raises(KinetreeError, match=r"kinetree\[fast\]"):

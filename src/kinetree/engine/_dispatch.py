@@ -65,7 +65,7 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, out: np.ndar
                        method: FKMethod | str = _AUTO) -> np.ndarray:
     """Base-frame poses ``Ts_root_link`` of ``robot`` (see :meth:`kinetree.model.Robot.fk`)."""
     if method is _AUTO or method == "auto":
-        if numba_available():
+        if _COMPILED or (_COMPILED is None and _decide()):
             entry = _ENGINES.get(id(robot))  # the common case first: no function call
             engine = entry[1].get(link) if entry is not None and entry[0]() is robot else None
             return (engine or default_engine(robot, link)).fk(q, out)
@@ -80,3 +80,12 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, out: np.ndar
         return result
     check_out(out, result.shape)[...] = result
     return out
+
+
+_COMPILED: bool | None = None  # "auto" runs compiled code: numba is installed (decided on first use)
+
+
+def _decide() -> bool:
+    global _COMPILED
+    _COMPILED = numba_available()
+    return _COMPILED

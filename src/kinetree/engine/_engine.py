@@ -38,7 +38,11 @@ def numba_available() -> bool:
     if not _available:
         from importlib.util import find_spec
 
-        _available.append(find_spec("numba") is not None)
+        try:
+            spec = find_spec("numba")
+        except (ImportError, ValueError):  # e.g. sys.modules["numba"] = None: blocked on purpose
+            spec = None
+        _available.append(spec is not None)
     return _available[0]
 
 
@@ -83,6 +87,10 @@ class Engine:
                 raise ConfigurationError(f"links must be a sequence of link names, got the string {links!r}; "
                                          f"use link={links!r} for one link")
             links = tuple(links)
+            repeated = sorted({name for name in links if links.count(name) > 1})
+            if repeated:
+                raise ConfigurationError(f"links names {', '.join(map(repr, repeated))} more than once; "
+                                         "each link may be listed once")
             target: Any = tuple(arrays.link_index(name) for name in links)
             n_out: int | None = len(links)
         elif link is not None:

@@ -14,7 +14,7 @@ from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
 from kinetree.engine import FKMethod, KinematicArrays, forward_kinematics
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
-from kinetree.model._topology import TreeProblem, mimic_problems, tree_topology
+from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
 from kinetree.spatial import inverse_transform
 
 __all__ = ["JointCoordinates", "Robot", "structure_problems"]
@@ -42,8 +42,6 @@ def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> li
 
 
 def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
-    from kinetree.model._topology import TreeProblemKind
-
     leaders = {j.name: j.mimic.joint for j in joints if j.mimic is not None}
     problems = mimic_problems([j.name for j in joints], leaders)
     by_name = {j.name: j for j in joints}
