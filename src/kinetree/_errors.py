@@ -1,21 +1,27 @@
 """The exception hierarchy: one root, each subclass builds its own message.
 
 Every message names the offending value, where it came from (``file:line`` when known) and the valid
-choices, so that a user never has to read a traceback to find out what to change.
+choices, so that a user never has to read a traceback to find out what to change. An optional package
+that is missing is always reported the same way: :class:`MissingDependencyError` (``require`` imports and
+raises it), naming the extra to install.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from importlib import import_module
+from types import ModuleType
 from typing import Iterable, Literal, Sequence
 
 __all__ = [
     "ConfigurationError",
     "Diagnostic",
     "KinetreeError",
+    "MissingDependencyError",
     "ModelError",
     "NameNotFoundError",
     "URDFError",
+    "require",
 ]
 
 
@@ -75,3 +81,33 @@ class NameNotFoundError(KinetreeError, LookupError):
 
     def __str__(self) -> str:  # LookupError would repr() the message
         return str(self.args[0])
+
+
+class MissingDependencyError(KinetreeError, ImportError):
+    """An optional package that ``feature`` needs is not installed; the message says how to install it.
+
+    ``MissingDependencyError("kinetree render", "matplotlib", extra="plot")`` reads
+    ``kinetree render needs matplotlib: pip install "kinetree[plot]"`` (double quotes: it pastes into any
+    shell). ``extra=None`` names the package itself (``pip install tomli``: a core dependency on Python 3.10).
+    ``package`` is the text the message names, ``packages`` the package names one by one.
+    """
+
+    def __init__(self, feature: str, package: str | Sequence[str], extra: str | None) -> None:
+        self.feature = feature
+        self.packages: tuple[str, ...] = (package,) if isinstance(package, str) else tuple(package)
+        self.package = " and ".join(self.packages)
+        self.extra = extra
+        command = f'pip install "kinetree[{extra}]"' if extra else "pip install " + " ".join(self.packages)
+        super().__init__(f"{feature} needs {self.package}: {command}", name=self.packages[0])
+
+    def __reduce__(self):  # noqa: ANN204 - rebuilt from its arguments (a Dask worker sends it back pickled)
+        return type(self), (self.feature, self.packages, self.extra)
+
+
+def require(feature: str, module: str, *, extra: str | None) -> ModuleType:
+    """Import ``module`` (e.g. ``"scipy.stats.qmc"``) or raise :class:`MissingDependencyError` naming its
+    package (the module's top-level name) and ``extra``."""
+    try:
+        return import_module(module)
+    except ImportError:
+        raise MissingDependencyError(feature, module.split(".")[0], extra=extra) from None

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import kinetree
-from kinetree import KinetreeError
+from kinetree import KinetreeError, MissingDependencyError
 from kinetree.io._dh import DHError, DHRow, load_dh, robot_from_dh
 from kinetree.spatial import homogeneous, rpy_to_matrix
 
@@ -346,5 +346,5 @@ def test_toml_needs_tomllib_or_tomli(tmp_path, monkeypatch):
     path.write_text('convention = "standard"\n[[joint]]\n' + GOOD_JOINT)
     monkeypatch.setattr(sys, "version_info", (3, 10, 0, "final", 0))
     monkeypatch.setitem(sys.modules, "tomli", None)  # import tomli raises ImportError
-    with pytest.raises(DHError, match=r"needs Python >= 3.11 \(tomllib\) or the 'tomli' package"):
+    with pytest.raises(MissingDependencyError, match=r"t\.toml: reading TOML on Python 3\.10 needs tomli: pip install tomli$"):
         load_dh(path)

@@ -6,7 +6,7 @@ from typing import Any, Callable
 
 import click
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import KinetreeError, MissingDependencyError
 
 __all__ = ["check_picture_path", "pairs", "robot_from_options", "source_options"]
 
@@ -98,7 +98,7 @@ def check_picture_path(path: str) -> None:
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:
-        raise KinetreeError("pictures need matplotlib: pip install 'kinetree[plot]'") from None
+        raise MissingDependencyError("drawing a picture", "matplotlib", extra="plot") from None
     suffix = Path(path).suffix.lower().lstrip(".")
     supported = FigureCanvasBase.get_supported_filetypes()
     if suffix not in supported:

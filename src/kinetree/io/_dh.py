@@ -31,7 +31,7 @@ from typing import Any, Literal, Mapping, Sequence
 
 import numpy as np
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.model import Robot
 from kinetree.spatial import matrix_to_rpy
@@ -172,8 +172,7 @@ def _toml_loads(text: str, where: str) -> dict[str, Any]:
         try:
             import tomli as tomllib
         except ImportError:
-            raise DHError(f"{where}: reading TOML needs Python >= 3.11 (tomllib) or the 'tomli' package "
-                          "(pip install tomli)") from None
+            raise MissingDependencyError(f"{where}: reading TOML on Python 3.10", "tomli", extra=None) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

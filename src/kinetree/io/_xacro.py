@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 from typing import Iterator, Mapping, Sequence
 
-from kinetree._errors import Diagnostic, KinetreeError
+from kinetree._errors import Diagnostic, KinetreeError, MissingDependencyError
 from kinetree.io.urdf._resolve import find_package
 
 __all__ = ["XacroError", "expand_xacro"]
@@ -54,8 +54,7 @@ def expand_xacro(path: str | os.PathLike[str], *, args: Mapping[str, object] | N
     try:
         import xacro
     except ImportError:
-        raise KinetreeError(f"{os.fspath(path)}: reading .xacro files needs the xacro package: "
-                            "pip install 'kinetree[xacro]'") from None
+        raise MissingDependencyError(f"{os.fspath(path)}: reading .xacro files", "xacro", extra="xacro") from None
     file = os.fspath(path)
     mappings = {str(k): str(v) for k, v in (args or {}).items()}
     captured = io.StringIO()

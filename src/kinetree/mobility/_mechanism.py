@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+from kinetree._errors import MissingDependencyError
 from kinetree.joints import PairType, Space
 
 from ._errors import MechanismError
@@ -228,5 +229,5 @@ def _toml_module():
     try:
         import tomli
     except ImportError:  # pragma: no cover - Python 3.10 without tomli
-        raise MechanismError("reading TOML on Python 3.10 needs the 'tomli' package: pip install tomli") from None
+        raise MissingDependencyError("reading TOML on Python 3.10", "tomli", extra=None) from None
     return tomli

@@ -8,7 +8,6 @@ Conventions: docs/conventions.md; lengths in metres, angles in radians, poses in
 """
 
 from kinetree.spaces._dask import DASK_THRESHOLD, DaskError, dask_client
-from kinetree.spaces._extras import MissingDependencyError
 from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
 from kinetree.spaces._progress import ProgressBar, progress_enabled
 from kinetree.spaces._sampling import BLOCK, METHODS, ConfigurationSampler, sampling_ranges, unit_to_configuration
@@ -29,7 +28,6 @@ __all__ = [
     "METHODS",
     "ConfigurationSampler",
     "DaskError",
-    "MissingDependencyError",
     "OrientationConstraint",
     "Plane",
     "ProgressBar",

@@ -12,7 +12,7 @@ import contextlib
 from typing import Any, Iterator
 
 from kinetree._errors import KinetreeError
-from kinetree.spaces._extras import require
+from kinetree._errors import require
 from kinetree.spaces._occupancy import ChunkStats
 from kinetree.spaces._sampling import BLOCK, chunk_ranges
 
@@ -31,7 +31,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None, *, pro
                 timeout: float = 30.0) -> Iterator[Any]:
     """A ``distributed.Client``: connected to ``scheduler`` (an address such as ``tcp://host:8786``), or on a
     new ``LocalCluster`` with ``workers`` workers (default: one per core) of one thread each, closed on exit."""
-    distributed = require("distributed", "dask", "running on Dask")
+    distributed = require("running on Dask", "distributed", extra="dask")
     if scheduler is not None:
         try:
             client = distributed.Client(scheduler, timeout=timeout)
@@ -65,7 +65,7 @@ def _workers(client: Any) -> int:
 
 def run_on_dask(client: Any, spec: Any, samples: int, chunk_size: int | None, progress: Any) -> ChunkStats:
     """Merged :class:`ChunkStats` of ``spec`` over samples ``[0, samples)``, computed on ``client``'s workers."""
-    distributed = require("distributed", "dask", "running on Dask")
+    distributed = require("running on Dask", "distributed", extra="dask")
     from kinetree.spaces._workspace import _chunk
 
     n_workers = _workers(client)

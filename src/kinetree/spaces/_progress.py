@@ -56,10 +56,10 @@ class ProgressBar:
             self._bar.update(self._task, completed=self.done)
 
     def _show(self) -> None:
-        from kinetree.spaces._extras import require
+        from kinetree._errors import require
 
-        progress = require("rich.progress", "workspace", "the progress bar")
-        console = require("rich.console", "workspace", "the progress bar").Console(
+        progress = require("the progress bar", "rich.progress", extra="workspace")
+        console = require("the progress bar", "rich.console", extra="workspace").Console(
             file=self.stream if self.stream is not None else sys.stderr)
         self._bar = progress.Progress(
             progress.TextColumn("{task.description}"), progress.BarColumn(), progress.MofNCompleteColumn(),

@@ -129,9 +129,9 @@ class ConfigurationSampler:
         return out
 
     def _qmc(self, start: int, n: int) -> np.ndarray:
-        from kinetree.spaces._extras import require
+        from kinetree._errors import require
 
-        qmc = require("scipy.stats.qmc", "workspace", f"{self.method} sampling")
+        qmc = require(f"{self.method} sampling", "scipy.stats.qmc", extra="workspace")
         rng = np.random.default_rng(int(self.seed))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # Sobol's "n should be a power of 2" balance note

@@ -13,7 +13,7 @@ from typing import Any, Literal, Sequence
 
 import numpy as np
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import MissingDependencyError
 from kinetree.viewer._meshes import MeshLoader
 from kinetree.viewer._scene import base_dir_of, build_scene, link_poses
 
@@ -42,7 +42,7 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
         from matplotlib.figure import Figure  # a bare Figure draws with Agg and never opens a window
         from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
     except ImportError:
-        raise KinetreeError("kinetree render needs matplotlib: pip install matplotlib") from None
+        raise MissingDependencyError("kinetree render", "matplotlib", extra="plot") from None
     q = robot.neutral_configuration() if q is None else robot.check_configuration(q)
     loader = MeshLoader(package_roots, base_dir_of(robot), RENDER_MAX_FACES)
     scene = build_scene(robot, kinds=(kind,), loader=loader)

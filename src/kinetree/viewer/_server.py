@@ -16,7 +16,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viewer._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._readout import pose_markdown
@@ -33,7 +33,7 @@ def _viser():  # noqa: ANN202
     try:
         import viser
     except ImportError:
-        raise KinetreeError("the browser viewer needs viser and trimesh: pip install 'kinetree[view]'") from None
+        raise MissingDependencyError("the browser viewer", ("viser", "trimesh"), extra="view") from None
     return viser
 
 

@@ -19,7 +19,7 @@ from kinetree._errors import ConfigurationError
 from kinetree.joints import JointType
 from kinetree.model import Robot
 from kinetree.spaces import Plane, default_link, motion_plane, reach_bound
-from kinetree.spaces._extras import require
+from kinetree._errors import require
 
 __all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "format_q", "new_figure"]
 
@@ -29,7 +29,7 @@ _LINK_COLOUR = "tab:orange"
 
 def new_figure(size: tuple[float, float] = (6.4, 5.2), projection: str | None = None) -> tuple[Any, Any]:
     """A fresh ``(Figure, Axes)`` (Agg canvas, no pyplot); ``projection="3d"`` for a 3-D axes."""
-    require("matplotlib", "plot", "drawing")
+    require("drawing a picture", "matplotlib", extra="plot")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -152,7 +152,7 @@ def animate_robot(robot: Robot, qs: Sequence[Any], path: str | Path, *, fps: int
     """Write the trajectory ``qs: (T, nq)`` as an animation to ``path`` (``.gif`` with Pillow, ``.mp4`` with
     ffmpeg on PATH), each frame drawn as :func:`draw_robot` does, the axes fixed over the whole motion;
     returns the Figure of the last frame."""
-    require("matplotlib", "plot", "animations")
+    require("animations", "matplotlib", extra="plot")
     from matplotlib import animation
 
     qs = robot.check_configuration(qs)
