@@ -81,7 +81,7 @@ def _mechanism(tmp_path):
 
 
 def _render(tmp_path):
-    from kinetree.viewer import render
+    from kinetree.viz import render
 
     return render(_robot(), tmp_path / "r.png")
 
@@ -116,7 +116,7 @@ SITES = {  # what needs a package, the package hidden, the message expected
     "dh-toml": (_dh_table, "3.10", r"t\.toml: reading TOML on Python 3\.10 needs tomli: pip install tomli"),
     "mechanism-toml": (_mechanism, "3.10", r"^reading TOML on Python 3\.10 needs tomli: pip install tomli$"),
     "render": (_render, ("matplotlib", "mpl_toolkits"),
-               r'^kinetree render needs matplotlib: pip install "kinetree\[plot\]"$'),
+               r'^drawing a picture needs matplotlib: pip install "kinetree\[plot\]"$'),
     "viewer": (_viewer, ("viser",), r'^the browser viewer needs viser and trimesh: pip install "kinetree\[view\]"$'),
     "viz": (_drawing, ("matplotlib",), r'^drawing a picture needs matplotlib: pip install "kinetree\[plot\]"$'),
     "sobol": (_sobol, ("scipy",), r'^sobol sampling needs scipy: pip install "kinetree\[workspace\]"$'),

@@ -77,7 +77,7 @@ def render(output: str, q_text: str | None, collision: bool, size: str, elevatio
     """Draw the robot at a configuration to an image file (PNG, SVG, PDF, … as matplotlib writes), offscreen:
     its visual (or collision) geometry in its colours, axes in metres."""
     from kinetree.cli._main import _parse_q
-    from kinetree.viewer._render import render as draw
+    from kinetree.viz import render as draw
 
     try:
         width, height = (int(v) for v in size.lower().split("x"))

@@ -18,10 +18,10 @@ import numpy as np
 
 from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.spatial import matrix_to_quat_wxyz
-from kinetree.viewer._meshes import DEFAULT_MAX_FACES, MeshLoader
+from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._readout import pose_markdown
 from kinetree.viewer._reload import ModelSource, Reloader
-from kinetree.viewer._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
+from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
 from kinetree.viewer._sliders import (
     SliderSpec, carry_over_values, configuration_from_sliders, slider_specs,
 )

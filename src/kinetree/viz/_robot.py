@@ -15,13 +15,13 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from kinetree._errors import ConfigurationError
+from kinetree._errors import ConfigurationError, require
 from kinetree.joints import JointType
 from kinetree.model import Robot
 from kinetree.spaces import Plane, default_link, motion_plane, reach_bound
-from kinetree._errors import require
 
-__all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "format_q", "new_figure"]
+__all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "equal_3d_axes",
+           "format_q", "new_figure", "one_configuration"]
 
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 _LINK_COLOUR = "tab:orange"
@@ -44,7 +44,8 @@ def format_q(q: np.ndarray) -> str:
     return "(" + ", ".join(f"{v:.3g}" for v in np.asarray(q, dtype=float)) + ")"
 
 
-def _configuration(robot: Robot, q: Any) -> np.ndarray:
+def one_configuration(robot: Robot, q: Any) -> np.ndarray:
+    """``q`` checked as one configuration ``(nq,)`` of ``robot``; the neutral one when ``q`` is None."""
     q = robot.neutral_configuration() if q is None else robot.check_configuration(q)
     if q.shape != (robot.nq,):
         raise ConfigurationError(f"{robot.name}: one configuration of shape ({robot.nq},) is drawn, got {q.shape}")
@@ -63,7 +64,7 @@ def draw_planar_robot(robot: Robot, q: Any = None, *, ax: Any = None, plane: Pla
     ``ax``: draw into these axes (e.g. over a workspace picture) instead of a new figure; ``plane``: the
     plane to project onto (default ``motion_plane(robot)``; the x–y plane when the robot is spatial).
     """
-    q = _configuration(robot, q)
+    q = one_configuration(robot, q)
     if plane is None:
         plane = motion_plane(robot) or Plane(np.array([0.0, 0, 1]), np.array([1.0, 0, 0]), np.array([0.0, 1, 0]), 0.0)
     fig, ax = new_figure() if ax is None else (ax.figure, ax)
@@ -113,7 +114,7 @@ def _base_symbol(ax: Any, origin: np.ndarray, scale: float) -> None:
 def draw_spatial_robot(robot: Robot, q: Any = None, *, ax: Any = None, frames: bool = True,
                        title: str | None = None) -> Any:
     """Draw the robot's skeleton at ``q`` (default neutral) in 3-D (root frame, metres); returns the Figure."""
-    q = _configuration(robot, q)
+    q = one_configuration(robot, q)
     fig, ax = new_figure(projection="3d") if ax is None else (ax.figure, ax)
     Ts_root_link = robot.fk(q)
     p = Ts_root_link[:, :3, 3]
@@ -128,7 +129,13 @@ def draw_spatial_robot(robot: Robot, q: Any = None, *, ax: Any = None, frames: b
         for T in Ts_root_link:
             for axis in range(3):
                 ax.plot(*np.stack([T[:3, 3], T[:3, 3] + scale * T[:3, axis]]).T, color=_AXIS_COLOURS[axis], lw=1)
-    lo, hi = p.min(axis=0) - scale, p.max(axis=0) + scale
+    equal_3d_axes(ax, p.min(axis=0) - scale, p.max(axis=0) + scale)
+    ax.set_title(title or f"{robot.name} at q = {format_q(q)}")
+    return fig
+
+
+def equal_3d_axes(ax: Any, lo: np.ndarray, hi: np.ndarray) -> None:
+    """Show the box ``[lo, hi]`` (root frame, metres) in a cube, equal scale on x, y, z, axes labelled."""
     centre, half = (lo + hi) / 2, float((hi - lo).max()) / 2
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
         setter(c - half, c + half)
@@ -136,8 +143,6 @@ def draw_spatial_robot(robot: Robot, q: Any = None, *, ax: Any = None, frames: b
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.set_title(title or f"{robot.name} at q = {format_q(q)}")
-    return fig
 
 
 def draw_robot(robot: Robot, q: Any = None, **options: Any) -> Any:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kinetree.viewer import TriangleMesh, decimate
-from kinetree.viewer._shapes import (
+from kinetree.viz._shapes import (
     box_mesh, capsule_mesh, cylinder_mesh, merge_vertices, placeholder_mesh, sphere_mesh,
 )
 

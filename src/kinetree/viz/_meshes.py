@@ -14,7 +14,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from kinetree.io.urdf._resolve import resolve_mesh_path
-from kinetree.viewer._shapes import TriangleMesh, decimate, merge_vertices, placeholder_mesh
+from kinetree.viz._shapes import TriangleMesh, decimate, merge_vertices, placeholder_mesh
 
 __all__ = ["LoadedMesh", "MeshLoader"]
 

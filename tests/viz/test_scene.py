@@ -11,8 +11,8 @@ import pytest
 import kinetree
 from kinetree.io import parse_urdf_string, robot_from_urdf
 from kinetree.viewer import MeshLoader, build_scene
-from kinetree.viewer._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, link_poses
-from kinetree.viewer._shapes import box_mesh, sphere_mesh
+from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, link_poses
+from kinetree.viz._shapes import box_mesh, sphere_mesh
 from tests.conftest import CORPUS, corpus_id
 from tests.viewer._robots import mesh_robot, write_binary_stl
 
@@ -105,7 +105,7 @@ def test_mesh_cache_reads_a_file_once(tmp_path, monkeypatch):
     write_binary_stl(tmp_path / "p.stl", box.vertices, box.faces)
     loader = MeshLoader(base_dir=tmp_path)
     first = loader.load("p.stl")
-    monkeypatch.setattr("kinetree.viewer._meshes._read", lambda *a: pytest.fail("read twice"))
+    monkeypatch.setattr("kinetree.viz._meshes._read", lambda *a: pytest.fail("read twice"))
     assert loader.load("p.stl").mesh is first.mesh
 
 

@@ -8,7 +8,7 @@ from PIL import Image
 
 import kinetree
 from kinetree.cli._viewer import render as render_command
-from kinetree.viewer import render
+from kinetree.viz import render
 
 
 def _image(path) -> np.ndarray:  # noqa: ANN001
@@ -47,3 +47,11 @@ def test_cli_render(tmp_path):
     assert _image(out).shape == (240, 320, 3)
     bad = CliRunner().invoke(render_command, ["urdf_exercise", "-o", str(out), "--size", "big"])
     assert bad.exit_code != 0 and "WIDTHxHEIGHT" in str(bad.exception)
+
+
+def test_render_lives_in_viz_only():
+    import kinetree.viewer
+    import kinetree.viz
+
+    assert "render" in kinetree.viz.__all__ and "render" not in kinetree.viewer.__all__
+    assert not hasattr(kinetree.viewer, "render")

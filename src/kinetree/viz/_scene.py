@@ -16,8 +16,8 @@ import numpy as np
 
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
-from kinetree.viewer._meshes import DEFAULT_MAX_FACES, MeshLoader
-from kinetree.viewer._shapes import TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh
+from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
+from kinetree.viz._shapes import TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh
 
 __all__ = ["DEFAULT_RGBA", "Scene", "SceneGeometry", "base_dir_of", "build_scene", "link_poses", "robot_size"]
 

@@ -1,0 +1,78 @@
+"""A picture file of the robot's geometry at q, as the browser viewer shows it, without a browser.
+
+The triangles of every visual (or collision) geometry are placed with ``robot.fk(q)`` and drawn as one
+depth-sorted 3D polygon collection in their colours, shaded by a fixed light; axes in metres, equal
+scale. A robot without geometry is drawn as :func:`~kinetree.viz.draw_spatial_robot` draws it.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any, Literal, Sequence
+
+import numpy as np
+
+from kinetree.viz._meshes import MeshLoader
+from kinetree.viz._robot import draw_spatial_robot, equal_3d_axes, new_figure, one_configuration
+from kinetree.viz._scene import base_dir_of, build_scene, link_poses
+
+__all__ = ["render"]
+
+#: Faces kept per mesh in a picture: matplotlib sorts and draws every polygon in Python.
+RENDER_MAX_FACES = 3000
+_LIGHT = np.array([0.4, -0.3, 0.85]) / np.linalg.norm([0.4, -0.3, 0.85])
+_DPI = 100
+
+
+def _shade(rgba: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Face colours lit by a fixed light: ambient 0.45 plus diffuse 0.55 (two-sided)."""
+    intensity = 0.45 + 0.55 * np.abs(normals @ _LIGHT)
+    out = rgba.copy()
+    out[:, :3] = np.clip(rgba[:, :3] * intensity[:, None], 0.0, 1.0)
+    return out
+
+
+def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: Literal["visual", "collision"] = "visual",
+           package_roots: Sequence[str | os.PathLike[str]] = (), size: tuple[int, int] = (800, 800),
+           elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None) -> str:
+    """Draw ``robot``'s visual (or collision) geometry at ``q`` (default: neutral) to the picture file
+    ``output`` (format from its suffix: png, svg, pdf); ``size`` in pixels; the view from
+    ``elevation``/``azimuth`` degrees. Returns the path written. Missing meshes are drawn as
+    placeholders (magenta) with a warning on stderr. ``kinetree render`` on the command line."""
+    fig, ax = new_figure((size[0] / _DPI, size[1] / _DPI), projection="3d")
+    fig.set_layout_engine("none")  # constrained layout crops a 3-D axes' labels in small pictures
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    q = one_configuration(robot, q)
+    if title is None:
+        title = robot.name + (f" ({kind})" if kind != "visual" else "")
+    loader = MeshLoader(package_roots, base_dir_of(robot), RENDER_MAX_FACES)
+    scene = build_scene(robot, kinds=(kind,), loader=loader)
+    for w in scene.warnings:
+        print(f"kinetree render: warning: {w}", file=sys.stderr)
+    Ts_root_link = link_poses(robot, q)
+    triangles, colors = [], []
+    for g, mesh in scene.world_meshes(Ts_root_link, kind):
+        tri = mesh.vertices[mesh.faces]
+        triangles.append(tri)
+        colors.append(np.broadcast_to(np.asarray(g.rgba, dtype=float), (len(tri), 4)))
+    if triangles:
+        tri = np.concatenate(triangles)
+        normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        norms = np.linalg.norm(normals, axis=-1, keepdims=True)
+        normals = np.divide(normals, norms, out=np.zeros_like(normals), where=norms > 0)
+        ax.add_collection3d(Poly3DCollection(tri, facecolors=_shade(np.concatenate(colors), normals),
+                                             edgecolors="none", linewidths=0.0))
+        p = np.concatenate([Ts_root_link[:, :3, 3], tri.reshape(-1, 3)])
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        extent = float((hi - lo).max())
+        margin = (1.05 * max(extent, 0.1) - extent) / 2  # 5% around it, at least 10 cm across
+        equal_3d_axes(ax, lo - margin, hi + margin)
+        ax.set_title(title)
+    else:  # nothing to draw: the skeleton
+        draw_spatial_robot(robot, q, ax=ax, title=title)
+    ax.view_init(elev=elevation, azim=azimuth)
+    path = os.fspath(output)
+    fig.savefig(path, dpi=_DPI)
+    return path
