@@ -7,8 +7,7 @@ import math
 import numpy as np
 
 from kinetree.spatial import homogeneous, rpy_to_matrix
-from kinetree.viewer import format_pose
-from kinetree.viewer._readout import pose_markdown
+from kinetree.viewer._readout import format_pose, pose_markdown
 
 
 def test_identity():

@@ -10,7 +10,8 @@ import pytest
 
 from kinetree._errors import Diagnostic, KinetreeError, URDFError
 from kinetree.robots import bundled_path
-from kinetree.viewer import ModelSource, Reloader, diagnostics_text, watched_files
+from kinetree.viewer import ModelSource
+from kinetree.viewer._reload import Reloader, diagnostics_text, watched_files
 
 
 def _touch_later(path, text):  # noqa: ANN001

@@ -11,8 +11,9 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree.io import parse_urdf_string, robot_from_urdf
-from kinetree.viewer import SliderSpec, carry_over_values, configuration_from_sliders, slider_specs
-from kinetree.viewer._sliders import sliders_from_configuration
+from kinetree.viewer._sliders import (
+    SliderSpec, carry_over_values, configuration_from_sliders, slider_specs, sliders_from_configuration,
+)
 from tests.viewer._robots import ALL_JOINTS
 
 ROBOT = robot_from_urdf(parse_urdf_string(ALL_JOINTS))

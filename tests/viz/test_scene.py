@@ -10,8 +10,8 @@ import pytest
 
 import kinetree
 from kinetree.io import parse_urdf_string, robot_from_urdf
-from kinetree.viewer import MeshLoader, build_scene
-from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, link_poses
+from kinetree.viz._meshes import MeshLoader
+from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, build_scene, link_poses
 from kinetree.viz._shapes import box_mesh, sphere_mesh
 from tests.conftest import CORPUS, corpus_id
 from tests.viewer._robots import mesh_robot, write_binary_stl

@@ -7,9 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from kinetree.viewer import TriangleMesh, decimate
 from kinetree.viz._shapes import (
-    box_mesh, capsule_mesh, cylinder_mesh, merge_vertices, placeholder_mesh, sphere_mesh,
+    TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, decimate, merge_vertices, placeholder_mesh, sphere_mesh,
 )
 
 
