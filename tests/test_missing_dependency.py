@@ -138,7 +138,7 @@ def test_each_site_raises_it_when_its_package_is_missing(site, tmp_path, monkeyp
 def test_the_progress_bar_without_rich(monkeypatch):
     import io
 
-    from kinetree.spaces import ProgressBar
+    from kinetree.spaces._progress import ProgressBar
 
     hide(monkeypatch, "rich")
     bar = ProgressBar(10, "samples", stream=io.StringIO(), delay=0.0, enabled=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import io
 
-from kinetree.spaces import ProgressBar, progress_enabled
+from kinetree.spaces._progress import ProgressBar, progress_enabled
 
 
 class FakeTTY(io.StringIO):

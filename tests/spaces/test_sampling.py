@@ -12,15 +12,8 @@ from hypothesis import strategies as st
 import kinetree
 from kinetree._errors import ConfigurationError
 from kinetree.planar import PlanarChain
-from kinetree.spaces import (
-    BLOCK,
-    METHODS,
-    ConfigurationSampler,
-    sample_task_space,
-    sampling_ranges,
-    task_space,
-    unit_to_configuration,
-)
+from kinetree.spaces import METHODS, ConfigurationSampler, sample_task_space, task_space
+from kinetree.spaces._sampling import BLOCK, sampling_ranges, unit_to_configuration
 
 CONTINUOUS = """<robot name="wheel">
   <link name="base"/><link name="wheel"/><link name="free"/>

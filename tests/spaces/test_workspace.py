@@ -11,17 +11,10 @@ import pytest
 import kinetree
 from kinetree._errors import ConfigurationError
 from kinetree.planar import PlanarChain
-from kinetree.spaces import (
-    OrientationConstraint,
-    boundary_cells,
-    cell_codes,
-    cell_indices,
-    default_link,
-    default_resolution,
-    motion_plane,
-    reach_bound,
-    workspace,
-)
+from kinetree.spaces import OrientationConstraint, default_link, motion_plane, workspace
+from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
+from kinetree.spaces._task import reach_bound
+from kinetree.spaces._workspace import default_resolution
 
 from tests.conftest import CORPUS
 

@@ -52,7 +52,8 @@ def _save(fig: Any, path: str, dpi: int) -> None:
 
 def _run(robot: Any, options: dict[str, Any], scheduler: str | None, workers: int | None, progress: bool) -> Any:
     """The workspace, in process or on Dask (``--scheduler``, ``--workers N``, or big jobs on a local cluster)."""
-    from kinetree.spaces import DASK_THRESHOLD, dask_client, workspace
+    from kinetree.spaces import dask_client, workspace
+    from kinetree.spaces._dask import DASK_THRESHOLD
 
     if scheduler is not None and workers is not None:
         raise KinetreeError("give --scheduler (an existing cluster) or --workers (a local one), not both")
@@ -112,7 +113,8 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
               as_json: bool,
               scheduler: str | None, workers: int | None, chunk_size: int | None, quiet: bool, **source: Any) -> None:
     """Bounds, reach and reachable area (planar robots) or volume (spatial) of a link's workspace."""
-    from kinetree.spaces import OrientationConstraint, motion_plane, progress_enabled
+    from kinetree.spaces import OrientationConstraint, motion_plane
+    from kinetree.spaces._progress import progress_enabled
 
     robot = robot_from_options(**source)
     if link is not None:

@@ -180,7 +180,8 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
               method: str = "uniform", seed: int = 0, orientation: OrientationConstraint | None = None,
               chunk_size: int | None = None, client: Any = None, progress: bool = False) -> Workspace:
     """Sample ``samples`` configurations and measure the workspace of ``link`` (default: the trunk's end,
-    :func:`~kinetree.spaces.default_link`) at ``resolution`` (m; default :func:`default_resolution`).
+    :func:`~kinetree.spaces.default_link`) at ``resolution`` (m; default: about 20 samples per cell over the
+    reach's bounding box, rounded down to 1, 2 or 5 × 10^k; the result's ``resolution`` says which).
 
     ``method``/``seed``: the sample stream (``grid`` uses ``floor(samples^(1/nq))`` points per coordinate).
     ``client``: a ``distributed.Client`` to run the chunks on (None: in this process). ``progress``: show a

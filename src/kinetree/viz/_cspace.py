@@ -15,7 +15,8 @@ import numpy as np
 from kinetree._errors import ConfigurationError, ModelError
 from kinetree.joints import JointType
 from kinetree.model import Robot
-from kinetree.spaces import default_link, motion_plane, sampling_ranges
+from kinetree.spaces import default_link, motion_plane
+from kinetree.spaces._sampling import sampling_ranges
 from kinetree.viz._robot import new_figure
 
 __all__ = ["QUANTITIES", "ConfigurationGrid", "configuration_grid", "plot_cspace"]

@@ -18,7 +18,8 @@ import numpy as np
 from kinetree._errors import ConfigurationError, require
 from kinetree.joints import JointType
 from kinetree.model import Robot
-from kinetree.spaces import Plane, default_link, motion_plane, reach_bound
+from kinetree.spaces import Plane, default_link, motion_plane
+from kinetree.spaces._task import reach_bound
 
 __all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "equal_3d_axes",
            "format_q", "new_figure", "one_configuration"]
