@@ -15,7 +15,7 @@ EXPECTED = {
     "JOINT_TYPES", "Box", "Calibration", "Capsule", "Collision", "Cylinder", "Dynamics", "Extra", "Geometry",
     "Inertia", "Inertial", "JointType", "Limit", "Material", "Mesh", "Mimic", "Origin", "SafetyController",
     "Sphere", "UrdfJoint", "UrdfLink", "UrdfRobot", "Visual", "check_urdf", "check_urdf_string",
-    "parse_urdf_string", "read_urdf", "resolve_mesh_path", "find_package", "write_urdf", "urdf_to_string",
+    "parse_urdf_string", "read_urdf", "resolve_mesh_path", "write_urdf", "urdf_to_string",
 }
 
 

@@ -19,10 +19,8 @@ __all__ = [
     "expand_xacro",
     "expression_of",
     "ExpressionError",
-    "format_expression",
     "load_dh",
     "mesh",
-    "parse_expression",
     "parse_urdf_string",
     "read_urdf",
     "resolve_mesh_path",
@@ -40,8 +38,6 @@ __all__ = [
 _LAZY = {
     "ExpressionError": "kinetree.io._expression",
     "expression_of": "kinetree.io._expression",
-    "format_expression": "kinetree.io._expression",
-    "parse_expression": "kinetree.io._expression",
     "robot_from_expression": "kinetree.io._expression",
     "DHError": "kinetree.io._dh",
     "DHRow": "kinetree.io._dh",
@@ -66,9 +62,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from kinetree.io._expression import (
-        ExpressionError, expression_of, format_expression, parse_expression, robot_from_expression,
-    )
+    from kinetree.io._expression import ExpressionError, expression_of, robot_from_expression
     from kinetree.io._dh import DHError, DHRow, load_dh, robot_from_dh
     from kinetree.io._xacro import XacroError, expand_xacro
     from kinetree.io._builder import RobotBuilder, Shape, box, cylinder, mesh, sphere

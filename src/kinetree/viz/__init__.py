@@ -10,7 +10,7 @@ when a picture is made, not when this package is.
 from kinetree.viz._cspace import QUANTITIES, ConfigurationGrid, configuration_grid, plot_cspace
 from kinetree.viz._render import render
 from kinetree.viz._robot import animate_robot, draw_planar_robot, draw_robot, draw_spatial_robot
-from kinetree.viz._workspace import plot_workspace, workspace_title
+from kinetree.viz._workspace import plot_workspace
 
 __all__ = [
     "QUANTITIES",
@@ -23,5 +23,4 @@ __all__ = [
     "plot_cspace",
     "plot_workspace",
     "render",
-    "workspace_title",
 ]

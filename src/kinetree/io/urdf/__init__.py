@@ -6,7 +6,7 @@ files (reading a URDF never touches them). The XML is parsed safely: no entity e
 """
 
 from ._read import check_urdf, check_urdf_string, parse_urdf_string, read_urdf
-from ._resolve import find_package, resolve_mesh_path
+from ._resolve import resolve_mesh_path
 from ._types import (
     JOINT_TYPES,
     Box,
@@ -48,7 +48,6 @@ __all__ = [
     "Cylinder",
     "Dynamics",
     "Extra",
-    "find_package",
     "Geometry",
     "Inertia",
     "Inertial",
