@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from kinetree._errors import ConfigurationError, KinetreeError
+from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._plan import plan_steps
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
@@ -48,7 +48,7 @@ def numba_available() -> bool:
 
 def _require_numba(what: str) -> None:
     if not numba_available():
-        raise KinetreeError(f"{what} needs numba: pip install \"kinetree[fast]\"")
+        raise MissingDependencyError(what, "numba", extra="fast")
 
 
 def _entry_point(kernel: Any) -> Any:
