@@ -117,3 +117,20 @@ def test_named_constructors():
     assert np.allclose(dh.fk([0.0])[-1][:3, 3], [1.0, 0, 0])
     with pytest.raises(ConfigurationError, match="convention"):
         Robot.from_dh([DHRow("R", a=1.0, alpha=0.0, d=0.0, theta=0.0)])
+
+
+def test_single_configuration_edge_cases():
+    root_only = Robot.from_joints("root_only", ["base"], [])
+    assert np.array_equal(root_only.fk(np.zeros(0)), np.eye(4)[None])
+    assert np.array_equal(kinetree.compile(root_only).fk(np.zeros((3, 0))), np.broadcast_to(np.eye(4), (3, 1, 4, 4)))
+    robot = kinetree.load(bundled_path("scara"))
+    engine = kinetree.compile(robot)
+    q = _random_q(robot, 26, 1)[0]
+    frozen = np.empty((len(robot.link_names), 4, 4))
+    frozen.setflags(write=False)
+    with pytest.raises(ConfigurationError, match="read-only"):
+        engine.fk(q, frozen)
+    with pytest.raises(ConfigurationError, match="non-contiguous"):
+        engine.fk(q, np.empty((len(robot.link_names), 4, 8))[:, :, ::2])
+    masked = np.ma.masked_array(q, mask=[False] * robot.nq)
+    assert np.max(np.abs(engine.fk(masked) - robot.fk(q, method="reference"))) <= TOL

@@ -44,36 +44,60 @@ class FKMethod(enum.Enum):
 
 
 _AUTO, _FAST, _REFERENCE = FKMethod.AUTO, FKMethod.FAST, FKMethod.REFERENCE
-_ENGINES: dict[int, tuple[Any, dict]] = {}  # id(robot) -> (weak reference to it, {link: Engine})
+#: id(robot) -> {link: its engine's fk}. An entry is removed when its robot is freed (a weakref callback,
+#: which runs before the id can be reused), so an entry under id(robot) is always this robot's.
+_ENGINES: dict[int, dict] = {}
 
 
 def default_engine(robot: Any, link: str | None) -> Engine:
     """The engine ``Robot.fk`` uses for ``robot`` and ``link`` (generic kernels, every core)."""
-    entry = _ENGINES.get(id(robot))
-    if entry is None or entry[0]() is not robot:
-        entry = (weakref.ref(robot), {})
-        _ENGINES[id(robot)] = entry
-        weakref.finalize(robot, _ENGINES.pop, id(robot), None)
-    engines = entry[1]
-    engine = engines.get(link)
-    if engine is None:
-        engine = engines[link] = Engine(robot.arrays, link)
-    return engine
+    _engine_fk(robot, link)
+    return _DEFAULTS[id(robot), link]
 
 
-def forward_kinematics(robot: Any, q: Any, link: str | None = None, out: np.ndarray | None = None,
+_DEFAULTS: dict[tuple[int, Any], Engine] = {}
+
+
+def _engine_fk(robot: Any, link: str | None) -> Any:
+    if link is not None and not isinstance(link, str):
+        raise ConfigurationError(f"link must be a link name or None (every link), got {link!r}")
+    engines = _ENGINES.get(id(robot))
+    if engines is None:
+        engines = _ENGINES[id(robot)] = {}
+        weakref.finalize(robot, _forget, id(robot))
+    fk = engines.get(link)
+    if fk is None:
+        engine = Engine(robot.arrays, link)
+        _DEFAULTS[id(robot), link] = engine
+        fk = engines[link] = engine.fk
+    return fk
+
+
+def _forget(key: int) -> None:
+    for link in _ENGINES.pop(key, ()):
+        _DEFAULTS.pop((key, link), None)
+
+
+def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
                        method: FKMethod | str = _AUTO) -> np.ndarray:
-    """Base-frame poses ``Ts_root_link`` of ``robot`` (see :meth:`kinetree.model.Robot.fk`)."""
+    """Base-frame poses: ``q (*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
+    ``(*batch, 4, 4)`` for one ``link``; ``out=`` (a writeable, C-contiguous float64 array of the result's
+    shape) is filled and returned. ``method`` (:class:`FKMethod` or its name): "auto" runs the compiled
+    kernels when numba is installed, else the numpy reference; "reference"; "fast" (compiled, needs numba).
+    The rule and the paths: docs/conventions.md, "FK paths and the compiled engine". This function is
+    ``Robot.fk``."""
     if method is _AUTO or method == "auto":
         if _COMPILED or (_COMPILED is None and _decide()):
-            entry = _ENGINES.get(id(robot))  # the common case first: no function call
-            engine = entry[1].get(link) if entry is not None and entry[0]() is robot else None
-            return (engine or default_engine(robot, link)).fk(q, out)
+            try:  # the common case first: an engine made by an earlier call
+                fk = _ENGINES[id(robot)][link]
+            except (KeyError, TypeError):  # none yet (or an unhashable link: _engine_fk names the error)
+                fk = _engine_fk(robot, link)
+            return fk(q, out)
     else:
         method = FKMethod.parse(method)
         if method is _FAST:
             _require_numba("method='fast'")
-            return default_engine(robot, link).fk(q, out)
+            return _engine_fk(robot, link)(q, out)
     arrays = robot.arrays
     result = reference_fk(arrays, q, None if link is None else arrays.link_index(link))
     if out is None:

@@ -72,9 +72,6 @@ class Engine:
     poses ``T_root_link`` as ``Robot.fk``. Immutable and picklable (unpickling rebuilds the kernels).
     """
 
-    __slots__ = ("arrays", "link", "links", "generated", "threads", "_target", "_si", "_sf", "_n_slots",
-                 "_root_pos", "_tail", "_shape_q", "_kernels", "_single", "_gen")
-
     def __init__(self, arrays: KinematicArrays, link: str | None = None, links: Sequence[str] | None = None,
                  generated: bool = False, threads: int | None = None) -> None:
         _require_numba("kinetree.compile (compiled kinematics)")
@@ -100,15 +97,14 @@ class Engine:
         si, sf, n_slots, root_pos = plan_steps(arrays, target)
         from kinetree.engine import _kernels, _single
 
-        set_ = object.__setattr__
-        for name, value in (("arrays", arrays), ("link", link), ("links", links), ("generated", bool(generated)),
-                            ("threads", threads or available_cores()), ("_target", target), ("_si", si),
-                            ("_sf", sf), ("_n_slots", n_slots), ("_root_pos", root_pos),
-                            ("_tail", (4, 4) if n_out is None else (n_out, 4, 4)), ("_shape_q", (arrays.nq,)),
-                            ("_kernels", _kernels), ("_gen", []),
-                            ("_single", None if isinstance(target, tuple) else _entry_point(
-                                _single.fk_one_all if target is None else _single.fk_one_link))):
-            set_(self, name, value)
+        tail = (4, 4) if n_out is None else (n_out, 4, 4)
+        single = None if isinstance(target, tuple) else _entry_point(
+            _single.fk_one_all if target is None else _single.fk_one_link)
+        vars(self).update(arrays=arrays, link=link, links=links, generated=bool(generated),
+                          threads=threads or available_cores(), _target=target, _si=si, _sf=sf, _n_slots=n_slots,
+                          _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
+        if single is not None:  # the instance's own fk: one configuration in as few steps as possible
+            vars(self)["fk"] = _single_call(self, single, si, sf, arrays.nq, tail)
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"Engine is immutable: cannot set {name!r}; compile another one")
@@ -131,26 +127,17 @@ class Engine:
     def fk(self, q: Any, out: np.ndarray | None = None) -> np.ndarray:
         """Base-frame poses of the engine's target for ``q (*batch, nq)``; ``out`` (a writeable,
         C-contiguous float64 array of the result's shape) is filled and returned."""
-        one = self._single
-        if one is None:
-            return self._batch(q, out)
-        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._shape_q):
-            if type(q) is _ndarray and q.ndim >= 2:
-                return self._batch(q, out)
-            q = check_configuration(self.arrays, q)  # a list, another dtype or byte order: float64 (nq,)
-            if q.ndim != 1:
-                return self._batch(q, out)
-        # q: exactly the entry point's types now (it does not check them itself); out likewise
-        if out is None:
-            out = _empty(self._tail)
-        elif not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._tail
-                  and out.flags.c_contiguous and out.flags.writeable):
-            check_out(out, self._tail)  # raises unless a valid array of a subclass: computed, then copied
-            out[...] = self.fk(q)
-            return out
-        if one(q, self._si, self._sf, out):  # non-finite q, a zero or extreme quaternion
-            out[...] = reference_fk(self.arrays, q, self._reference_target())
-        return out
+        q = check_configuration(self.arrays, q) if type(q) is not _ndarray or q.dtype is not _F64 else q
+        if q.ndim == 1 and "fk" in vars(self):
+            if out is None:
+                out = _empty(self._tail)
+            else:
+                check_out(out, self._tail)
+                if type(out) is not _ndarray:  # a valid array of a subclass: computed, then copied
+                    out[...] = vars(self)["fk"](q)
+                    return out
+            return vars(self)["fk"](q, out)
+        return self._batch(q, out)
 
     def warm_up(self) -> "Engine":
         """Compile now (or load from the disk cache) every kernel this engine's calls use, the
@@ -211,6 +198,33 @@ class Engine:
                 mod = kernel_module(self._si, self._sf, self.arrays.nq, self._target is None, self._root_pos)
             self._gen.append(mod)
         return self._gen[0]
+
+
+def _single_call(engine: Engine, kernel: Any, si: np.ndarray, sf: np.ndarray, nq: int, tail: tuple) -> Any:
+    """``engine.fk`` for an engine of one link or every link: a float64 ``(nq,)`` q goes straight into
+    the compiled one-configuration kernel (which checks shapes and strides itself), anything else
+    through :meth:`Engine.fk`."""
+    general, ndarray, f64, empty, ndim_out = Engine.fk, _ndarray, _F64, _empty, len(tail)
+
+    def fk(q: Any, out: np.ndarray | None = None) -> np.ndarray:
+        if type(q) is ndarray and q.ndim == 1 and q.dtype is f64:  # only these may enter the kernel
+            if out is None:
+                out = empty(tail)
+            elif not (type(out) is ndarray and out.ndim == ndim_out and out.dtype is f64 and out.flags.writeable):
+                return general(engine, q, out)
+            err = kernel(q, si, sf, out, nq)
+            if err:
+                if err == 3:  # q or out of another shape, out not C-contiguous: the error that says which
+                    check_configuration(engine.arrays, q)
+                    check_out(out, tail)
+                    raise ConfigurationError(f"out must be a C-contiguous float64 array of shape {tail}, "
+                                             f"got strides {out.strides}")
+                out[...] = reference_fk(engine.arrays, q, engine._reference_target())  # non-finite q, …
+            return out
+        return general(engine, q, out)
+
+    fk.__doc__ = Engine.fk.__doc__
+    return fk
 
 
 def _split(run: Any, B: int, chunk: int, threads: int) -> int:

@@ -5,8 +5,9 @@ itself (entering compiled code, allocating the output; benchmarks/results.md), s
 generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation)
 and use libm sin/cos (exact at any angle). The current pose is carried in 12 scalars along each
 chain (reloaded from ``out`` only where the tree branches).
-Compiled eagerly for one signature each: :mod:`kinetree.engine._engine` may call the compiled entry point
-directly, skipping the dispatcher's type resolution, and so passes exactly these types.
+Compiled eagerly for one signature each: :mod:`kinetree.engine._engine` calls the compiled entry point
+directly, skipping the dispatcher's type resolution: it passes float64 arrays of the signature's
+dimensions (the entry point does not check them) and the kernels check shapes and strides themselves.
 Imported only by :mod:`kinetree.engine._engine`.
 """
 
@@ -16,8 +17,11 @@ import math
 
 import numba as nb
 
-from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, FIXED, FLOATING, I_AXIS,
-                                    I_CHILD, I_MOTION, I_OUT, I_PARENT, I_START, PLANAR, PRISM_ALIGNED,
+from kinetree.engine._kernels import BIG, _sincos
+
+from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING, I_AXIS,
+                                    I_CHILD, I_MOTION, I_OUT, I_PARENT, I_PERM, I_SRC0, I_SRC1, I_SRC2, I_START,
+                                    PLANAR, PRISM_ALIGNED,
                                     PRISM_GENERAL, REV_ALIGNED)
 
 __all__ = ["fk_one_all", "fk_one_link"]
@@ -35,6 +39,11 @@ def _own(q, out):  # noqa: ANN001, ANN202
     if hi > o and lo < o + 8 * out.size:
         return q.copy()
     return q
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy", boundscheck=False, fastmath=_FM)
+def _pick(i, a, b, c):  # noqa: ANN001, ANN202
+    return a if i == 0 else (b if i == 1 else c)
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
@@ -60,12 +69,19 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
         t0 += r00 * O[3] + r01 * O[7] + r02 * O[11]
         t1 += r10 * O[3] + r11 * O[7] + r12 * O[11]
         t2 += r20 * O[3] + r21 * O[7] + r22 * O[11]
-        r00, r01, r02 = r00 * O[0] + r01 * O[4] + r02 * O[8], r00 * O[1] + r01 * O[5] + r02 * O[9], \
-            r00 * O[2] + r01 * O[6] + r02 * O[10]
-        r10, r11, r12 = r10 * O[0] + r11 * O[4] + r12 * O[8], r10 * O[1] + r11 * O[5] + r12 * O[9], \
-            r10 * O[2] + r11 * O[6] + r12 * O[10]
-        r20, r21, r22 = r20 * O[0] + r21 * O[4] + r22 * O[8], r20 * O[1] + r21 * O[5] + r22 * O[9], \
-            r20 * O[2] + r21 * O[6] + r22 * O[10]
+        if si[k, I_PERM]:  # a signed permutation (e.g. rpy ±π/2): column j = sign_j · column src_j
+            c0, c1, c2 = si[k, I_SRC0], si[k, I_SRC1], si[k, I_SRC2]
+            s0, s1, s2 = O[F_SIGN], O[F_SIGN + 1], O[F_SIGN + 2]
+            r00, r01, r02 = s0 * _pick(c0, r00, r01, r02), s1 * _pick(c1, r00, r01, r02), s2 * _pick(c2, r00, r01, r02)
+            r10, r11, r12 = s0 * _pick(c0, r10, r11, r12), s1 * _pick(c1, r10, r11, r12), s2 * _pick(c2, r10, r11, r12)
+            r20, r21, r22 = s0 * _pick(c0, r20, r21, r22), s1 * _pick(c1, r20, r21, r22), s2 * _pick(c2, r20, r21, r22)
+        else:
+            r00, r01, r02 = r00 * O[0] + r01 * O[4] + r02 * O[8], r00 * O[1] + r01 * O[5] + r02 * O[9], \
+                r00 * O[2] + r01 * O[6] + r02 * O[10]
+            r10, r11, r12 = r10 * O[0] + r11 * O[4] + r12 * O[8], r10 * O[1] + r11 * O[5] + r12 * O[9], \
+                r10 * O[2] + r11 * O[6] + r12 * O[10]
+            r20, r21, r22 = r20 * O[0] + r21 * O[4] + r22 * O[8], r20 * O[1] + r21 * O[5] + r22 * O[9], \
+                r20 * O[2] + r21 * O[6] + r22 * O[10]
         kind = si[k, I_MOTION]
         if kind != FIXED:
             start, mult, off = si[k, I_START], sf[k, F_MULT], sf[k, F_OFF]
@@ -73,7 +89,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
             ax = si[k, I_AXIS]
             if kind == REV_ALIGNED:
                 v *= sf[k, F_AXSIGN]
-                s, c = math.sin(v), math.cos(v)
+                s, c = _sincos(v) if abs(v) <= BIG else (math.sin(v), math.cos(v))
                 if ax == 0:
                     r01, r02 = c * r01 + s * r02, c * r02 - s * r01
                     r11, r12 = c * r11 + s * r12, c * r12 - s * r11
@@ -113,7 +129,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     m9, m10, m11 = v, mult * q[start + 1] + off, mult * q[start + 2] + off
                 else:  # general revolute, or planar (the rotation about its normal, then u e1 + w e2)
                     th = mult * q[start + 2] + off if kind == PLANAR else v
-                    s, c = math.sin(th), math.cos(th)
+                    s, c = _sincos(th) if abs(th) <= BIG else (math.sin(th), math.cos(th))
                     t = 1.0 - c
                     m0, m1, m2 = c + t * nx * nx, t * nx * ny - s * nz, t * nx * nz + s * ny
                     m3, m4, m5 = t * nx * ny + s * nz, c + t * ny * ny, t * ny * nz - s * nx
@@ -143,11 +159,16 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
     return 0
 
 
-@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :, ::1])", cache=True, nogil=True,
+@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :, :], int64)", cache=True,
          error_model="numpy", boundscheck=False, fastmath=_FM)
-def fk_one_all(q, si, sf, out):  # noqa: ANN001, ANN201
+def fk_one_all(q, si, sf, out, nq):  # noqa: ANN001, ANN201
     """Every link of one configuration ``q (nq,)`` into ``out (n_links, 4, 4)`` by the plan's
-    ``steps_all`` (slot = link index); 0 or an error code (see ``_walk``)."""
+    ``steps_all`` (slot = link index); 0, an error code of ``_walk``, or 3: ``q`` or ``out`` of another
+    shape, or ``out`` not C-contiguous (nothing written)."""
+    n = si.shape[0] + 1
+    if (q.shape[0] != nq or out.shape[0] != n or out.shape[1] != 4 or out.shape[2] != 4
+            or out.strides[2] != 8 or out.strides[1] != 32 or (n > 1 and out.strides[0] != 128)):
+        return 3  # (numpy calls an array C-contiguous whatever the stride of a dimension of length 1)
     q = _own(q, out)
     for r in range(4):
         for c in range(4):
@@ -155,9 +176,12 @@ def fk_one_all(q, si, sf, out):  # noqa: ANN001, ANN201
     return _walk(q, si, sf, out)
 
 
-@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, ::1])", cache=True, nogil=True,
+@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :], int64)", cache=True,
          error_model="numpy", boundscheck=False, fastmath=_FM)
-def fk_one_link(q, si, sf, out):  # noqa: ANN001, ANN201
+def fk_one_link(q, si, sf, out, nq):  # noqa: ANN001, ANN201
     """One link of one configuration into ``out (4, 4)`` by the plan's ``steps_to(link)`` (a chain:
     the scalars carry the pose, only the last step is written); error codes as :func:`fk_one_all`."""
-    return _walk(_own(q, out), si, sf, out.reshape((1, 4, 4)))
+    if (q.shape[0] != nq or out.shape[0] != 4 or out.shape[1] != 4 or out.strides[1] != 8
+            or out.strides[0] != 32):
+        return 3
+    return _walk(_own(q, out), si, sf, out[None, :, :])

@@ -21,7 +21,7 @@ def forward_kinematics(robot: Robot, q: Any, link: str | None = None, out: np.nd
                        method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
     """Base-frame poses ``Ts_root_link``: ``q (*batch, nq) -> (*batch, n_links, 4, 4)``, or
     ``(*batch, 4, 4)`` for one ``link``; the same as :meth:`Robot.fk`."""
-    return _forward_kinematics(robot, q, link, out, method)
+    return _forward_kinematics(robot, q, link, out=out, method=method)
 
 
 def relative_pose(robot: Robot, q: Any, frame: str, of: str) -> np.ndarray:

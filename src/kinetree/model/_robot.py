@@ -355,13 +355,9 @@ class Robot:
                                      leaders)
 
     # ----- kinematics (kinetree.engine, on the array form) --------------------------------------
-    def fk(self, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
-           method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
-        """Base-frame poses: ``(*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
-        ``(*batch, 4, 4)`` for one ``link``; ``out=`` to write into. ``method`` (:class:`FKMethod` or its
-        name): "auto" runs the compiled kernels when numba is installed, else the numpy reference;
-        "reference"; "fast" (docs/conventions.md, "FK paths")."""
-        return forward_kinematics(self, q, link, out, method)
+    #: ``robot.fk(q, link=None, *, out=None, method="auto")``: see :func:`kinetree.engine.forward_kinematics`
+    #: (the method itself: no extra call between the robot and the engine)
+    fk = forward_kinematics
 
     def relative_pose(self, q: Any, frame: str, of: str) -> np.ndarray:
         """``T_frame_of``, the pose of link ``of`` in the frame of link ``frame``, ``(*batch, 4, 4)``."""
