@@ -40,7 +40,7 @@ def read_description(source: PathLike, *, strict: bool = True, args: Mapping[str
 
     path = resolve_source(source)
     if path.suffix == ".toml":
-        from kinetree.io import load_dh
+        from kinetree.io._dh import load_dh
 
         return load_dh(path).source
     if not _is_xacro(path):
@@ -58,7 +58,8 @@ def check_description(source: PathLike, *, strict: bool = True, args: Mapping[st
 
     path = resolve_source(source)
     if path.suffix == ".toml":
-        from kinetree.io import DHError, load_dh
+        from kinetree.io import DHError
+        from kinetree.io._dh import load_dh
 
         try:
             load_dh(path)
@@ -83,7 +84,8 @@ def load(source: PathLike | Robot, *, strict: bool = True, args: Mapping[str, ob
     """
     if isinstance(source, Robot):
         return source
-    from kinetree.io import load_dh, robot_from_urdf
+    from kinetree.io._dh import load_dh
+    from kinetree.io._robot_from_urdf import robot_from_urdf
 
     path = resolve_source(source)
     if path.suffix == ".toml":  # a DH table builds its robot itself

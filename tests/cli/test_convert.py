@@ -41,7 +41,7 @@ def test_convert_expression(capsys, tmp_path):
 def test_convert_planar_to_stdout(capsys):
     code, out, _ = run(capsys, "convert", "--planar", "RRR", "--lengths", "1 0.8 0.5")
     assert code == 0 and out.startswith("<?xml")
-    robot = kinetree.io.robot_from_urdf(kinetree.io.parse_urdf_string(out))
+    robot = kinetree.Robot.from_urdf(out)
     q = np.array([0.3, -0.5, 0.8])
     np.testing.assert_allclose(robot.fk(q)[-1][:3, 3], kinetree.load("planar_3r").fk(q, "gripper")[:3, 3],
                                atol=1e-12)

@@ -66,7 +66,7 @@ def test_corpus(path):
 
 def test_parallel_kernel_and_batch_shapes():
     robot = kinetree.load(next(p for p in CORPUS if corpus_id(p) == "panda_description/urdf/panda.urdf"))
-    q = _random_q(robot, 7, 3 * (_engine.PARALLEL_MIN_BATCH + 41)).reshape(3, -1, robot.nq)  # parallel, ragged tail
+    q = _random_q(robot, 7, 3 * (8000 + 41)).reshape(3, -1, robot.nq)  # parallel, ragged tail
     _check(robot, q, links=["panda_hand", "panda_link4"])
     assert robot.fk(q[:, :0], method="fast").shape == (3, 0, len(robot.link_names), 4, 4)
 

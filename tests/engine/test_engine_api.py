@@ -48,11 +48,22 @@ def test_engine_is_immutable_and_pickles():
     assert "flange" in repr(engine)
 
 
-def test_threads_do_not_change_bits():
+@pytest.mark.parametrize("generated", [False, True])
+def test_threads_do_not_change_bits(monkeypatch, generated):
+    from kinetree.engine import _engine, _kernels
+
+    monkeypatch.setattr(_engine, "idle_cores", lambda cores: cores)  # as on an idle machine
+    claims = []
+    fk_claim = _kernels.fk_claim
+    monkeypatch.setattr(_kernels, "fk_claim", lambda *a: claims.append(1) or fk_claim(*a))
     robot = kinetree.load(bundled_path("scara"))
     q = _random_q(robot, 23, 20_000)
-    results = [kinetree.compile(robot, threads=t).fk(q) for t in (1, 2, 3, 8)]
+    q[123, 0] = 3e5  # one chunk beyond the generated kernels' polynomial: the generic kernels
+    engines = [kinetree.compile(robot, threads=t, generated=generated) for t in (1, 2, 3, 8)]
+    results = [e.fk(q) for e in engines]
     assert all(np.array_equal(r, results[0]) for r in results[1:])
+    assert len(claims) >= 2 + 3 + 8  # the multi-threaded engines claimed chunks on every thread
+    assert np.max(np.abs(results[0] - robot.fk(q, method="reference"))) <= TOL
 
 
 def test_errors_name_the_choices():

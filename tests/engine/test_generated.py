@@ -55,7 +55,7 @@ def test_bundled_robots_every_link(name):
 def test_corpus_sample(cid):
     path = next(p for p in CORPUS if corpus_id(p) == cid)
     robot = kinetree.load(path, strict=False)
-    q = _random_q(robot, zlib.crc32(cid.encode()), 3 * _engine.PARALLEL_MIN_BATCH + 77)  # parallel + ragged tail
+    q = _random_q(robot, zlib.crc32(cid.encode()), 3 * 8000 + 77)  # parallel + ragged tail
     leaves = [link for link in robot.link_names if not robot.children(link)]
     _check(robot, q, links=leaves[:3] + [robot.root_link])
     _check(robot, q[:5].reshape(5, 1, -1), links=leaves[:1])

@@ -52,7 +52,8 @@ def test_corpus_robots_with_mimic(path):
 
 
 def _robot(joint_xml: str):
-    from kinetree.io import parse_urdf_string, robot_from_urdf
+    from kinetree.io import parse_urdf_string
+    from kinetree.io._robot_from_urdf import robot_from_urdf
 
     return robot_from_urdf(parse_urdf_string(
         '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'

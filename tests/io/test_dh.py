@@ -130,7 +130,8 @@ def test_puma560_standard_dh_frames_match_the_hand_written_urdf():
 
 
 def test_dh_robot_writes_to_urdf_and_reads_back():
-    from kinetree.io import parse_urdf_string, robot_from_urdf
+    from kinetree.io import parse_urdf_string
+    from kinetree.io._robot_from_urdf import robot_from_urdf
     from kinetree.io.urdf import urdf_to_string
 
     robot = robot_from_dh(PUMA_ROWS, convention="standard", name="puma560", base=PUMA_BASE, tool=Tz(0.05))

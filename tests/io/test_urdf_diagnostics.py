@@ -213,7 +213,7 @@ def test_mimic_on_a_joint_that_cannot_mimic(kind):
     (w,) = robot.diagnostics
     assert w.severity == "warning" and w.line == 7 and f"type {kind} has a <mimic>" in w.message
     assert robot.joints[1].mimic is not None and robot.joints[1].mimic.joint == "j1"  # kept in the data
-    from kinetree.io import robot_from_urdf
+    from kinetree.io._robot_from_urdf import robot_from_urdf
 
     model = robot_from_urdf(robot)
     assert model.joint("j2").mimic is None  # ignored by the model

@@ -158,7 +158,8 @@ def test_robot_equals_fk(structure, lengths, gripper):
 
 
 def test_robot_writes_to_urdf_and_reads_back():
-    from kinetree.io import parse_urdf_string, robot_from_urdf
+    from kinetree.io import parse_urdf_string
+    from kinetree.io._robot_from_urdf import robot_from_urdf
     from kinetree.io.urdf import urdf_to_string
 
     chain = PlanarChain.from_structure("PRR", (0.4, 0.7, 0.3), base=(0.2, 0.1, -0.5), gripper=0.1)

@@ -98,7 +98,7 @@ def test_the_planar_rule():
     assert motion_plane(kinetree.load("lecture_chain")) is None
     assert motion_plane(panda()) is None
     # a chain turning about x in the plane x = const: planar, normal +x, in-plane axes (y, z)
-    robot = kinetree.io.robot_from_expression("Tx(0.5) Rx(q1) Ty(1) Rx(q2) Ty(1)")
+    robot = kinetree.Robot.from_expression("Tx(0.5) Rx(q1) Ty(1) Rx(q2) Ty(1)")
     plane = motion_plane(robot)
     np.testing.assert_allclose(plane.normal, [1, 0, 0])
     assert plane.offset == pytest.approx(0.5)

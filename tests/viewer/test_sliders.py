@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import kinetree
-from kinetree.io import parse_urdf_string, robot_from_urdf
+from kinetree.io import parse_urdf_string
+from kinetree.io._robot_from_urdf import robot_from_urdf
 from kinetree.viewer._sliders import (
     SliderSpec, carry_over_values, configuration_from_sliders, slider_specs, sliders_from_configuration,
 )

@@ -32,7 +32,7 @@ def test_render_configuration_changes_the_picture(tmp_path):
 
 
 def test_robot_without_geometry_is_drawn_as_a_skeleton(tmp_path):
-    from kinetree.io import robot_from_expression
+    from kinetree.io._expression import robot_from_expression
 
     robot = robot_from_expression("Rz(q1) Tx(0.5) Rz(q2) Tx(0.3)", {})
     pixels = _image(render(robot, tmp_path / "s.svg.png", [0.3, 0.5], size=(300, 300)))

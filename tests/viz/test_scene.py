@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.io import parse_urdf_string, robot_from_urdf
+from kinetree.io import parse_urdf_string
+from kinetree.io._robot_from_urdf import robot_from_urdf
 from kinetree.viz._meshes import MeshLoader
 from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, build_scene, link_poses
 from kinetree.viz._shapes import box_mesh, sphere_mesh

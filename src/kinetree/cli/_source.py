@@ -72,7 +72,7 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
         raise KinetreeError("give one robot: MODEL (a file or bundled robot name), --expr or --planar"
                             + (f"; got {', '.join(given)}" if given else ""))
     if expr is not None:
-        from kinetree.io import robot_from_expression
+        from kinetree.io._expression import robot_from_expression
 
         return robot_from_expression(expr, pairs("--param", params, True), name=name or "expression")
     if planar is not None:

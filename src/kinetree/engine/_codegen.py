@@ -33,7 +33,7 @@ from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIXE
 
 __all__ = ["cache_dir", "kernel_module"]
 
-VERSION = "3"
+VERSION = "4"
 CHUNK = 64
 
 
@@ -203,7 +203,7 @@ def _source(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: 
     jit = f"@nb.njit(cache={cache}, nogil=True, error_model='numpy', boundscheck=False, fastmath=_FM)"
     assert nq > 0
     L = ["import math", "import numba as nb", "import numpy as np",
-         "from kinetree.engine._kernels import _sincos", "",
+         "from kinetree.engine._kernels import _sincos, fetch_add, fetch_or", "",
          "_FM = {'contract'}", f"CHUNK = {CHUNK}", f"LINKS = {[lo for lo, _ in outs]!r}", ""]
     for n, body in enumerate(parts):  # each part: its steps for every configuration of the chunk
         L += [jit, f"def _part{n}(buf, n):", "    big = 0", "    for i in range(n):"] + body
@@ -236,7 +236,18 @@ def _source(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: 
         L.append(f"            out[b, {lo}, 3, 1] = 0.0")
         L.append(f"            out[b, {lo}, 3, 2] = 0.0")
         L.append(f"            out[b, {lo}, 3, 3] = 1.0")
-    L += ["    return 0", ""]
+    L += ["    return 0", "", "",
+          jit,
+          "def claim(q, out, state):  # chunks claimed from a shared state, as kinetree.engine._kernels.fk_claim",
+          "    n_chunks = state[2]",
+          "    while True:",
+          "        c = fetch_add(state, 0, 1)",
+          "        if c >= n_chunks:",
+          "            return 0",
+          "        err = run(q, out, c, c + 1)",
+          "        if err:",
+          "            fetch_or(state, 3, err)",
+          "        fetch_add(state, 1, 1)", ""]
     return "\n".join(L)
 
 
@@ -263,7 +274,8 @@ _MODULES: dict[str, Any] = {}
 
 
 def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: int) -> Any:
-    """The generated module (function ``run(q, out, c0, c1)``, releasing the GIL, and ``CHUNK``) or None
+    """The generated module (functions ``run(q, out, c0, c1)`` and ``claim(q, out, state)``, releasing the
+    GIL, and ``CHUNK``) or None
     (planar/floating joints), loaded from the disk cache when it is there."""
     src = _source(si, sf, nq, all_links, root_pos, True)
     if src is None:

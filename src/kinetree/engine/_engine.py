@@ -19,16 +19,17 @@ from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._plan import plan_steps
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
-from kinetree.engine._threads import available_cores, run_tasks
+from kinetree.engine._threads import available_cores, idle_cores, run_claimed
 
-__all__ = ["Engine", "GENERATED_MAX_STEPS", "PARALLEL_MIN_BATCH", "compile", "numba_available"]
+__all__ = ["Engine", "GENERATED_MAX_STEPS", "PARALLEL_MIN_WORK", "compile", "numba_available"]
 
-#: Batches at least this large run on several threads (smaller ones: the thread hand-off costs more).
-PARALLEL_MIN_BATCH = 2048
+#: Batches run on several threads when ``B × (steps + 4 × outputs)`` reaches this (a Panda: 4096
+#: configurations for every link, ~20,000 for one): below it, handing work to another thread costs more
+#: than it saves. Threads never change a result.
+PARALLEL_MIN_WORK = 4096 * 64
 #: ``generated=True`` builds a generated kernel only for plans of at most this many steps, without planar
 #: or floating joints (numba's compile time grows faster than the code); others keep the generic kernels.
 GENERATED_MAX_STEPS = 32
-_TASKS_PER_THREAD = 8  # more tasks than threads: a descheduled thread holds up one small task, not a share
 
 _available: list[bool] = []
 
@@ -172,16 +173,22 @@ class Engine:
         else:  # a copy: a read-only or strided q would be another numba type, so another compilation
             q2 = np.array(q, dtype=np.float64, order="C").reshape(B, nq)
         out4 = out.reshape((B,) + self._tail) if len(self._tail) == 3 else out.reshape(B, 1, 4, 4)
-        threads = self.threads if B >= PARALLEL_MIN_BATCH else 1
+        threads = 1
+        if self.threads > 1 and B * (len(self._si) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
+            threads = idle_cores(self.threads)
+        kernels = self._kernels
         err = 2
         gen = self._generated()
         if gen is not None:
-            run = gen.run
-            err = _split(lambda c0, c1: run(q2, out4, c0, c1), B, gen.CHUNK, threads)
+            run, claim = gen.run, gen.claim
+            err = _split(lambda c0, c1: run(q2, out4, c0, c1), lambda state: claim(q2, out4, state), B, gen.CHUNK,
+                         threads, kernels)
         if err == 2:  # no generated kernel, or an angle beyond its polynomial's range: the generic kernels
-            fk_range, si, sf, n_slots, root_pos = self._kernels.fk_range, self._si, self._sf, self._n_slots, self._root_pos
-            err = _split(lambda c0, c1: fk_range(q2, si, sf, n_slots, out4, root_pos, c0, c1), B,
-                         self._kernels.CHUNK, threads)
+            si, sf, n_slots, root_pos = self._si, self._sf, self._n_slots, self._root_pos
+            fk_range, fk_claim = kernels.fk_range, kernels.fk_claim
+            err = _split(lambda c0, c1: fk_range(q2, si, sf, n_slots, out4, root_pos, c0, c1),
+                         lambda state: fk_claim(q2, si, sf, n_slots, out4, root_pos, state), B, kernels.CHUNK,
+                         threads, kernels)
         if err:  # non-finite q, a zero or extreme quaternion: the reference's result, or its exact error
             out[...] = self._reference(q)
         return out
@@ -227,13 +234,13 @@ def _single_call(engine: Engine, kernel: Any, si: np.ndarray, sf: np.ndarray, nq
     return fk
 
 
-def _split(run: Any, B: int, chunk: int, threads: int) -> int:
-    """``run(c0, c1)`` over the chunks of a batch of ``B``, as tasks on up to ``threads`` threads."""
+def _split(run: Any, claim: Any, B: int, chunk: int, threads: int, kernels: Any) -> int:
+    """A batch of ``B`` in chunks: ``run(0, n_chunks)`` on this thread, or ``claim(state)`` on up to
+    ``threads`` threads claiming chunks from a shared state (:mod:`kinetree.engine._threads`)."""
     n_chunks = (B + chunk - 1) // chunk
     if threads <= 1:
         return run(0, n_chunks)
-    n_tasks = min(n_chunks, _TASKS_PER_THREAD * threads)
-    return run_tasks(lambda t: run(t * n_chunks // n_tasks, (t + 1) * n_chunks // n_tasks), n_tasks, threads)
+    return run_claimed(claim, n_chunks, threads, kernels)
 
 
 def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001
@@ -243,7 +250,7 @@ def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None 
     ``generated=True``: batches run the robot's generated straight-line kernel (the fastest; built on the
     first batched call or by ``engine.warm_up()``, then loaded from the disk cache by later processes;
     plans of at most ``GENERATED_MAX_STEPS`` steps without planar/floating joints, else the generic
-    kernels). ``threads``: batches of ``PARALLEL_MIN_BATCH`` or more run on this many threads (default:
-    every core this process may use). Needs numba (``pip install "kinetree[fast]"``).
+    kernels). ``threads``: big batches (``PARALLEL_MIN_WORK``) run on this many threads (default: every
+    core this process may use). Needs numba (``pip install "kinetree[fast]"``).
     """
     return Engine(robot.arrays, link, links, generated, threads)

@@ -13,13 +13,17 @@ import math
 
 import numba as nb
 import numpy as np
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING,
                                     I_AXIS, I_CHILD, I_MOTION, I_OUT, I_PARENT, I_PERM, I_SRC0, I_SRC1,
                                     I_SRC2, I_START, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED,
                                     REV_GENERAL)
 
-__all__ = ["CHUNK", "fk_range", "fk_serial", "sincos_array"]
+__all__ = ["CHUNK", "NEXT", "DONE", "N_CHUNKS", "ERRORS", "atomic_load", "fetch_add", "fetch_or", "fk_claim", "fk_range",
+           "fk_serial", "sincos_array"]
 
 CHUNK = 128
 _EXP = 0x7FF0000000000000
@@ -36,6 +40,37 @@ _C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.1359
 # contract: FMA fusion only (every other IEEE rule kept: the reduction and the NaN checks rely on them)
 _FM = {"contract"}
 _jit = nb.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+
+
+def _atomic(op: str):  # noqa: ANN202
+    """An intrinsic ``f(arr, i, v) -> old arr[i]`` doing ``arr[i] = arr[i] <op> v`` atomically (int64 arrays)."""
+
+    @intrinsic
+    def fetch(typingctx, arr, idx, val):  # noqa: ANN001, ANN202
+        if not (isinstance(arr, types.Array) and arr.dtype == types.int64):
+            return None
+
+        def codegen(context, builder, signature, args):  # noqa: ANN001, ANN202
+            a, i, v = args
+            aryty = signature.args[0]
+            ary = context.make_array(aryty)(context, builder, a)
+            ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [i])
+            return builder.atomic_rmw(op, ptr, v, "seq_cst")
+
+        return types.int64(arr, types.intp, types.int64), codegen
+
+    return fetch
+
+
+fetch_add, fetch_or = _atomic("add"), _atomic("or")
+#: the fields of a shared batch state (int64 array): next chunk to claim, chunks done, chunks, error bits
+NEXT, DONE, N_CHUNKS, ERRORS = range(4)
+
+
+@nb.njit(cache=True, nogil=True)
+def atomic_load(state, i):  # noqa: ANN001, ANN201
+    """``state[i]`` read atomically (with the ordering of the writes before it)."""
+    return fetch_add(state, i, 0)
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy", fastmath=_FM)
@@ -261,6 +296,31 @@ def fk_range(q, si, sf, n_slots, out, root_pos, c0, c1):  # noqa: ANN001, ANN201
         b0 = c * CHUNK
         err |= _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_pos, bad)
     return err
+
+
+@_jit
+def fk_claim(q, si, sf, n_slots, out, root_pos, state):  # noqa: ANN001, ANN201
+    """Chunks of ``q`` claimed one at a time from the shared ``state`` (see ``NEXT`` …) until none is
+    left, each one's error bits OR-ed into ``state[ERRORS]`` before it counts as done. GIL-free: every
+    thread working on one batch runs this on the same ``state``; returns when nothing is left to claim."""
+    B = q.shape[0]
+    qbits = q.reshape(-1).view(np.int64)
+    bad = np.zeros(1, dtype=np.int64)
+    w = min(CHUNK, B)
+    st = np.empty((n_slots, 12, w))
+    cs = np.empty((2, w))
+    v3 = np.empty((7, w))
+    m = np.empty((12, w))
+    n_chunks = state[N_CHUNKS]
+    while True:
+        c = fetch_add(state, NEXT, 1)
+        if c >= n_chunks:
+            return 0
+        b0 = c * CHUNK
+        err = _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_pos, bad)
+        if err:
+            fetch_or(state, ERRORS, err)
+        fetch_add(state, DONE, 1)
 
 
 @_jit

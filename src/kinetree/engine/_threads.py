@@ -2,22 +2,25 @@
 
 numba's ``parallel=True`` (OpenMP, TBB or its workqueue) splits a batch statically and its threads
 spin-wait at the end: when other processes keep every core busy, one descheduled thread holds up the
-whole call for a time slice (tens of ms for a call that takes 0.1 ms). Here a batch is cut into more
-tasks than threads, each thread (the caller included) claims the next task until none is left, and the
-caller waits (blocking, not spinning) only for tasks already claimed: a slow or late thread simply does
-fewer tasks. The kernels release the GIL. Results do not depend on the number of threads: each
-configuration is computed by the same code whichever thread runs its chunk.
+whole call for a time slice. Here every thread working on a batch (the caller's included) runs ONE
+compiled call that claims chunks of the batch one at a time from a shared counter (an atomic add), with
+the GIL released throughout: a slow or late thread simply claims fewer chunks, and a thread that starts
+after the batch is done claims none. The caller waits (blocking, never spinning) only when a chunk that
+another thread claimed is still being computed; so that no helper it waits for is stuck behind another
+process, it takes only the cores that no other runnable thread of the machine wants at the time. Results do not depend on the number of threads: each
+configuration is computed by the same code whichever thread claims its chunk.
 """
 
 from __future__ import annotations
 
-import itertools
 import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
-from typing import Callable
+from typing import Any, Callable
 
-__all__ = ["available_cores", "run_tasks"]
+import numpy as np
+
+__all__ = ["available_cores", "idle_cores", "run_claimed"]
 
 _POOL: list[ThreadPoolExecutor] = []
 _POOL_LOCK = threading.Lock()
@@ -31,6 +34,18 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def idle_cores(cores: int) -> int:
+    """Of ``cores``, those no other runnable thread wants now (at least 1): ``cores`` minus the
+    runnable threads of the machine besides the caller (Linux ``/proc/loadavg``; elsewhere ``cores``).
+    A batch that takes a core another process also wants waits for it at the end: it takes the one it has."""
+    try:
+        with open("/proc/loadavg", "rb") as f:
+            running = int(f.read().split()[3].split(b"/")[0])
+    except (OSError, ValueError, IndexError):
+        return cores
+    return max(1, min(cores, cores - (running - 1)))
+
+
 def _pool() -> ThreadPoolExecutor:
     if not _POOL:
         with _POOL_LOCK:
@@ -39,46 +54,42 @@ def _pool() -> ThreadPoolExecutor:
     return _POOL[0]
 
 
-class _Job:
-    """``n_tasks`` calls ``task(t)``, claimed one at a time by whichever thread asks next."""
+class _Batch:
+    """One batch's helpers: each runs ``claim(state)`` once; the last to finish wakes the caller."""
 
-    def __init__(self, task: Callable[[int], int], n_tasks: int) -> None:
-        self.task, self.n_tasks = task, n_tasks
-        self.claims = itertools.count()  # next() is atomic under the GIL
-        self.lock = threading.Lock()
-        self.done = 0
-        self.err = 0
-        self.error: BaseException | None = None
+    def __init__(self, claim: Callable[[np.ndarray], int], state: np.ndarray, kernels: Any) -> None:
+        self.claim, self.state, self.kernels = claim, state, kernels
         self.finished = threading.Event()
+        self.error: BaseException | None = None
 
     def work(self) -> None:
-        while (t := next(self.claims)) < self.n_tasks:
-            err = 0
-            try:
-                err = self.task(t)
-            except BaseException as e:  # noqa: BLE001 - handed to the caller, raised there
-                self.error = e
-            with self.lock:
-                self.err |= err
-                self.done += 1
-                if self.done == self.n_tasks:
-                    self.finished.set()
+        try:
+            self.claim(self.state)
+        except BaseException as e:  # noqa: BLE001 - handed to the caller, raised there
+            self.error = e
+        finally:
+            k = self.kernels
+            if k.atomic_load(self.state, k.DONE) >= self.state[k.N_CHUNKS] or self.error is not None:
+                self.finished.set()
 
 
-def run_tasks(task: Callable[[int], int], n_tasks: int, threads: int) -> int:
-    """Run ``task(0) … task(n_tasks − 1)`` (each releasing the GIL, returning an error code) on up to
-    ``threads`` threads, the caller's included; the OR of the codes."""
-    if threads <= 1 or n_tasks <= 1:
-        err = 0
-        for t in range(n_tasks):
-            err |= task(t)
-        return err
-    job = _Job(task, n_tasks)
+def run_claimed(claim: Callable[[np.ndarray], int], n_chunks: int, threads: int, kernels: Any) -> int:
+    """Run ``claim(state)`` (a GIL-free compiled loop over chunks claimed from ``state``; see
+    :func:`kinetree.engine._kernels.fk_claim`) on up to ``threads`` threads, the caller's included, until
+    all ``n_chunks`` are done; the OR of the chunks' error codes."""
+    state = np.zeros(4, dtype=np.int64)
+    state[kernels.N_CHUNKS] = n_chunks
+    if threads <= 1 or n_chunks <= 1:
+        claim(state)
+        return int(state[kernels.ERRORS])
+    batch = _Batch(claim, state, kernels)
     pool = _pool()
-    for _ in range(min(threads, n_tasks) - 1):
-        pool.submit(job.work)
-    job.work()
-    job.finished.wait()
-    if job.error is not None:
-        raise job.error
-    return job.err
+    for _ in range(min(threads, n_chunks) - 1):
+        pool.submit(batch.work)
+    claim(state)
+    while kernels.atomic_load(state, kernels.DONE) < n_chunks and batch.error is None:
+        batch.finished.wait()  # a helper still computes a chunk it claimed; it sets the event when done
+        batch.finished.clear()
+    if batch.error is not None:
+        raise batch.error
+    return int(kernels.atomic_load(state, kernels.ERRORS))

@@ -1,4 +1,5 @@
-"""Reading robot descriptions: ``kinetree.io.urdf`` (typed URDF data) and its conversion to a ``Robot``.
+"""Reading and writing robot descriptions: ``kinetree.io.urdf`` (typed URDF data), the builder, expressions,
+DH tables, xacro. Robots are made with ``kinetree.load`` or ``Robot.from_urdf / from_expression / from_dh``.
 
 A thin, lazy re-export: importing ``kinetree.io`` loads neither lxml nor numpy until a name is used.
 """
@@ -19,14 +20,10 @@ __all__ = [
     "expand_xacro",
     "expression_of",
     "ExpressionError",
-    "load_dh",
     "mesh",
     "parse_urdf_string",
     "read_urdf",
     "resolve_mesh_path",
-    "robot_from_dh",
-    "robot_from_expression",
-    "robot_from_urdf",
     "RobotBuilder",
     "Shape",
     "sphere",
@@ -38,11 +35,8 @@ __all__ = [
 _LAZY = {
     "ExpressionError": "kinetree.io._expression",
     "expression_of": "kinetree.io._expression",
-    "robot_from_expression": "kinetree.io._expression",
     "DHError": "kinetree.io._dh",
     "DHRow": "kinetree.io._dh",
-    "load_dh": "kinetree.io._dh",
-    "robot_from_dh": "kinetree.io._dh",
     "RobotBuilder": "kinetree.io._builder",
     "XacroError": "kinetree.io._xacro",
     "expand_xacro": "kinetree.io._xacro",
@@ -56,17 +50,15 @@ _LAZY = {
     "parse_urdf_string": "kinetree.io.urdf",
     "read_urdf": "kinetree.io.urdf",
     "resolve_mesh_path": "kinetree.io.urdf",
-    "robot_from_urdf": "kinetree.io._robot_from_urdf",
     "urdf_to_string": "kinetree.io.urdf",
     "write_urdf": "kinetree.io.urdf",
 }
 
 if TYPE_CHECKING:
-    from kinetree.io._expression import ExpressionError, expression_of, robot_from_expression
-    from kinetree.io._dh import DHError, DHRow, load_dh, robot_from_dh
+    from kinetree.io._expression import ExpressionError, expression_of
+    from kinetree.io._dh import DHError, DHRow
     from kinetree.io._xacro import XacroError, expand_xacro
     from kinetree.io._builder import RobotBuilder, Shape, box, cylinder, mesh, sphere
-    from kinetree.io._robot_from_urdf import robot_from_urdf
     from kinetree.io.urdf import check_urdf, check_urdf_string, parse_urdf_string, read_urdf, resolve_mesh_path
     from kinetree.io.urdf import urdf_to_string, write_urdf
 

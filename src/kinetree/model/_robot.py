@@ -103,7 +103,8 @@ class Robot:
     def from_urdf(cls, source: Any, *, strict: bool = True) -> "Robot":
         """From a URDF file (path), URDF text (a str starting with ``<``) or a parsed
         :class:`kinetree.io.urdf.UrdfRobot`; ``strict=False`` repairs as docs/conventions.md says."""
-        from kinetree.io import parse_urdf_string, read_urdf, robot_from_urdf
+        from kinetree.io import parse_urdf_string, read_urdf
+        from kinetree.io._robot_from_urdf import robot_from_urdf
 
         if isinstance(source, str) and source.lstrip().startswith("<"):
             source = parse_urdf_string(source, strict=strict)
@@ -115,8 +116,8 @@ class Robot:
     def from_expression(cls, expression: str, params: Mapping[str, float] | None = None,
                         **kwargs: Any) -> "Robot":
         """From the lecture's product of elementary transforms, e.g. ``"Rz(θ1) Tz(−L) Rx(θ2)"``
-        (see :func:`kinetree.io.robot_from_expression` for ``name``, ``limits``, ``link_names``)."""
-        from kinetree.io import robot_from_expression
+        (keywords ``name``, ``limits`` per joint, ``link_names``; docs/conventions.md, "Expressions")."""
+        from kinetree.io._expression import robot_from_expression
 
         return robot_from_expression(expression, params, **kwargs)
 
@@ -124,7 +125,7 @@ class Robot:
     def from_dh(cls, rows: Any, *, convention: str | None = None, **kwargs: Any) -> "Robot":
         """From a DH table: rows (:class:`kinetree.io.DHRow`, with ``convention`` "standard" or
         "modified") or the path of a DH TOML file (which names its convention)."""
-        from kinetree.io import load_dh, robot_from_dh
+        from kinetree.io._dh import load_dh, robot_from_dh
 
         if isinstance(rows, (str, os.PathLike)):
             if convention is not None or kwargs:
