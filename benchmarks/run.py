@@ -49,8 +49,9 @@ def interleave(fns: dict, repeats: int, inner: int) -> dict:
     times = {k: [] for k in fns}
     for fn in fns.values():
         fn()  # warm
-    for _ in range(repeats):
-        for k, fn in fns.items():
+    order = list(fns.items())
+    for r in range(repeats):  # each repeat in another order: no fn is always the one after a cache flush
+        for k, fn in order[r % len(order):] + order[:r % len(order)]:
             times[k].append(per_call(fn, inner))
     return {k: statistics.median(v) for k, v in times.items()}
 

@@ -117,7 +117,8 @@ def test_invalid_trees_are_rejected(links, joints, message):
 
 
 def test_cycle_detected():
-    from kinetree.model import TreeProblemKind, tree_topology
+    from kinetree.model import TreeProblemKind
+    from kinetree.model._topology import tree_topology
 
     topo, problems = tree_topology(["a", "b", "c", "d"], [("j", "a", "b"), ("k", "c", "d"), ("l", "d", "c")])
     assert topo is None

@@ -3,7 +3,8 @@
 import pytest
 
 from kinetree.joints import Joint, JointType, Mimic
-from kinetree.model import TreeProblem, TreeProblemKind, mimic_problems, structure_problems, tree_topology
+from kinetree.model import TreeProblem, TreeProblemKind, structure_problems
+from kinetree.model._topology import mimic_problems, tree_topology
 
 F, R = JointType.FIXED, JointType.REVOLUTE
 K = TreeProblemKind

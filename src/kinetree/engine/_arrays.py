@@ -12,7 +12,8 @@ from typing import Sequence
 import numpy as np
 
 from kinetree._errors import NameNotFoundError
-from kinetree.joints import Joint, MotionKind, aligned_axis, planar_basis
+from kinetree.joints import Joint, MotionKind, planar_basis
+from kinetree.joints._types import aligned_axis
 
 __all__ = ["KinematicArrays"]
 

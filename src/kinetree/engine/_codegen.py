@@ -105,8 +105,7 @@ def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0
 
     ``split`` (all links only): every ``split`` steps a ``_SPLIT`` line starts a new part, in which
     the poses of earlier parts are read back from ``buf`` where their part stored them (numba's
-    compile time grows faster than linearly with a function's length: 28 s for a Panda's 560 lines
-    in one function is already slow to compile; see benchmarks/results.md).
+    compile time grows faster than linearly with a function's length, so long functions are split).
     """
     g = _Gen()
     eye = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]  # 3×4 row-major

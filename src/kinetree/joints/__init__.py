@@ -1,7 +1,7 @@
 """Joints: types, limits, mimic relations, motion, and the lecture's table of kinematic pairs."""
 
 from kinetree.joints._table import PairFreedom, PairType, Space, pair_freedom, pair_of_joint_type
-from kinetree.joints._types import Joint, JointType, Limits, Mimic, MotionKind, aligned_axis, planar_basis
+from kinetree.joints._types import Joint, JointType, Limits, Mimic, MotionKind, planar_basis
 
 __all__ = [
     "Joint",
@@ -11,7 +11,6 @@ __all__ = [
     "MotionKind",
     "PairFreedom",
     "PairType",
-    "aligned_axis",
     "Space",
     "pair_freedom",
     "pair_of_joint_type",

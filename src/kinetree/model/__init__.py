@@ -2,16 +2,13 @@
 
 from kinetree.engine import KinematicArrays
 from kinetree.model._robot import JointCoordinates, Robot, structure_problems
-from kinetree.model._topology import Topology, TreeProblem, TreeProblemKind, mimic_problems, tree_topology
+from kinetree.model._topology import TreeProblem, TreeProblemKind
 
 __all__ = [
     "JointCoordinates",
     "KinematicArrays",
     "Robot",
-    "Topology",
     "TreeProblem",
     "TreeProblemKind",
-    "mimic_problems",
     "structure_problems",
-    "tree_topology",
 ]
