@@ -55,12 +55,13 @@ def _joint_twists(arrays: KinematicArrays, i: int, T_root_joint: np.ndarray, T_r
     return []
 
 
-def spatial_jacobian(robot: Robot, q: Any, link: str) -> np.ndarray:
-    """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v`` (see the module docstring)."""
+def spatial_jacobian(robot: Robot, q: Any, link: str, *, method: str = "auto") -> np.ndarray:
+    """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v`` (see the module docstring); ``method``
+    the FK path of the poses it is built from (``Robot.fk``)."""
     q = robot.check_configuration(q)
     arrays = robot.arrays
     path = arrays.path_to(arrays.link_index(link))
-    Ts = robot.fk(q)
+    Ts = robot.fk(q, method=method)
     J = np.zeros(q.shape[:-1] + (6, arrays.nv))
     for i in path:
         kind = arrays.kind[i]

@@ -69,8 +69,10 @@ class RobotDof:
         return "\n".join(lines)
 
 
-def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: float = 1e-9) -> RobotDof:
-    """DoF of ``robot`` and the task-space rank of ``link`` (default: the last link) at ``q``.
+def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: float = 1e-9,
+              method: str = "auto") -> RobotDof:
+    """DoF of ``robot`` and the task-space rank of ``link`` (default: the last link) at ``q``; ``method``
+    the FK path (``Robot.fk``; the CLI, for one answer, takes the reference and so never imports numba).
 
     Without ``q`` the rank is the generic one: the largest over 8 seeded random configurations (a
     particular configuration may be singular, e.g. a stretched arm). Rank: singular values above
@@ -82,12 +84,12 @@ def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: floa
     grubler = 6 * (n_links - 1 - n_joints) + sum_f
     qs = (robot.random_configuration(np.random.default_rng(0), (8,)) if q is None
           else robot.check_configuration(q)[None])
-    Ts = robot.fk(qs)
+    Ts = robot.fk(qs, method=method)
     scale = max(float(np.max(np.linalg.norm(Ts[..., :3, 3], axis=-1))), 1e-9)
     best = None
     path_dof = 0
     for qi in qs:
-        J = spatial_jacobian(robot, qi, link)
+        J = spatial_jacobian(robot, qi, link, method=method)
         path_dof = max(path_dof, int(np.count_nonzero(np.any(J != 0.0, axis=0))))
         J[:3] /= scale  # lengths in units of the robot's size
         sv = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(0)
