@@ -145,3 +145,23 @@ def test_single_configuration_edge_cases():
         engine.fk(q, np.empty((len(robot.link_names), 4, 8))[:, :, ::2])
     masked = np.ma.masked_array(q, mask=[False] * robot.nq)
     assert np.max(np.abs(engine.fk(masked) - robot.fk(q, method="reference"))) <= TOL
+
+
+def test_threads_after_fork_and_engines_through_pickle(monkeypatch):
+    import multiprocessing
+
+    from kinetree.engine import _engine
+
+    monkeypatch.setattr(_engine, "idle_cores", lambda cores: cores)
+    robot = kinetree.load(bundled_path("scara"))
+    engine = kinetree.compile(robot, threads=2)
+    q = _random_q(robot, 27, 30_000)
+    expected = engine.fk(q)  # the parent's thread pool now exists
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(1) as pool:  # a forked child has no pool threads: it makes its own
+        got = pool.apply(_fk_in_child, (engine, q))
+    assert np.array_equal(got, expected)
+
+
+def _fk_in_child(engine, q):
+    return engine.fk(q)

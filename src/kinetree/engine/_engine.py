@@ -110,6 +110,9 @@ class Engine:
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"Engine is immutable: cannot set {name!r}; compile another one")
 
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"Engine is immutable: cannot delete {name!r}")
+
     def __reduce__(self) -> tuple:
         return (Engine, (self.arrays, self.link, self.links, self.generated, self.threads))
 

@@ -51,6 +51,8 @@ def _pool() -> ThreadPoolExecutor:
         with _POOL_LOCK:
             if not _POOL:
                 _POOL.append(ThreadPoolExecutor(max(1, available_cores() - 1), thread_name_prefix="kinetree"))
+                if hasattr(os, "register_at_fork"):  # a forked child has none of these threads: a new pool
+                    os.register_at_fork(after_in_child=_POOL.clear)
     return _POOL[0]
 
 
