@@ -10,9 +10,26 @@ from pathlib import Path
 
 import pytest
 
-#: set before anything imports numba, and inherited by the subprocesses tests start; kept between runs
-#: (a temporary directory per user) so that a second run does not compile again
-TEST_CACHE = Path(tempfile.gettempdir()) / f"kinetree-test-cache-{os.getuid() if hasattr(os, 'getuid') else 0}"
+
+
+def _test_cache() -> Path:
+    """A temporary directory of this user's alone (mode 0700), kept between runs so that a second run does
+    not compile again; a fresh one when the usual one is not this user's (numba's cache index is a pickle:
+    nobody else may write there)."""
+    uid = os.getuid() if hasattr(os, "getuid") else None
+    usual = Path(tempfile.gettempdir()) / f"kinetree-test-cache-{uid if uid is not None else 'user'}"
+    try:
+        usual.mkdir(mode=0o700, exist_ok=True)
+        if usual.is_symlink() or (uid is not None and usual.lstat().st_uid != uid):
+            raise PermissionError(usual)
+        usual.chmod(0o700)  # ours: nobody else may write into it
+        return usual
+    except OSError:
+        return Path(tempfile.mkdtemp(prefix="kinetree-test-cache-"))
+
+
+#: set before anything imports numba, and inherited by the subprocesses tests start
+TEST_CACHE = _test_cache()
 os.environ["KINETREE_CACHE_DIR"] = str(TEST_CACHE / "kernels")
 os.environ["NUMBA_CACHE_DIR"] = str(TEST_CACHE / "numba")
 

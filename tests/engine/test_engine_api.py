@@ -50,19 +50,20 @@ def test_engine_is_immutable_and_pickles():
 
 @pytest.mark.parametrize("generated", [False, True])
 def test_threads_do_not_change_bits(monkeypatch, generated):
-    from kinetree.engine import _engine, _kernels
+    from kinetree.engine import _batch, _engine
 
     monkeypatch.setattr(_engine, "idle_cores", lambda cores: cores)  # as on an idle machine
     claims = []
-    fk_claim = _kernels.fk_claim
-    monkeypatch.setattr(_kernels, "fk_claim", lambda *a: claims.append(1) or fk_claim(*a))
+    run_claimed = _batch.run_claimed
+    monkeypatch.setattr(_batch, "run_claimed", lambda claim, n, threads, k: claims.append(threads) or run_claimed(
+        lambda state: claims.append(0) or claim(state), n, threads, k))
     robot = kinetree.load(bundled_path("scara"))
     q = _random_q(robot, 23, 20_000)
     q[123, 0] = 3e5  # one chunk beyond the generated kernels' polynomial: the generic kernels
     engines = [kinetree.compile(robot, threads=t, generated=generated) for t in (1, 2, 3, 8)]
     results = [e.fk(q) for e in engines]
     assert all(np.array_equal(r, results[0]) for r in results[1:])
-    assert len(claims) >= 2 + 3 + 8  # the multi-threaded engines claimed chunks on every thread
+    assert {2, 3, 8} <= set(claims) and claims.count(0) >= 2 + 3 + 8  # every thread of each engine claimed
     assert np.max(np.abs(results[0] - robot.fk(q, method="reference"))) <= TOL
 
 

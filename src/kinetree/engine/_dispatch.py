@@ -10,13 +10,14 @@ call takes. A loop that wants to hold its own engine calls ``kinetree.compile``.
 from __future__ import annotations
 
 import enum
+import warnings
 import weakref
 from typing import Any
 
 import numpy as np
 
-from kinetree._errors import ConfigurationError
-from kinetree.engine._engine import Engine, _require_numba, numba_available
+from kinetree._errors import ConfigurationError, MissingDependencyError
+from kinetree.engine._engine import Engine, _require_numba, compiled_kernels, numba_available
 from kinetree.engine._reference import check_out, reference_fk
 
 __all__ = ["FKMethod", "default_engine", "forward_kinematics"]
@@ -110,6 +111,15 @@ _COMPILED: bool | None = None  # "auto" runs compiled code: numba is installed (
 
 
 def _decide() -> bool:
+    """numba installed, and importable: a numba that cannot be imported (e.g. one older than the
+    installed numpy) leaves ``auto`` on the reference, with a warning saying why."""
     global _COMPILED
-    _COMPILED = numba_available()
-    return _COMPILED
+    compiled = numba_available()
+    if compiled:
+        try:
+            compiled_kernels()
+        except MissingDependencyError as e:
+            warnings.warn(f"{e}; robot.fk runs the numpy reference", RuntimeWarning, stacklevel=3)
+            compiled = False
+    _COMPILED = compiled
+    return compiled

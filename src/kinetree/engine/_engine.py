@@ -3,9 +3,9 @@
 An :class:`Engine` owns everything compiled FK of one robot and one target (a link, a list of links, or
 every link) needs: the plan built from the robot's array form, the generic numba kernels (compiled once for
 all robots, cached on disk) and, with ``generated=True``, the robot's generated straight-line kernel. Its
-results depend only on the engine and ``q``: the same code runs for a configuration whatever the batch
-size, the number of threads, earlier calls or the state of the disk cache. numba is imported when an
-engine is made, never at ``import kinetree``.
+results depend only on the engine and ``q``: a configuration in a batch gets the same pose whatever the
+batch size, its other rows, the number of threads, earlier calls or the state of the disk cache. numba is
+imported when an engine is made, never at ``import kinetree``.
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._plan import plan_steps
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
-from kinetree.engine._threads import available_cores, idle_cores, run_claimed
+from kinetree.engine._batch import run_batch
+from kinetree.engine._threads import available_cores, idle_cores
 
 __all__ = ["Engine", "GENERATED_MAX_STEPS", "PARALLEL_MIN_WORK", "compile", "numba_available"]
 
@@ -50,6 +51,23 @@ def numba_available() -> bool:
 def _require_numba(what: str) -> None:
     if not numba_available():
         raise MissingDependencyError(what, "numba", extra="fast")
+
+
+_KERNELS: list = []
+
+
+def compiled_kernels() -> tuple[Any, Any]:
+    """The batched and one-configuration kernel modules (importing numba); a numba that is installed
+    but cannot be imported (e.g. older than the installed numpy) is a MissingDependencyError naming why."""
+    if not _KERNELS:
+        _require_numba("kinetree.compile (compiled kinematics)")
+        try:
+            from kinetree.engine import _kernels, _single
+        except ImportError as e:
+            raise MissingDependencyError(f"compiled kinematics (numba is installed but cannot be imported: {e})",
+                                         "a working numba", extra="fast") from None
+        _KERNELS.extend((_kernels, _single))
+    return _KERNELS[0], _KERNELS[1]
 
 
 def _entry_point(kernel: Any) -> Any:
@@ -96,13 +114,13 @@ class Engine:
         else:
             target, n_out = None, arrays.n_links
         si, sf, n_slots, root_pos = plan_steps(arrays, target)
-        from kinetree.engine import _kernels, _single
+        _kernels, _single = compiled_kernels()
 
         tail = (4, 4) if n_out is None else (n_out, 4, 4)
         single = None if isinstance(target, tuple) else _entry_point(
             _single.fk_one_all if target is None else _single.fk_one_link)
-        vars(self).update(arrays=arrays, link=link, links=links, generated=bool(generated),
-                          threads=threads or available_cores(), _target=target, _si=si, _sf=sf, _n_slots=n_slots,
+        vars(self).update(arrays=arrays, link=link, links=links, generated=bool(generated), threads=threads,
+                          _threads=threads or available_cores(), _target=target, _si=si, _sf=sf, _n_slots=n_slots,
                           _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
         if single is not None:  # the instance's own fk: one configuration in as few steps as possible
             vars(self)["fk"] = _single_call(self, single, si, sf, arrays.nq, tail)
@@ -119,7 +137,7 @@ class Engine:
     def __repr__(self) -> str:
         target = (f"link={self.link!r}" if self.link is not None else
                   f"links={list(self.links)!r}" if self.links is not None else "all links")
-        return (f"Engine({self.arrays.name!r}, {target}, generated={self.generated}, threads={self.threads}, "
+        return (f"Engine({self.arrays.name!r}, {target}, generated={self.generated}, threads={self._threads}, "
                 f"steps={len(self._si)})")
 
     @property
@@ -133,13 +151,14 @@ class Engine:
         C-contiguous float64 array of the result's shape) is filled and returned."""
         q = check_configuration(self.arrays, q) if type(q) is not _ndarray or q.dtype is not _F64 else q
         if q.ndim == 1 and "fk" in vars(self):
+            if q.dtype is not _F64:  # float64 in another dtype object (e.g. unpickled): the canonical one
+                q = q.astype(_F64)
             if out is None:
-                out = _empty(self._tail)
-            else:
-                check_out(out, self._tail)
-                if type(out) is not _ndarray:  # a valid array of a subclass: computed, then copied
-                    out[...] = vars(self)["fk"](q)
-                    return out
+                return vars(self)["fk"](q)
+            check_out(out, self._tail)
+            if type(out) is not _ndarray or out.dtype is not _F64:  # a subclass, another dtype object
+                out[...] = vars(self)["fk"](q)
+                return out
             return vars(self)["fk"](q, out)
         return self._batch(q, out)
 
@@ -149,6 +168,13 @@ class Engine:
         q = np.zeros((1, self.arrays.nq))
         self._batch(q, None)
         self.fk(q[0])
+        out4 = np.empty((1,) + (self._tail if len(self._tail) == 3 else (1, 4, 4)))
+        state = np.zeros(4, dtype=np.int64)  # no chunk to claim: compiles the threads' kernels, runs nothing
+        k = self._kernels
+        k.fk_claim(q, self._si, self._sf, self._n_slots, out4, self._root_pos, state)
+        k.atomic_load(state, k.DONE)
+        if self._generated() is not None:
+            self._generated().claim(q, out4, state)
         return self
 
     # ----- batches -----------------------------------------------------------------------------
@@ -177,23 +203,9 @@ class Engine:
             q2 = np.array(q, dtype=np.float64, order="C").reshape(B, nq)
         out4 = out.reshape((B,) + self._tail) if len(self._tail) == 3 else out.reshape(B, 1, 4, 4)
         threads = 1
-        if self.threads > 1 and B * (len(self._si) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
-            threads = idle_cores(self.threads)
-        kernels = self._kernels
-        err = 2
-        gen = self._generated()
-        if gen is not None:
-            run, claim = gen.run, gen.claim
-            err = _split(lambda c0, c1: run(q2, out4, c0, c1), lambda state: claim(q2, out4, state), B, gen.CHUNK,
-                         threads, kernels)
-        if err == 2:  # no generated kernel, or an angle beyond its polynomial's range: the generic kernels
-            si, sf, n_slots, root_pos = self._si, self._sf, self._n_slots, self._root_pos
-            fk_range, fk_claim = kernels.fk_range, kernels.fk_claim
-            err = _split(lambda c0, c1: fk_range(q2, si, sf, n_slots, out4, root_pos, c0, c1),
-                         lambda state: fk_claim(q2, si, sf, n_slots, out4, root_pos, state), B, kernels.CHUNK,
-                         threads, kernels)
-        if err:  # non-finite q, a zero or extreme quaternion: the reference's result, or its exact error
-            out[...] = self._reference(q)
+        if self._threads > 1 and B * (len(self._si) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
+            threads = idle_cores(self._threads)
+        run_batch(self, q, q2, out4, threads)
         return out
 
     def _generated(self) -> Any:
@@ -235,15 +247,6 @@ def _single_call(engine: Engine, kernel: Any, si: np.ndarray, sf: np.ndarray, nq
 
     fk.__doc__ = Engine.fk.__doc__
     return fk
-
-
-def _split(run: Any, claim: Any, B: int, chunk: int, threads: int, kernels: Any) -> int:
-    """A batch of ``B`` in chunks: ``run(0, n_chunks)`` on this thread, or ``claim(state)`` on up to
-    ``threads`` threads claiming chunks from a shared state (:mod:`kinetree.engine._threads`)."""
-    n_chunks = (B + chunk - 1) // chunk
-    if threads <= 1:
-        return run(0, n_chunks)
-    return run_claimed(claim, n_chunks, threads, kernels)
 
 
 def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001

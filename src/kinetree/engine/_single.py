@@ -2,8 +2,9 @@
 
 A single configuration has nothing to vectorise across, and its cost from Python is mostly the call
 itself (entering compiled code, allocating the output; benchmarks/results.md), so these kernels are
-generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation)
-and use libm sin/cos (exact at any angle). The current pose is carried in 12 scalars along each
+generic over robots (compiled once, cached on disk, shared by every robot: no per-robot compilation).
+sin/cos as the batched kernels: the polynomial of :mod:`kinetree.engine._kernels` for revolute joints
+about ±x, ±y, ±z (libm beyond 1e5 rad), libm for other axes and planar joints. The current pose is carried in 12 scalars along each
 chain (reloaded from ``out`` only where the tree branches).
 Compiled eagerly for one signature each: :mod:`kinetree.engine._engine` calls the compiled entry point
 directly, skipping the dispatcher's type resolution: it passes float64 arrays of the signature's
@@ -129,7 +130,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     m9, m10, m11 = v, mult * q[start + 1] + off, mult * q[start + 2] + off
                 else:  # general revolute, or planar (the rotation about its normal, then u e1 + w e2)
                     th = mult * q[start + 2] + off if kind == PLANAR else v
-                    s, c = _sincos(th) if abs(th) <= BIG else (math.sin(th), math.cos(th))
+                    s, c = math.sin(th), math.cos(th)  # libm, as the batched kernels for these
                     t = 1.0 - c
                     m0, m1, m2 = c + t * nx * nx, t * nx * ny - s * nz, t * nx * nz + s * ny
                     m3, m4, m5 = t * nx * ny + s * nz, c + t * ny * ny, t * ny * nz - s * nx

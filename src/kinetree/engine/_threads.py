@@ -13,6 +13,7 @@ configuration is computed by the same code whichever thread claims its chunk.
 
 from __future__ import annotations
 
+import math
 import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -27,23 +28,32 @@ _POOL_LOCK = threading.Lock()
 
 
 def available_cores() -> int:
-    """Cores this process may run on (its CPU affinity), at least 1."""
+    """Cores this process may use: its CPU affinity, capped by a cgroup CPU quota (a container's
+    ``--cpus``), at least 1."""
     try:
-        return max(1, len(os.sched_getaffinity(0)))
+        cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # not on Linux
-        return max(1, os.cpu_count() or 1)
+        cores = os.cpu_count() or 1
+    try:
+        with open("/sys/fs/cgroup/cpu.max") as f:  # cgroup v2: "max 100000" or "<quota> <period>"
+            quota, period = f.read().split()
+        if quota != "max":
+            cores = min(cores, max(1, math.ceil(int(quota) / int(period))))
+    except (OSError, ValueError):
+        pass
+    return max(1, cores)
 
 
-def idle_cores(cores: int) -> int:
-    """Of ``cores``, those no other runnable thread wants now (at least 1): ``cores`` minus the
-    runnable threads of the machine besides the caller (Linux ``/proc/loadavg``; elsewhere ``cores``).
-    A batch that takes a core another process also wants waits for it at the end: it takes the one it has."""
+def idle_cores(threads: int) -> int:
+    """How many of ``threads`` to use now, at least 1: the machine's cores less its other runnable
+    threads (Linux ``/proc/loadavg``; elsewhere ``threads``). A batch whose helper shares a core with
+    another process waits for it at the end, so it takes only cores that nothing else wants."""
     try:
         with open("/proc/loadavg", "rb") as f:
             running = int(f.read().split()[3].split(b"/")[0])
     except (OSError, ValueError, IndexError):
-        return cores
-    return max(1, min(cores, cores - (running - 1)))
+        return threads
+    return max(1, min(threads, (os.cpu_count() or 1) - (running - 1)))
 
 
 def _pool() -> ThreadPoolExecutor:
