@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from kinetree.engine._plan import F_MULT, F_OFF, FLOATING, I_MOTION, I_START, REV_ALIGNED, REV_GENERAL
+from kinetree.engine._plan import FLOATING, REV_ALIGNED, REV_GENERAL
 from kinetree.engine._threads import run_claimed
 
 __all__ = ["run_batch"]
@@ -34,10 +34,10 @@ def _split(run: Callable, claim: Callable, B: int, chunk: int, threads: int, ker
 
 def _generic(engine: Any, q2: np.ndarray, out4: np.ndarray, threads: int) -> int:
     k = engine._kernels
-    si, sf, n_slots, root_pos = engine._si, engine._sf, engine._n_slots, engine._root_pos
+    steps, n_slots, root_pos = engine._steps, engine._n_slots, engine._root_pos
     fk_range, fk_claim = k.fk_range, k.fk_claim
-    return _split(lambda c0, c1: fk_range(q2, si, sf, n_slots, out4, root_pos, c0, c1),
-                  lambda state: fk_claim(q2, si, sf, n_slots, out4, root_pos, state), len(q2), k.CHUNK, threads, k)
+    return _split(lambda c0, c1: fk_range(q2, steps, n_slots, out4, root_pos, c0, c1),
+                  lambda state: fk_claim(q2, steps, n_slots, out4, root_pos, state), len(q2), k.CHUNK, threads, k)
 
 
 def _generated(gen: Any, engine: Any, q2: np.ndarray, out4: np.ndarray, threads: int) -> int:
@@ -48,10 +48,10 @@ def _generated(gen: Any, engine: Any, q2: np.ndarray, out4: np.ndarray, threads:
 
 def _rows_of_kind(engine: Any, q2: np.ndarray, kinds: tuple[int, ...], test: Callable) -> np.ndarray:
     """``(B,)`` bool: rows whose value of some step of ``kinds`` fails ``test`` (vectorised over rows)."""
-    si, sf = engine._si, engine._sf
+    steps = engine._steps
     bad = np.zeros(len(q2), dtype=bool)
-    for k in np.flatnonzero(np.isin(si[:, I_MOTION], kinds)):
-        bad |= test(q2, int(si[k, I_START]), float(sf[k, F_MULT]), float(sf[k, F_OFF]), int(si[k, I_MOTION]))
+    for s in steps[np.isin(steps["motion"], kinds)]:
+        bad |= test(q2, int(s["q_start"]), float(s["multiplier"]), float(s["offset"]), int(s["motion"]))
     return bad
 
 

@@ -27,9 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_MULT, F_OFF, F_SIGN, FIXED, I_AXIS, I_CHILD, I_MOTION,
-                                    I_OUT, I_PARENT, I_PERM, I_SRC0, I_START, PRISM_ALIGNED, PRISM_GENERAL,
-                                    REV_ALIGNED, REV_GENERAL)
+from kinetree.engine._plan import FIXED, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED, REV_GENERAL
 
 __all__ = ["cache_dir", "kernel_module"]
 
@@ -89,17 +87,17 @@ class _Gen:
         return self.var(" + ".join(parts))
 
 
-def _origin_matrix(si: np.ndarray, sf: np.ndarray, k: int) -> np.ndarray:
-    O = sf[k, :12].reshape(3, 4).copy()
-    if si[k, I_PERM]:
+def _origin_matrix(steps: np.ndarray, k: int) -> np.ndarray:
+    O = steps[k]["origin"].reshape(3, 4).copy()
+    if steps[k]["perm"]:
         R = np.zeros((3, 3))
         for j in range(3):
-            R[si[k, I_SRC0 + j], j] = sf[k, F_SIGN + j]
+            R[steps[k]["src"][j], j] = steps[k]["col_sign"][j]
         O[:, :3] = R
     return O
 
 
-def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
+def _body(steps: np.ndarray, root_pos: int, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
     """Lines computing every output pose of one configuration ``i`` (q in ``buf[j * CHUNK + i]``),
     the outputs ``(link, entries)`` and the part each output belongs to.
 
@@ -117,25 +115,25 @@ def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0
     if root_pos >= 0:
         outs.append((root_pos, eye))
         out_part.append(0)
-    for k in range(si.shape[0]):
+    for k in range(len(steps)):
         if split and k and k % split == 0:
             g.lines.append(_SPLIT)
             part += 1
             for sl, A in slots.items():
                 slots[sl] = [x if isinstance(x, float) else f"buf[{(nq + 12 * stored[sl] + e) * CHUNK} + i]"
                              for e, x in enumerate(A)]
-        par = si[k, I_PARENT]
+        par = steps[k]["parent"]
         P = eye if par < 0 else slots[par]
-        O = _origin_matrix(si, sf, k)
+        O = _origin_matrix(steps, k)
         A = [0.0] * 12
         for r in range(3):
             for c in range(4):
                 terms = [(P[4 * r + j], float(O[j, c])) for j in range(3)]
                 A[4 * r + c] = g.lin(terms, P[4 * r + 3] if c == 3 else 0.0)
-        kind = si[k, I_MOTION]
+        kind = steps[k]["motion"]
         if kind != FIXED:
-            mult, off, start = float(sf[k, F_MULT]), float(sf[k, F_OFF]), int(si[k, I_START])
-            sg = float(sf[k, F_AXSIGN]) if kind in (REV_ALIGNED, PRISM_ALIGNED) else 1.0
+            mult, off, start = float(steps[k]["multiplier"]), float(steps[k]["offset"]), int(steps[k]["q_start"])
+            sg = float(steps[k]["axis_sign"]) if kind in (REV_ALIGNED, PRISM_ALIGNED) else 1.0
             v = g.lin([(f"buf[{start * CHUNK} + i]", mult * sg)], off * sg)
             if kind in (REV_ALIGNED, REV_GENERAL):
                 v = g.var(f"{v} + 0.0") if isinstance(v, float) else v
@@ -143,23 +141,23 @@ def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0
                 g.lines.append(f"{s}, {c} = _sincos({v})")
                 g.lines.append(f"big += 1 if abs({v}) > {BIG!r} else 0")
             if kind == REV_ALIGNED:
-                ax = int(si[k, I_AXIS])
+                ax = int(steps[k]["axis_index"])
                 a, b = (ax + 1) % 3, (ax + 2) % 3
                 for r in range(3):
                     xa, xb = A[4 * r + a], A[4 * r + b]
                     A[4 * r + a] = g.lin([(c, xa), (s, xb)])
                     A[4 * r + b] = g.lin([(c, xb), (s, xa, True)])
             elif kind == PRISM_ALIGNED:
-                ax = int(si[k, I_AXIS])
+                ax = int(steps[k]["axis_index"])
                 for r in range(3):
                     A[4 * r + 3] = g.lin([(v, A[4 * r + ax])], A[4 * r + 3])
             elif kind == PRISM_GENERAL:
-                n = [float(x) for x in sf[k, F_AXIS:F_AXIS + 3]]
+                n = [float(x) for x in steps[k]["axis"]]
                 d = [g.lin([(v, n[j])]) for j in range(3)]
                 for r in range(3):
                     A[4 * r + 3] = g.lin([(A[4 * r + j], d[j]) for j in range(3)], A[4 * r + 3])
             elif kind == REV_GENERAL:
-                ax, ay, az = (float(x) for x in sf[k, F_AXIS:F_AXIS + 3])
+                ax, ay, az = (float(x) for x in steps[k]["axis"])
                 t = g.var(f"1.0 - {c}")
                 M = [[None] * 3 for _ in range(3)]
                 for p, (u, w) in enumerate(((ax, ax), (ay, ay), (az, az))):
@@ -173,10 +171,10 @@ def _body(si: np.ndarray, sf: np.ndarray, root_pos: int, nq: int, split: int = 0
                         A[4 * r + cc] = g.lin([(row[j], M[j][cc]) for j in range(3)])
             else:
                 return [], [], []  # planar / floating: the generic kernels
-        slots[int(si[k, I_CHILD])] = A
-        if si[k, I_OUT] >= 0:
-            stored[int(si[k, I_CHILD])] = len(outs)
-            outs.append((int(si[k, I_OUT]), A))
+        slots[int(steps[k]["child"])] = A
+        if steps[k]["out_index"] >= 0:
+            stored[int(steps[k]["child"])] = len(outs)
+            outs.append((int(steps[k]["out_index"]), A))
             out_part.append(part)
     return g.lines, outs, out_part
 
@@ -189,8 +187,8 @@ SPLIT = 4
 BIG = 1e5
 
 
-def _source(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: int, cache: bool) -> str | None:
-    poly_lines, outs, out_part = _body(si, sf, root_pos, nq, SPLIT if all_links else 0)
+def _source(steps: np.ndarray, nq: int, all_links: bool, root_pos: int, cache: bool) -> str | None:
+    poly_lines, outs, out_part = _body(steps, root_pos, nq, SPLIT if all_links else 0)
     if not outs:
         return None
     nres = 12 * len(outs)
@@ -272,11 +270,11 @@ def cache_dir() -> Path | None:
 _MODULES: dict[str, Any] = {}
 
 
-def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root_pos: int) -> Any:
+def kernel_module(steps: np.ndarray, nq: int, all_links: bool, root_pos: int) -> Any:
     """The generated module (functions ``run(q, out, c0, c1)`` and ``claim(q, out, state)``, releasing the
     GIL, and ``CHUNK``) or None
     (planar/floating joints), loaded from the disk cache when it is there."""
-    src = _source(si, sf, nq, all_links, root_pos, True)
+    src = _source(steps, nq, all_links, root_pos, True)
     if src is None:
         return None
     key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
@@ -300,6 +298,6 @@ def kernel_module(si: np.ndarray, sf: np.ndarray, nq: int, all_links: bool, root
         except OSError:
             sys.modules.pop(name, None)
     mod = types.ModuleType(name)
-    exec(compile(_source(si, sf, nq, all_links, root_pos, False), f"<{name}>", "exec"), mod.__dict__)
+    exec(compile(_source(steps, nq, all_links, root_pos, False), f"<{name}>", "exec"), mod.__dict__)
     _MODULES[key] = mod
     return mod

@@ -113,17 +113,17 @@ class Engine:
             target, n_out = arrays.link_index(link), None
         else:
             target, n_out = None, arrays.n_links
-        si, sf, n_slots, root_pos = plan_steps(arrays, target)
+        steps, n_slots, root_pos = plan_steps(arrays, target)
         _kernels, _single = compiled_kernels()
 
         tail = (4, 4) if n_out is None else (n_out, 4, 4)
         single = None if isinstance(target, tuple) else _entry_point(
             _single.fk_one_all if target is None else _single.fk_one_link)
         vars(self).update(arrays=arrays, link=link, links=links, generated=bool(generated), threads=threads,
-                          _threads=threads or available_cores(), _target=target, _si=si, _sf=sf, _n_slots=n_slots,
+                          _threads=threads or available_cores(), _target=target, _steps=steps, _n_slots=n_slots,
                           _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
         if single is not None:  # the instance's own fk: one configuration in as few steps as possible
-            vars(self)["fk"] = _single_call(self, single, si, sf, arrays.nq, tail)
+            vars(self)["fk"] = _single_call(self, single, steps, arrays.nq, tail)
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"Engine is immutable: cannot set {name!r}; compile another one")
@@ -138,7 +138,7 @@ class Engine:
         target = (f"link={self.link!r}" if self.link is not None else
                   f"links={list(self.links)!r}" if self.links is not None else "all links")
         return (f"Engine({self.arrays.name!r}, {target}, generated={self.generated}, threads={self._threads}, "
-                f"steps={len(self._si)})")
+                f"steps={len(self._steps)})")
 
     @property
     def uses_generated(self) -> bool:
@@ -171,7 +171,7 @@ class Engine:
         out4 = np.empty((1,) + (self._tail if len(self._tail) == 3 else (1, 4, 4)))
         state = np.zeros(4, dtype=np.int64)  # no chunk to claim: compiles the threads' kernels, runs nothing
         k = self._kernels
-        k.fk_claim(q, self._si, self._sf, self._n_slots, out4, self._root_pos, state)
+        k.fk_claim(q, self._steps, self._n_slots, out4, self._root_pos, state)
         k.atomic_load(state, k.DONE)
         if self._generated() is not None:
             self._generated().claim(q, out4, state)
@@ -203,7 +203,7 @@ class Engine:
             q2 = np.array(q, dtype=np.float64, order="C").reshape(B, nq)
         out4 = out.reshape((B,) + self._tail) if len(self._tail) == 3 else out.reshape(B, 1, 4, 4)
         threads = 1
-        if self._threads > 1 and B * (len(self._si) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
+        if self._threads > 1 and B * (len(self._steps) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
             threads = idle_cores(self._threads)
         run_batch(self, q, q2, out4, threads)
         return out
@@ -214,15 +214,15 @@ class Engine:
             return None
         if not self._gen:
             mod = None
-            if len(self._si) <= GENERATED_MAX_STEPS and self.arrays.nq:
+            if len(self._steps) <= GENERATED_MAX_STEPS and self.arrays.nq:
                 from kinetree.engine._codegen import kernel_module
 
-                mod = kernel_module(self._si, self._sf, self.arrays.nq, self._target is None, self._root_pos)
+                mod = kernel_module(self._steps, self.arrays.nq, self._target is None, self._root_pos)
             self._gen.append(mod)
         return self._gen[0]
 
 
-def _single_call(engine: Engine, kernel: Any, si: np.ndarray, sf: np.ndarray, nq: int, tail: tuple) -> Any:
+def _single_call(engine: Engine, kernel: Any, steps: np.ndarray, nq: int, tail: tuple) -> Any:
     """``engine.fk`` for an engine of one link or every link: a float64 ``(nq,)`` q goes straight into
     the compiled one-configuration kernel (which checks shapes and strides itself), anything else
     through :meth:`Engine.fk`."""
@@ -234,7 +234,7 @@ def _single_call(engine: Engine, kernel: Any, si: np.ndarray, sf: np.ndarray, nq
                 out = empty(tail)
             elif not (type(out) is ndarray and out.ndim == ndim_out and out.dtype is f64 and out.flags.writeable):
                 return general(engine, q, out)
-            err = kernel(q, si, sf, out, nq)
+            err = kernel(q, steps, out, nq)
             if err:
                 if err == 3:  # q or out of another shape, out not C-contiguous: the error that says which
                     check_configuration(engine.arrays, q)

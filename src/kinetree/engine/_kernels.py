@@ -17,9 +17,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING,
-                                    I_AXIS, I_CHILD, I_MOTION, I_OUT, I_PARENT, I_PERM, I_SRC0, I_SRC1,
-                                    I_SRC2, I_START, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED,
+from kinetree.engine._plan import (FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED,
                                     REV_GENERAL)
 
 __all__ = ["CHUNK", "NEXT", "DONE", "N_CHUNKS", "ERRORS", "atomic_load", "fetch_add", "fetch_or", "fk_claim", "fk_range",
@@ -127,11 +125,11 @@ def _cs(v, n, cs):  # noqa: ANN001, ANN202
 
 
 @_jit
-def _origin(si, sf, k, st, n):  # noqa: ANN001, ANN202
+def _origin(steps, k, st, n):  # noqa: ANN001, ANN202
     """Child slot = parent slot @ origin of step k."""
-    A = st[si[k, I_CHILD]]
-    par = si[k, I_PARENT]
-    O = sf[k]
+    A = st[steps[k].child]
+    par = steps[k].parent
+    O = steps[k].origin
     if par < 0:
         for rr in range(3):
             for cc in range(4):
@@ -140,9 +138,9 @@ def _origin(si, sf, k, st, n):  # noqa: ANN001, ANN202
                     a[i] = O[4 * rr + cc]
         return
     P = st[par]
-    if si[k, I_PERM]:
-        c0, c1, c2 = si[k, I_SRC0], si[k, I_SRC1], si[k, I_SRC2]
-        s0, s1, s2 = sf[k, F_SIGN], sf[k, F_SIGN + 1], sf[k, F_SIGN + 2]
+    if steps[k].perm:
+        c0, c1, c2 = steps[k].src[0], steps[k].src[1], steps[k].src[2]
+        s0, s1, s2 = steps[k].col_sign[0], steps[k].col_sign[1], steps[k].col_sign[2]
         ox, oy, oz = O[3], O[7], O[11]
         for rr in range(3):
             pa, pb, pc, pt = P[3 * rr], P[3 * rr + 1], P[3 * rr + 2], P[9 + rr]
@@ -168,9 +166,9 @@ def _origin(si, sf, k, st, n):  # noqa: ANN001, ANN202
 
 
 @_jit
-def _general_motion(kind, sf, k, v3, n, m, bad):  # noqa: ANN001, ANN202
+def _general_motion(kind, steps, k, v3, n, m, bad):  # noqa: ANN001, ANN202
     """m (12, n): the motion M as 3×4 per configuration (general axis, planar, floating)."""
-    ax, ay, az = sf[k, F_AXIS], sf[k, F_AXIS + 1], sf[k, F_AXIS + 2]
+    ax, ay, az = steps[k].axis[0], steps[k].axis[1], steps[k].axis[2]
     for i in range(n):
         for r in range(12):
             m[r, i] = 0.0
@@ -200,7 +198,7 @@ def _general_motion(kind, sf, k, v3, n, m, bad):  # noqa: ANN001, ANN202
         if kind == PLANAR:
             u, vv = v3[0, i], v3[1, i]
             for r in range(3):
-                m[9 + r, i] = u * sf[k, F_E1 + r] + vv * sf[k, F_E2 + r]
+                m[9 + r, i] = u * steps[k].e1[r] + vv * steps[k].e2[r]
 
 
 @_jit
@@ -214,7 +212,7 @@ def _apply_general(A, m, n):  # noqa: ANN001, ANN202
 
 
 @_jit
-def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_pos, bad):  # noqa: ANN001, ANN202
+def _chunk(q, qbits, b0, n, steps, st, cs, v3, m, out, root_pos, bad):  # noqa: ANN001, ANN202
     nq = q.shape[1]
     top = 0  # the largest exponent field: all ones only for inf and nan (integer max vectorises)
     for j in range(b0 * nq, (b0 + n) * nq):
@@ -222,16 +220,16 @@ def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_pos, bad):  # noqa:
     if top == _EXP:
         return 1
     bad[0] = 0
-    for k in range(si.shape[0]):
-        _origin(si, sf, k, st, n)
-        kind = si[k, I_MOTION]
+    for k in range(steps.shape[0]):
+        _origin(steps, k, st, n)
+        kind = steps[k].motion
         if kind == FIXED:
             pass
         elif kind == REV_ALIGNED or kind == PRISM_ALIGNED:
-            _values(q, b0, n, si[k, I_START], sf[k, F_MULT], sf[k, F_OFF], v3[0])
-            A = st[si[k, I_CHILD]]
-            ax = si[k, I_AXIS]
-            sg = sf[k, F_AXSIGN]
+            _values(q, b0, n, steps[k].q_start, steps[k].multiplier, steps[k].offset, v3[0])
+            A = st[steps[k].child]
+            ax = steps[k].axis_index
+            sg = steps[k].axis_sign
             if kind == PRISM_ALIGNED:
                 for rr in range(3):
                     col, pt, v = A[3 * rr + ax], A[9 + rr], v3[0]
@@ -254,14 +252,14 @@ def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_pos, bad):  # noqa:
         else:
             nv = 7 if kind == FLOATING else (3 if kind == PLANAR else 1)
             for j in range(nv):
-                _values(q, b0, n, si[k, I_START] + j, sf[k, F_MULT], sf[k, F_OFF], v3[j])
-            _general_motion(kind, sf, k, v3, n, m, bad)
+                _values(q, b0, n, steps[k].q_start + j, steps[k].multiplier, steps[k].offset, v3[j])
+            _general_motion(kind, steps, k, v3, n, m, bad)
             if bad[0]:
                 return bad[0]
-            _apply_general(st[si[k, I_CHILD]], m, n)
-        lo = si[k, I_OUT]
+            _apply_general(st[steps[k].child], m, n)
+        lo = steps[k].out_index
         if lo >= 0:
-            A = st[si[k, I_CHILD]]
+            A = st[steps[k].child]
             for i in range(n):
                 b = b0 + i
                 out[b, lo, 0, 0], out[b, lo, 0, 1], out[b, lo, 0, 2], out[b, lo, 0, 3] = A[0, i], A[1, i], A[2, i], A[9, i]
@@ -279,7 +277,7 @@ def _chunk(q, qbits, b0, n, si, sf, st, cs, v3, m, out, root_pos, bad):  # noqa:
 
 
 @_jit
-def fk_range(q, si, sf, n_slots, out, root_pos, c0, c1):  # noqa: ANN001, ANN201
+def fk_range(q, steps, n_slots, out, root_pos, c0, c1):  # noqa: ANN001, ANN201
     """FK of the configurations of chunks ``c0 … c1 − 1`` of ``q (B, nq)`` into ``out (B, L, 4, 4)``
     (``root_pos`` ≥ 0: the root's identity goes to that output); 0 or an error code. Releases the GIL:
     :mod:`kinetree.engine._threads` runs ranges of one batch on several threads."""
@@ -294,12 +292,12 @@ def fk_range(q, si, sf, n_slots, out, root_pos, c0, c1):  # noqa: ANN001, ANN201
     err = 0
     for c in range(c0, c1):
         b0 = c * CHUNK
-        err |= _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_pos, bad)
+        err |= _chunk(q, qbits, b0, min(CHUNK, B - b0), steps, st, cs, v3, m, out, root_pos, bad)
     return err
 
 
 @_jit
-def fk_claim(q, si, sf, n_slots, out, root_pos, state):  # noqa: ANN001, ANN201
+def fk_claim(q, steps, n_slots, out, root_pos, state):  # noqa: ANN001, ANN201
     """Chunks of ``q`` claimed one at a time from the shared ``state`` (see ``NEXT`` …) until none is
     left, each one's error bits OR-ed into ``state[ERRORS]`` before it counts as done. GIL-free: every
     thread working on one batch runs this on the same ``state``; returns when nothing is left to claim."""
@@ -317,13 +315,13 @@ def fk_claim(q, si, sf, n_slots, out, root_pos, state):  # noqa: ANN001, ANN201
         if c >= n_chunks:
             return 0
         b0 = c * CHUNK
-        err = _chunk(q, qbits, b0, min(CHUNK, B - b0), si, sf, st, cs, v3, m, out, root_pos, bad)
+        err = _chunk(q, qbits, b0, min(CHUNK, B - b0), steps, st, cs, v3, m, out, root_pos, bad)
         if err:
             fetch_or(state, ERRORS, err)
         fetch_add(state, DONE, 1)
 
 
 @_jit
-def fk_serial(q, si, sf, n_slots, out, root_pos):  # noqa: ANN001, ANN201
+def fk_serial(q, steps, n_slots, out, root_pos):  # noqa: ANN001, ANN201
     """FK of every configuration in ``q (B, nq)`` into ``out (B, L, 4, 4)``, one thread; 0 or an error code."""
-    return fk_range(q, si, sf, n_slots, out, root_pos, 0, (q.shape[0] + CHUNK - 1) // CHUNK)
+    return fk_range(q, steps, n_slots, out, root_pos, 0, (q.shape[0] + CHUNK - 1) // CHUNK)

@@ -20,14 +20,12 @@ import numba as nb
 
 from kinetree.engine._kernels import BIG, _sincos
 
-from kinetree.engine._plan import (F_AXIS, F_AXSIGN, F_E1, F_E2, F_MULT, F_OFF, F_SIGN, FIXED, FLOATING, I_AXIS,
-                                    I_CHILD, I_MOTION, I_OUT, I_PARENT, I_PERM, I_SRC0, I_SRC1, I_SRC2, I_START,
-                                    PLANAR, PRISM_ALIGNED,
-                                    PRISM_GENERAL, REV_ALIGNED)
+from kinetree.engine._plan import FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED, STEP
 
 __all__ = ["fk_one_all", "fk_one_link"]
 
 _FM = {"contract"}
+_STEPS = nb.from_dtype(STEP)[::1]  # the plan: one record per step
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
@@ -48,8 +46,8 @@ def _pick(i, a, b, c):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
-def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the steps, by joint kind
-    """The plan's steps; step k's pose goes to ``out[I_OUT]`` when that is ≥ 0 (parents are read
+def _walk(q, steps, out):  # noqa: ANN001, ANN202, C901 - one loop over the steps, by joint kind
+    """The plan's steps; step k's pose goes to ``out[steps[k].out_index]`` when that is ≥ 0 (parents are read
     back from ``out`` when a step does not continue the previous one); 0, 1 for a non-finite q, 2
     for a zero or extreme quaternion (out then undefined)."""
     for j in range(q.shape[0]):
@@ -59,20 +57,20 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
     r00, r01, r02, t0 = 1.0, 0.0, 0.0, 0.0
     r10, r11, r12, t1 = 0.0, 1.0, 0.0, 0.0
     r20, r21, r22, t2 = 0.0, 0.0, 1.0, 0.0
-    for k in range(si.shape[0]):
-        par = max(si[k, I_PARENT], 0)  # -1: the root, slot 0
+    for k in range(steps.shape[0]):
+        par = max(steps[k].parent, 0)  # -1: the root, slot 0
         if par != cur:
             P = out[par]
             r00, r01, r02, t0 = P[0, 0], P[0, 1], P[0, 2], P[0, 3]
             r10, r11, r12, t1 = P[1, 0], P[1, 1], P[1, 2], P[1, 3]
             r20, r21, r22, t2 = P[2, 0], P[2, 1], P[2, 2], P[2, 3]
-        O = sf[k]  # the origin, 3×4 row-major
+        O = steps[k].origin  # the origin, 3×4 row-major
         t0 += r00 * O[3] + r01 * O[7] + r02 * O[11]
         t1 += r10 * O[3] + r11 * O[7] + r12 * O[11]
         t2 += r20 * O[3] + r21 * O[7] + r22 * O[11]
-        if si[k, I_PERM]:  # a signed permutation (e.g. rpy ±π/2): column j = sign_j · column src_j
-            c0, c1, c2 = si[k, I_SRC0], si[k, I_SRC1], si[k, I_SRC2]
-            s0, s1, s2 = O[F_SIGN], O[F_SIGN + 1], O[F_SIGN + 2]
+        if steps[k].perm:  # a signed permutation (e.g. rpy ±π/2): column j = sign_j · column src_j
+            c0, c1, c2 = steps[k].src[0], steps[k].src[1], steps[k].src[2]
+            s0, s1, s2 = steps[k].col_sign[0], steps[k].col_sign[1], steps[k].col_sign[2]
             r00, r01, r02 = s0 * _pick(c0, r00, r01, r02), s1 * _pick(c1, r00, r01, r02), s2 * _pick(c2, r00, r01, r02)
             r10, r11, r12 = s0 * _pick(c0, r10, r11, r12), s1 * _pick(c1, r10, r11, r12), s2 * _pick(c2, r10, r11, r12)
             r20, r21, r22 = s0 * _pick(c0, r20, r21, r22), s1 * _pick(c1, r20, r21, r22), s2 * _pick(c2, r20, r21, r22)
@@ -83,13 +81,13 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                 r10 * O[2] + r11 * O[6] + r12 * O[10]
             r20, r21, r22 = r20 * O[0] + r21 * O[4] + r22 * O[8], r20 * O[1] + r21 * O[5] + r22 * O[9], \
                 r20 * O[2] + r21 * O[6] + r22 * O[10]
-        kind = si[k, I_MOTION]
+        kind = steps[k].motion
         if kind != FIXED:
-            start, mult, off = si[k, I_START], sf[k, F_MULT], sf[k, F_OFF]
+            start, mult, off = steps[k].q_start, steps[k].multiplier, steps[k].offset
             v = mult * q[start] + off
-            ax = si[k, I_AXIS]
+            ax = steps[k].axis_index
             if kind == REV_ALIGNED:
-                v *= sf[k, F_AXSIGN]
+                v *= steps[k].axis_sign
                 s, c = _sincos(v) if abs(v) <= BIG else (math.sin(v), math.cos(v))
                 if ax == 0:
                     r01, r02 = c * r01 + s * r02, c * r02 - s * r01
@@ -104,7 +102,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     r10, r11 = c * r10 + s * r11, c * r11 - s * r10
                     r20, r21 = c * r20 + s * r21, c * r21 - s * r20
             elif kind == PRISM_ALIGNED:
-                v *= sf[k, F_AXSIGN]
+                v *= steps[k].axis_sign
                 if ax == 0:
                     t0, t1, t2 = t0 + v * r00, t1 + v * r10, t2 + v * r20
                 elif ax == 1:
@@ -114,7 +112,7 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
             else:  # the motion as a 3×4 (m0 m1 m2 | m9 / m3 m4 m5 | m10 / m6 m7 m8 | m11)
                 m0, m1, m2, m3, m4, m5, m6, m7, m8 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
                 m9, m10, m11 = 0.0, 0.0, 0.0
-                nx, ny, nz = sf[k, F_AXIS], sf[k, F_AXIS + 1], sf[k, F_AXIS + 2]
+                nx, ny, nz = steps[k].axis[0], steps[k].axis[1], steps[k].axis[2]
                 if kind == PRISM_GENERAL:
                     m9, m10, m11 = v * nx, v * ny, v * nz
                 elif kind == FLOATING:
@@ -137,9 +135,9 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     m6, m7, m8 = t * nx * nz - s * ny, t * ny * nz + s * nx, c + t * nz * nz
                     if kind == PLANAR:
                         u, w = v, mult * q[start + 1] + off
-                        m9 = u * sf[k, F_E1] + w * sf[k, F_E2]
-                        m10 = u * sf[k, F_E1 + 1] + w * sf[k, F_E2 + 1]
-                        m11 = u * sf[k, F_E1 + 2] + w * sf[k, F_E2 + 2]
+                        m9 = u * steps[k].e1[0] + w * steps[k].e2[0]
+                        m10 = u * steps[k].e1[1] + w * steps[k].e2[1]
+                        m11 = u * steps[k].e1[2] + w * steps[k].e2[2]
                 t0 += r00 * m9 + r01 * m10 + r02 * m11
                 t1 += r10 * m9 + r11 * m10 + r12 * m11
                 t2 += r20 * m9 + r21 * m10 + r22 * m11
@@ -149,8 +147,8 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
                     r10 * m2 + r11 * m5 + r12 * m8
                 r20, r21, r22 = r20 * m0 + r21 * m3 + r22 * m6, r20 * m1 + r21 * m4 + r22 * m7, \
                     r20 * m2 + r21 * m5 + r22 * m8
-        cur = si[k, I_CHILD]
-        lo = si[k, I_OUT]
+        cur = steps[k].child
+        lo = steps[k].out_index
         if lo >= 0:
             A = out[lo]
             A[0, 0], A[0, 1], A[0, 2], A[0, 3] = r00, r01, r02, t0
@@ -160,13 +158,13 @@ def _walk(q, si, sf, out):  # noqa: ANN001, ANN202, C901 - one loop over the ste
     return 0
 
 
-@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :, :], int64)", cache=True,
+@nb.njit(nb.int64(nb.float64[:], _STEPS, nb.float64[:, :, :], nb.int64), cache=True,
          error_model="numpy", boundscheck=False, fastmath=_FM)
-def fk_one_all(q, si, sf, out, nq):  # noqa: ANN001, ANN201
+def fk_one_all(q, steps, out, nq):  # noqa: ANN001, ANN201
     """Every link of one configuration ``q (nq,)`` into ``out (n_links, 4, 4)`` by the plan's
     ``steps_all`` (slot = link index); 0, an error code of ``_walk``, or 3: ``q`` or ``out`` of another
     shape, or ``out`` not C-contiguous (nothing written)."""
-    n = si.shape[0] + 1
+    n = steps.shape[0] + 1
     if (q.shape[0] != nq or out.shape[0] != n or out.shape[1] != 4 or out.shape[2] != 4
             or out.strides[2] != 8 or out.strides[1] != 32 or (n > 1 and out.strides[0] != 128)):
         return 3  # (numpy calls an array C-contiguous whatever the stride of a dimension of length 1)
@@ -174,15 +172,15 @@ def fk_one_all(q, si, sf, out, nq):  # noqa: ANN001, ANN201
     for r in range(4):
         for c in range(4):
             out[0, r, c] = 1.0 if r == c else 0.0
-    return _walk(q, si, sf, out)
+    return _walk(q, steps, out)
 
 
-@nb.njit("int64(float64[:], int64[:, ::1], float64[:, ::1], float64[:, :], int64)", cache=True,
+@nb.njit(nb.int64(nb.float64[:], _STEPS, nb.float64[:, :], nb.int64), cache=True,
          error_model="numpy", boundscheck=False, fastmath=_FM)
-def fk_one_link(q, si, sf, out, nq):  # noqa: ANN001, ANN201
+def fk_one_link(q, steps, out, nq):  # noqa: ANN001, ANN201
     """One link of one configuration into ``out (4, 4)`` by the plan's ``steps_to(link)`` (a chain:
     the scalars carry the pose, only the last step is written); error codes as :func:`fk_one_all`."""
     if (q.shape[0] != nq or out.shape[0] != 4 or out.shape[1] != 4 or out.strides[1] != 8
             or out.strides[0] != 32):
         return 3
-    return _walk(_own(q, out), si, sf, out[None, :, :])
+    return _walk(_own(q, out), steps, out[None, :, :])
