@@ -3,8 +3,6 @@ every joint type (planar, floating, general axes, mimic), large angles, ``out=``
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import zlib
 
 import numpy as np

@@ -4,9 +4,6 @@ every joint type with mimic, what falls back to the general path, errors, pickli
 
 from __future__ import annotations
 
-import pickle
-import subprocess
-import sys
 import zlib
 
 import numpy as np

@@ -17,8 +17,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from kinetree.engine._plan import (FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED,
-                                    REV_GENERAL)
+from kinetree.engine._plan import FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED
 
 __all__ = ["CHUNK", "NEXT", "DONE", "N_CHUNKS", "ERRORS", "atomic_load", "fetch_add", "fetch_or", "fk_claim", "fk_range",
            "fk_serial", "sincos_array"]

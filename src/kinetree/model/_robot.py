@@ -11,7 +11,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
-from kinetree.engine import FKMethod, KinematicArrays, forward_kinematics
+from kinetree.engine import KinematicArrays, forward_kinematics
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
