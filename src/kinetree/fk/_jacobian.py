@@ -21,11 +21,20 @@ from kinetree.model import Robot
 __all__ = ["spatial_jacobian", "velocity_columns"]
 
 
+_DOF = {MotionKind.FIXED: 0, MotionKind.REVOLUTE: 1, MotionKind.PRISMATIC: 1, MotionKind.PLANAR: 3,
+        MotionKind.FLOATING: 6}
+
+
 def velocity_columns(robot: Robot) -> dict[str, slice]:
     """The columns of each actuated joint in a Jacobian (its velocity coordinates)."""
     arrays = robot.arrays
-    return {arrays.joint_names[i]: slice(int(arrays.v_start[i]), int(arrays.v_start[i]) + robot.joints[i].type.dof)
-            for i in range(arrays.n_joints) if robot.joints[i].nq}
+    index = {name: i for i, name in enumerate(arrays.joint_names)}
+    out = {}
+    for name in arrays.actuated_joint_names:
+        i = index[name]
+        v0 = int(arrays.v_start[i])
+        out[name] = slice(v0, v0 + _DOF[MotionKind(int(arrays.kind[i]))])
+    return out
 
 
 def _rotation(p: np.ndarray, omega: np.ndarray) -> np.ndarray:
