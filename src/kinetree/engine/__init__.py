@@ -9,8 +9,10 @@ internals. numba is imported when an engine is made, never when this package is.
 from kinetree._lazy import lazy_exports
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._dispatch import FKMethod, forward_kinematics
+from kinetree.engine._jacobian import JacobianFrame, jacobian, spatial_jacobian, velocity_columns
 
-__all__ = ["Engine", "FKMethod", "KinematicArrays", "compile", "forward_kinematics"]
+__all__ = ["Engine", "FKMethod", "JacobianFrame", "KinematicArrays", "compile", "forward_kinematics", "jacobian",
+           "spatial_jacobian", "velocity_columns"]
 
 __getattr__, __dir__ = lazy_exports(__name__, {"Engine": "kinetree.engine._engine",
                                                "compile": "kinetree.engine._engine"})

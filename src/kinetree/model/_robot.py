@@ -11,7 +11,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
-from kinetree.engine import KinematicArrays, forward_kinematics
+from kinetree.engine import KinematicArrays, forward_kinematics, jacobian
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
@@ -359,6 +359,9 @@ class Robot:
     #: ``robot.fk(q, link=None, *, out=None, method="auto")``: see :func:`kinetree.engine.forward_kinematics`
     #: (the method itself: no extra call between the robot and the engine)
     fk = forward_kinematics
+    #: ``robot.jacobian(q, link, *, frame="local_world_aligned", point=None, out=None)``: see
+    #: :func:`kinetree.engine.jacobian` (frames: docs/conventions.md, "Jacobians")
+    jacobian = jacobian
 
     def relative_pose(self, q: Any, frame: str, of: str) -> np.ndarray:
         """``T_frame_of``, the pose of link ``of`` in the frame of link ``frame``, ``(*batch, 4, 4)``."""

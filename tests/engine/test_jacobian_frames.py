@@ -1,0 +1,93 @@
+"""The three Jacobian frames (and point=) against finite differences of FK, on the bundled robots and a
+tree with every joint type and mimic joints; batches, out=, and errors that name the choices."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import kinetree
+from kinetree import ConfigurationError, NameNotFoundError
+from kinetree.fk import JacobianFrame, velocity_columns
+from kinetree.spatial import so3_log
+
+from tests.engine.test_compiled import _robot_all_types
+
+
+def _velocity_fd(robot, q, link, dq, point, h=1e-6):
+    """(ṗ of ``point`` (link frame) in base axes, ω in base axes) for a q velocity ``dq``: central differences."""
+    T0, T1, T = robot.fk(q - h * dq, link), robot.fk(q + h * dq, link), robot.fk(q, link)
+    omega = (so3_log(T1[:3, :3] @ T[:3, :3].T) - so3_log(T0[:3, :3] @ T[:3, :3].T)) / (2 * h)
+    p0, p1 = T0[:3, :3] @ point + T0[:3, 3], T1[:3, :3] @ point + T1[:3, 3]
+    return (p1 - p0) / (2 * h), omega, T
+
+
+def _check(robot, link, seed, point=np.zeros(3)):
+    q = robot.random_configuration(np.random.default_rng(seed))
+    lwa = robot.jacobian(q, link, point=point)
+    local = robot.jacobian(q, link, frame="local", point=point)
+    world = robot.jacobian(q, link, frame=JacobianFrame.WORLD)
+    cols = velocity_columns(robot)
+    for name in robot.joint_names:
+        if robot.joint(name).type.nq != 1:
+            continue
+        dq = np.zeros(robot.nq)
+        dq[robot.q_slice(name)] = 1.0
+        pdot, omega, T = _velocity_fd(robot, q, link, dq, point)
+        k = cols[name].start
+        np.testing.assert_allclose(lwa[:, k], np.concatenate([pdot, omega]), atol=1e-7)
+        np.testing.assert_allclose(local[:, k], np.concatenate([T[:3, :3].T @ pdot, T[:3, :3].T @ omega]), atol=1e-7)
+        p = T[:3, :3] @ point + T[:3, 3]  # the world twist: the velocity of the point at the base origin
+        np.testing.assert_allclose(world[:, k], np.concatenate([pdot - np.cross(omega, p), omega]), atol=1e-7)
+
+
+@pytest.mark.parametrize("name", ["planar_3r", "lecture_chain", "scara", "urdf_exercise"])
+def test_bundled(name):
+    robot = kinetree.load(name)
+    for seed, link in enumerate(robot.link_names[1:]):
+        _check(robot, link, seed)
+    _check(robot, robot.link_names[-1], 9, point=np.array([0.1, -0.2, 0.3]))
+
+
+def test_every_joint_type_and_mimic():
+    robot = _robot_all_types()
+    for seed, link in enumerate(("l4", "l6", "l7")):
+        _check(robot, link, seed, point=np.array([0.05, 0.1, -0.2]))
+
+
+def test_frames_are_related_by_adjoints_batched_and_out():
+    robot = kinetree.load("lecture_chain")
+    q = robot.random_configuration(np.random.default_rng(5), (4, 3))
+    world, lwa = robot.jacobian(q, "flange", frame="world"), robot.jacobian(q, "flange")
+    local = robot.jacobian(q, "flange", frame="local")
+    T = robot.fk(q, "flange")
+    R, p = T[..., :3, :3], T[..., :3, 3]
+    assert world.shape == (4, 3, 6, robot.dof)
+    np.testing.assert_allclose(lwa[..., :3, :], world[..., :3, :] + np.cross(world[..., 3:, :], p[..., :, None],
+                                                                               axis=-2), atol=1e-14)
+    np.testing.assert_allclose(local[..., :3, :], np.swapaxes(R, -1, -2) @ lwa[..., :3, :], atol=1e-14)
+    np.testing.assert_allclose(local[..., 3:, :], np.swapaxes(R, -1, -2) @ lwa[..., 3:, :], atol=1e-14)
+    out = np.empty(world.shape)
+    assert robot.jacobian(q, "flange", frame="local", out=out) is out and np.array_equal(out, local)
+    points = np.random.default_rng(6).uniform(-1, 1, (4, 3, 3))  # a point per configuration
+    J = robot.jacobian(q, "flange", point=points)
+    np.testing.assert_allclose(J[1, 2], robot.jacobian(q[1, 2], "flange", point=points[1, 2]), atol=1e-14)
+
+
+def test_errors_name_the_choices():
+    robot = kinetree.load("scara")
+    q = robot.neutral_configuration()
+    with pytest.raises(ConfigurationError, match="'world', 'local', 'local_world_aligned'"):
+        robot.jacobian(q, "tool", frame="body")
+    with pytest.raises(NameNotFoundError, match="tool"):
+        robot.jacobian(q, "no_such_link")
+    with pytest.raises(ConfigurationError, match="nq = 4"):
+        robot.jacobian(q[:3], "tool")
+    with pytest.raises(ConfigurationError, match=r"point must be .* shape \(3,\)"):
+        robot.jacobian(q, "tool", point=[1.0, 2.0])
+    with pytest.raises(ConfigurationError, match="does not broadcast"):
+        robot.jacobian(np.zeros((2, 4)), "tool", point=np.zeros((3, 3)))
+    with pytest.raises(ConfigurationError, match="'world' Jacobian is the twist at the base origin"):
+        robot.jacobian(q, "tool", frame="world", point=[0, 0, 0])
+    with pytest.raises(ConfigurationError, match="out must be"):
+        robot.jacobian(q, "tool", out=np.empty((6, 3)))
