@@ -91,3 +91,26 @@ def test_errors_name_the_choices():
         robot.jacobian(q, "tool", frame="world", point=[0, 0, 0])
     with pytest.raises(ConfigurationError, match="out must be"):
         robot.jacobian(q, "tool", out=np.empty((6, 3)))
+
+
+def test_compiled_equals_reference_every_joint_type_and_bad_rows():
+    pytest.importorskip("numba")
+    robot = _robot_all_types()  # floating, planar (general normal), general axes, mimic
+    q = robot.random_configuration(np.random.default_rng(8), (40,))
+    q[5, 3:7] *= 1e-160  # an extreme quaternion: that row by the reference
+    points = np.random.default_rng(9).uniform(-1, 1, (40, 3))
+    for frame in ("world", "local", "local_world_aligned"):
+        for link in ("cart", "l4", "l6", "l7"):
+            pt = None if frame == "world" else points
+            fast = robot.jacobian(q, link, frame=frame, point=pt, method="fast")
+            ref = robot.jacobian(q, link, frame=frame, point=pt, method="reference")
+            np.testing.assert_allclose(fast, ref, atol=1e-12, rtol=0)
+    bad = q.copy()
+    bad[3, 0] = np.nan
+    with pytest.raises(ConfigurationError, match="non-finite"):
+        robot.jacobian(bad, "l6", method="fast")
+    engine = kinetree.compile(robot)
+    with pytest.raises(ConfigurationError, match="a Jacobian is of one link"):
+        engine.jacobian(q)
+    one = kinetree.compile(robot, "l6")
+    assert np.array_equal(one.jacobian(q[0], "local"), robot.jacobian(q[0], "l6", frame="local"))

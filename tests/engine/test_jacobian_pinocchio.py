@@ -44,8 +44,11 @@ def _columns(model, robot) -> np.ndarray:
     return M
 
 
+@pytest.mark.parametrize("method", ["fast", "reference"])
 @pytest.mark.parametrize("path", [p for p in CORPUS if corpus_id(p) not in NOT_A_ROBOT], ids=corpus_id)
-def test_jacobians_match_pinocchio(path):
+def test_jacobians_match_pinocchio(path, method):
+    if method == "fast":
+        pytest.importorskip("numba")
     robot = _load_kinetree(path)
     assert not any(j.type in (JointType.PLANAR, JointType.FLOATING) for j in robot.joints)
     model = pin.buildModelFromUrdf(str(path))
@@ -59,6 +62,6 @@ def test_jacobians_match_pinocchio(path):
         for name, fid in zip(robot.link_names, frame_ids):
             for frame, ref in FRAMES.items():
                 J_pin = pin.computeFrameJacobian(model, data, q_pin, fid, getattr(pin.ReferenceFrame, ref)) @ M
-                J = robot.jacobian(q, name, frame=frame)
+                J = robot.jacobian(q, name, frame=frame, method=method)
                 worst = max(worst, float(np.max(np.abs(J - J_pin), initial=0.0)))
     assert worst <= TOL, f"{corpus_id(path)}: max |J_kinetree − J_pinocchio| = {worst:.3g}"

@@ -20,7 +20,7 @@ from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._engine import Engine, _require_numba, compiled_kernels, numba_available
 from kinetree.engine._reference import check_out, reference_fk
 
-__all__ = ["FKMethod", "default_engine", "forward_kinematics"]
+__all__ = ["FKMethod", "default_engine", "forward_kinematics", "use_compiled"]
 
 
 class FKMethod(enum.Enum):
@@ -108,6 +108,18 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.n
 
 
 _COMPILED: bool | None = None  # "auto" runs compiled code: numba is installed (decided on first use)
+
+
+def use_compiled(method: FKMethod | str) -> bool:
+    """Whether ``method`` runs the compiled kernels (the same rule as ``Robot.fk``); "fast" without numba
+    is the error naming the extra."""
+    method = FKMethod.parse(method)
+    if method is _AUTO:
+        return bool(_COMPILED or (_COMPILED is None and _decide()))
+    if method is _FAST:
+        _require_numba("method='fast'")
+        return True
+    return False
 
 
 def _decide() -> bool:

@@ -17,7 +17,7 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._arrays import KinematicArrays
-from kinetree.engine._plan import plan_steps
+from kinetree.engine._plan import jacobian_steps, plan_steps
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
 from kinetree.engine._batch import run_batch
 from kinetree.engine._threads import available_cores, idle_cores
@@ -122,6 +122,8 @@ class Engine:
         vars(self).update(arrays=arrays, link=link, links=links, generated=bool(generated), threads=threads,
                           _threads=threads or available_cores(), _target=target, _steps=steps, _n_slots=n_slots,
                           _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
+        if isinstance(target, int):
+            vars(self)["_jac_steps"] = jacobian_steps(arrays, target)
         if single is not None:  # the instance's own fk: one configuration in as few steps as possible
             vars(self)["fk"] = _single_call(self, single, steps, arrays.nq, tail)
 
@@ -161,6 +163,42 @@ class Engine:
                 return out
             return vars(self)["fk"](q, out)
         return self._batch(q, out)
+
+    def jacobian(self, q: Any, frame: Any = "local_world_aligned", point: Any = None,
+                 out: np.ndarray | None = None) -> np.ndarray:
+        """``(*batch, 6, nv)`` Jacobian of the engine's link at ``q (*batch, nq)`` in ``frame``, as
+        :meth:`Robot.jacobian` (docs/conventions.md, "Jacobians"); an engine of one link only."""
+        from kinetree.engine import _jac_kernels
+        from kinetree.engine._jacobian import JacobianFrame, check_point, reference_jacobian
+
+        if "_jac_steps" not in vars(self):
+            raise ConfigurationError("a Jacobian is of one link: kinetree.compile(robot, link), not of "
+                                     + (f"links={list(self.links)!r}" if self.links is not None else "every link"))
+        frame = JacobianFrame.parse(frame)
+        arrays = self.arrays
+        q = check_configuration(arrays, q) if not (type(q) is _ndarray and q.dtype == np.float64) else q
+        if q.shape[-1:] != (arrays.nq,):
+            q = check_configuration(arrays, q)
+        batch = q.shape[:-1]
+        point = check_point(point, frame, batch)
+        shape = batch + (6, arrays.nv)
+        out = np.empty(shape) if out is None else check_out(out, shape)
+        B = math.prod(batch)
+        if B == 0:
+            return out
+        q2 = np.ascontiguousarray(q, dtype=np.float64).reshape(B, arrays.nq)
+        if np.may_share_memory(q2, out):
+            q2 = q2.copy()
+        points = (np.zeros((1, 3)) if point is None else
+                  np.ascontiguousarray(np.broadcast_to(point, batch + (3,)), dtype=np.float64).reshape(-1, 3))
+        J3 = out.reshape(B, 6, arrays.nv)
+        errs = np.zeros(B, dtype=np.int64)
+        code = {JacobianFrame.WORLD: 0, JacobianFrame.LOCAL_WORLD_ALIGNED: 1, JacobianFrame.LOCAL: 2}[frame]
+        if _jac_kernels.jacobian_batch(q2, self._jac_steps, J3, code, points, errs):
+            rows = errs != 0  # non-finite q, zero or extreme quaternions: those rows by the reference
+            J3[rows] = reference_jacobian(arrays, q2[rows], self._target, frame,
+                                          None if point is None else points[rows] if len(points) > 1 else points[0])
+        return out
 
     def warm_up(self) -> "Engine":
         """Compile now (or load from the disk cache) every kernel this engine's calls use, the

@@ -22,8 +22,8 @@ import enum
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import KinematicArrays
-from kinetree.engine._dispatch import FKMethod, forward_kinematics
-from kinetree.engine._reference import check_configuration, check_out
+from kinetree.engine._dispatch import FKMethod, default_engine, use_compiled
+from kinetree.engine._reference import check_configuration, check_out, reference_fk
 from kinetree.joints import MotionKind
 
 __all__ = ["JacobianFrame", "jacobian", "spatial_jacobian", "velocity_columns"]
@@ -92,17 +92,11 @@ def _joint_twists(arrays: KinematicArrays, i: int, T_root_joint: np.ndarray, T_r
     return []
 
 
-def spatial_jacobian(robot: Any, q: Any, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
-    """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v``, the twist at the base origin (the
-    ``"world"`` frame of :func:`jacobian`); ``method`` the FK path of the poses it is built from."""
-    q = check_configuration(robot.arrays, q)
-    arrays = robot.arrays
-    path = arrays.path_to(arrays.link_index(link))
-    Ts = forward_kinematics(robot, q, method=method)
-    J = np.zeros(q.shape[:-1] + (6, arrays.nv))
-    for i in path:
-        kind = arrays.kind[i]
-        if kind == MotionKind.FIXED:
+def _world(arrays: KinematicArrays, Ts: np.ndarray, link_index: int) -> np.ndarray:
+    """``(*batch, 6, nv)`` twists at the base origin, from the poses ``Ts (*batch, n_links, 4, 4)``."""
+    J = np.zeros(Ts.shape[:-3] + (6, arrays.nv))
+    for i in arrays.path_to(link_index):
+        if arrays.kind[i] == MotionKind.FIXED:
             continue
         T_root_joint = Ts[..., arrays.parent_indices[i], :, :] @ arrays.T_parent_joint[i]
         twists = np.stack(_joint_twists(arrays, i, T_root_joint, Ts[..., i + 1, :, :]), axis=-1)
@@ -118,34 +112,13 @@ def _skew(p: np.ndarray) -> np.ndarray:
     return S
 
 
-def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
-             point: Any = None, out: np.ndarray | None = None, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
-    """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
-    (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
-    ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned."""
-    frame = JacobianFrame.parse(frame)
-    arrays = robot.arrays
-    q = check_configuration(arrays, q)
-    if point is not None:
-        if frame is JacobianFrame.WORLD:
-            raise ConfigurationError("point= moves the reference point of the 'local' and 'local_world_aligned' "
-                                     "frames; the 'world' Jacobian is the twist at the base origin")
-        try:
-            point = np.asarray(point, dtype=float)
-        except (TypeError, ValueError) as e:
-            raise ConfigurationError(f"point must be 3 numbers (x, y, z in the link frame): {e}") from None
-        if point.shape[-1:] != (3,) or not np.all(np.isfinite(point)):
-            raise ConfigurationError(f"point must be a finite array of shape (3,) or (*batch, 3) in the link "
-                                     f"frame, got shape {point.shape}")
-        try:
-            np.broadcast_shapes(point.shape[:-1], q.shape[:-1])
-        except ValueError:
-            raise ConfigurationError(f"point of shape {point.shape} does not broadcast with q of shape "
-                                     f"{q.shape} (batch {q.shape[:-1]})") from None
-    J = spatial_jacobian(robot, q, link, method=method)
+def reference_jacobian(arrays: KinematicArrays, q: np.ndarray, link_index: int, frame: JacobianFrame,
+                       point: np.ndarray | None) -> np.ndarray:
+    """The numpy Jacobian (the definition the compiled kernels are tested against)."""
+    Ts = reference_fk(arrays, q)
+    J = _world(arrays, Ts, link_index)
     if frame is not JacobianFrame.WORLD:
-        T_root_link = forward_kinematics(robot, q, link, method=method)
-        R, p = T_root_link[..., :3, :3], T_root_link[..., :3, 3]
+        R, p = Ts[..., link_index, :3, :3], Ts[..., link_index, :3, 3]
         if point is not None:
             p = p + np.einsum("...ij,...j->...i", R, point)
         J[..., :3, :] -= _skew(p) @ J[..., 3:, :]  # v_point = v + ω × p
@@ -153,7 +126,51 @@ def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = Jaco
             Rt = np.swapaxes(R, -1, -2)
             J[..., :3, :] = Rt @ J[..., :3, :]
             J[..., 3:, :] = Rt @ J[..., 3:, :]
+    return J
+
+
+def check_point(point: Any, frame: JacobianFrame, batch: tuple[int, ...]) -> np.ndarray | None:
+    """``point`` as a float ``(3,)`` or ``(*batch, 3)`` array (None stays None), or the error saying why not."""
+    if point is None:
+        return None
+    if frame is JacobianFrame.WORLD:
+        raise ConfigurationError("point= moves the reference point of the 'local' and 'local_world_aligned' "
+                                 "frames; the 'world' Jacobian is the twist at the base origin")
+    try:
+        point = np.asarray(point, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ConfigurationError(f"point must be 3 numbers (x, y, z in the link frame): {e}") from None
+    if point.shape[-1:] != (3,) or not np.all(np.isfinite(point)):
+        raise ConfigurationError(f"point must be a finite array of shape (3,) or (*batch, 3) in the link "
+                                 f"frame, got shape {point.shape}")
+    try:
+        np.broadcast_shapes(point.shape[:-1], batch)
+    except ValueError:
+        raise ConfigurationError(f"point of shape {point.shape} does not broadcast with the batch {batch} "
+                                 "of q") from None
+    return point
+
+
+def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
+             point: Any = None, out: np.ndarray | None = None, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
+    """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
+    (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
+    ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned.
+    ``method`` as :meth:`Robot.fk`: with numba, the compiled kernels of ``kinetree.compile(robot, link)``."""
+    frame = JacobianFrame.parse(frame)
+    if use_compiled(method):
+        return default_engine(robot, link).jacobian(q, frame, point, out)
+    arrays = robot.arrays
+    link_index = arrays.link_index(link)
+    q = check_configuration(arrays, q)
+    J = reference_jacobian(arrays, q, link_index, frame, check_point(point, frame, q.shape[:-1]))
     if out is None:
         return J
     check_out(out, J.shape)[...] = J
     return out
+
+
+def spatial_jacobian(robot: Any, q: Any, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
+    """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v``, the twist at the base origin: the
+    ``"world"`` frame of :func:`jacobian`."""
+    return jacobian(robot, q, link, frame=JacobianFrame.WORLD, method=method)

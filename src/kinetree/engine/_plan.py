@@ -15,7 +15,7 @@ import numpy as np
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.joints import MotionKind
 
-__all__ = ["STEP", "plan_steps"]
+__all__ = ["STEP", "jacobian_steps", "plan_steps"]
 
 #: step motion codes (field ``motion``): the joint's MotionKind, split by whether its axis is aligned
 FIXED, REV_ALIGNED, REV_GENERAL, PRISM_ALIGNED, PRISM_GENERAL, PLANAR, FLOATING = range(7)
@@ -28,6 +28,7 @@ STEP = np.dtype([
     ("motion", np.int64),      # FIXED, REV_ALIGNED, … (above)
     ("axis_index", np.int64),  # k of an axis along ±e_k (aligned motions)
     ("q_start", np.int64),     # first coordinate the motion reads
+    ("v_start", np.int64),     # first Jacobian column the motion adds to (its leader's); −1: fixed
     ("perm", np.int64),        # 1: the origin's rotation is a signed permutation
     ("src", np.int64, (3,)),   # … column j of the result is col_sign[j] × column src[j] of the parent
     ("origin", np.float64, (12,)),  # the origin, 3×4 row-major
@@ -84,6 +85,15 @@ def plan_steps(arrays: KinematicArrays, target: int | tuple[int, ...] | None) ->
     return _pack(rows), 2, -1
 
 
+def jacobian_steps(arrays: KinematicArrays, link_index: int) -> np.ndarray:
+    """The root path of a link as steps whose poses all go out (step k to output k; fixed joints folded,
+    the last step's pose is the link's): what the Jacobian kernels walk."""
+    steps, _, _ = plan_steps(arrays, link_index)
+    steps["parent"] = np.arange(-1, len(steps) - 1)
+    steps["child"] = steps["out_index"] = np.arange(len(steps))
+    return steps
+
+
 def _pack(rows: list[np.ndarray]) -> np.ndarray:
     return np.ascontiguousarray(np.array(rows, dtype=STEP).reshape(-1))
 
@@ -119,7 +129,7 @@ def _joint_row(arrays: KinematicArrays, i: int, origin: np.ndarray | None = None
     else:
         r["motion"] = _MOTION[MotionKind(kind)]
     r["axis"] = arrays.axis[i]
-    r["q_start"] = arrays.q_start[i]
+    r["q_start"], r["v_start"] = arrays.q_start[i], arrays.v_start[i]
     r["multiplier"], r["offset"] = arrays.multiplier[i], arrays.offset[i]
     if kind == MotionKind.PLANAR:
         r["e1"], r["e2"] = arrays.planar_e1[i], arrays.planar_e2[i]
