@@ -33,6 +33,21 @@ def pinocchio(path, robot, link):
     return to_pin, fk, fk_frames, fk_one
 
 
+def pinocchio_jacobian(path, link):
+    """Pinocchio's one-call frame Jacobian (LOCAL_WORLD_ALIGNED) of ``link``: ``f(q_pin) -> (6, nv)``."""
+    import pinocchio as pin
+
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    fid = model.getFrameId(link, pin.BODY)
+    ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def jac(qp):
+        return pin.computeFrameJacobian(model, data, qp, fid, ref)
+
+    return jac
+
+
 def load_times():
     """name -> loader(path) for URDF load time."""
     out = {}

@@ -144,12 +144,40 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
         del Ts
         notes.append(f"{name}: B=1e6 all links, fresh output: peak traced memory {peak / 2**20:.0f} MiB "
                      f"(the output itself {1e6 * len(robot.link_names) * 128 / 2**20:.0f} MiB), {dt / 1e6 * 1e9:.0f} ns/config")
+    jacobian_rows(name, path, robot, link, to_pin, quick, reps, rows)
     loaders = _peers.load_times()
     lt = interleave({"kt": lambda: kinetree.load(path), **{k: (lambda f=f: f(path)) for k, f in loaders.items()}},
                     reps, 3)
     if "pinocchio" in lt:
         rows.append((name, "URDF load", lt["kt"], lt["pinocchio"], "pin buildModelFromUrdf"))
     peer_rows(name, path, robot, link, q1, reps, rows, notes)
+
+
+def jacobian_rows(name, path, robot, link, to_pin, quick, reps, rows) -> None:
+    """Jacobian of ``link`` (local_world_aligned): one configuration into out=, and batches, against
+    Pinocchio's computeFrameJacobian (one call per configuration)."""
+    pin_jac = _peers.pinocchio_jacobian(path, link)
+    engine = kinetree.compile(robot, link).warm_up()
+    rng = np.random.default_rng(3)
+    q1 = robot.random_configuration(rng)
+    (qp1,) = to_pin([q1])
+    out1 = np.empty((6, robot.dof))
+    engine.jacobian(q1, out=out1)
+    t = interleave({"eng": lambda: engine.jacobian(q1, out=out1), "plain": lambda: robot.jacobian(q1, link),
+                    "pin": lambda: pin_jac(qp1)}, reps, 2000 if not quick else 200)
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, engine.jacobian(q, out=)", t["eng"], t["pin"],
+                 "pin computeFrameJacobian"))
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, robot.jacobian(q)", t["plain"], t["pin"],
+                 "pin computeFrameJacobian"))
+    for B in ((1000,) if quick else (1000, 100_000)):
+        q = robot.random_configuration(rng, (B,))
+        n_pin = min(B, 2000 if quick else 20_000)
+        qps = to_pin(q[:n_pin])
+        out = np.empty((B, 6, robot.dof))
+        t = interleave({"eng": lambda: engine.jacobian(q, out=out), "pin": lambda: [pin_jac(x) for x in qps]},
+                       reps, 1)
+        rows.append((name, f"Jacobian B={B:.0e}, engine.jacobian(q, out=)", t["eng"] / B, t["pin"] / n_pin,
+                     "pin loop computeFrameJacobian"))
 
 
 def peer_rows(name, path, robot, link, q1, reps, rows, notes) -> None:

@@ -113,7 +113,8 @@ _COMPILED: bool | None = None  # "auto" runs compiled code: numba is installed (
 def use_compiled(method: FKMethod | str) -> bool:
     """Whether ``method`` runs the compiled kernels (the same rule as ``Robot.fk``); "fast" without numba
     is the error naming the extra."""
-    method = FKMethod.parse(method)
+    if method is not _AUTO:
+        method = FKMethod.parse(method)
     if method is _AUTO:
         return bool(_COMPILED or (_COMPILED is None and _decide()))
     if method is _FAST:

@@ -80,6 +80,8 @@ def _entry_point(kernel: Any) -> Any:
 
 
 _F64 = np.dtype(np.float64)
+_FRAME_CODES = {"world": 0, "local_world_aligned": 1, "local": 2}  # as kinetree.engine._jac_kernels
+_ORIGIN = np.zeros(3)
 _ndarray, _empty = np.ndarray, np.empty
 
 
@@ -123,7 +125,10 @@ class Engine:
                           _threads=threads or available_cores(), _target=target, _steps=steps, _n_slots=n_slots,
                           _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
         if isinstance(target, int):
-            vars(self)["_jac_steps"] = jacobian_steps(arrays, target)
+            from kinetree.engine import _jac_kernels
+
+            vars(self).update(_jac_steps=jacobian_steps(arrays, target),
+                              _jac_one=_entry_point(_jac_kernels.jacobian_one))
         if single is not None:  # the instance's own fk: one configuration in as few steps as possible
             vars(self)["fk"] = _single_call(self, single, steps, arrays.nq, tail)
 
@@ -168,6 +173,16 @@ class Engine:
                  out: np.ndarray | None = None) -> np.ndarray:
         """``(*batch, 6, nv)`` Jacobian of the engine's link at ``q (*batch, nq)`` in ``frame``, as
         :meth:`Robot.jacobian` (docs/conventions.md, "Jacobians"); an engine of one link only."""
+        arrays = self.arrays
+        code = _FRAME_CODES.get(frame if type(frame) is str else getattr(frame, "value", None))
+        if (code is not None and point is None and type(q) is _ndarray and q.dtype is _F64
+                and q.shape == (arrays.nq,) and "_jac_one" in vars(self)):  # one configuration, directly
+            if out is None:
+                out = _empty((6, arrays.nv))
+            if (type(out) is _ndarray and out.dtype is _F64 and out.shape == (6, arrays.nv)
+                    and out.flags.c_contiguous and out.flags.writeable):
+                if not vars(self)["_jac_one"](q, self._jac_steps, out, code, _ORIGIN):
+                    return out  # (q is read before out is written: they may overlap)
         from kinetree.engine import _jac_kernels
         from kinetree.engine._jacobian import JacobianFrame, check_point, reference_jacobian
 
@@ -175,7 +190,7 @@ class Engine:
             raise ConfigurationError("a Jacobian is of one link: kinetree.compile(robot, link), not of "
                                      + (f"links={list(self.links)!r}" if self.links is not None else "every link"))
         frame = JacobianFrame.parse(frame)
-        arrays = self.arrays
+        code = _FRAME_CODES[frame.value]
         q = check_configuration(arrays, q) if not (type(q) is _ndarray and q.dtype == np.float64) else q
         if q.shape[-1:] != (arrays.nq,):
             q = check_configuration(arrays, q)
@@ -193,7 +208,6 @@ class Engine:
                   np.ascontiguousarray(np.broadcast_to(point, batch + (3,)), dtype=np.float64).reshape(-1, 3))
         J3 = out.reshape(B, 6, arrays.nv)
         errs = np.zeros(B, dtype=np.int64)
-        code = {JacobianFrame.WORLD: 0, JacobianFrame.LOCAL_WORLD_ALIGNED: 1, JacobianFrame.LOCAL: 2}[frame]
         if _jac_kernels.jacobian_batch(q2, self._jac_steps, J3, code, points, errs):
             rows = errs != 0  # non-finite q, zero or extreme quaternions: those rows by the reference
             J3[rows] = reference_jacobian(arrays, q2[rows], self._target, frame,

@@ -13,16 +13,17 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from kinetree.engine._plan import FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL
+from kinetree.engine._plan import FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, STEP
 from kinetree.engine._single import _walk
 
-__all__ = ["jacobian_batch"]
+__all__ = ["jacobian_batch", "jacobian_one"]
 
 _FM = {"contract"}
 _jit = nb.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+_inline = nb.njit(cache=True, inline="always", error_model="numpy", boundscheck=False, fastmath=_FM)
 
 
-@_jit
+@_inline
 def _add_rotation(J, col, m, px, py, pz, wx, wy, wz):  # noqa: ANN001, ANN202
     J[0, col] += m * (py * wz - pz * wy)
     J[1, col] += m * (pz * wx - px * wz)
@@ -32,7 +33,7 @@ def _add_rotation(J, col, m, px, py, pz, wx, wy, wz):  # noqa: ANN001, ANN202
     J[5, col] += m * wz
 
 
-@_jit
+@_inline
 def _one(q, steps, poses, J, frame, point):  # noqa: ANN001, ANN202, C901
     """The Jacobian of one configuration into ``J (6, nv)``; 0, or the error code of ``_walk``."""
     err = _walk(q, steps, poses)
@@ -49,7 +50,8 @@ def _one(q, steps, poses, J, frame, point):  # noqa: ANN001, ANN202, C901
         col, m = steps[k].v_start, steps[k].multiplier
         C = poses[k]
         px, py, pz = C[0, 3], C[1, 3], C[2, 3]
-        ax, ay, az = steps[k].axis[0], steps[k].axis[1], steps[k].axis[2]
+        axis = steps[k].axis
+        ax, ay, az = axis[0], axis[1], axis[2]
         if kind == PLANAR or kind == FLOATING:  # the joint frame: the parent pose times the origin
             O = steps[k].origin
             Rj = np.empty((3, 3))
@@ -112,3 +114,12 @@ def jacobian_batch(q, steps, J, frame, points, errs):  # noqa: ANN001, ANN201
         errs[b] = e
         err |= e
     return err
+
+
+@nb.njit(nb.int64(nb.float64[:], nb.from_dtype(STEP)[::1], nb.float64[:, ::1], nb.int64, nb.float64[::1]),
+         cache=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+def jacobian_one(q, steps, J, frame, point):  # noqa: ANN001, ANN201
+    """One configuration ``q (nq,)`` into ``J (6, nv)``; 0 or the error code (J then undefined). Compiled
+    eagerly: the engine calls its entry point, with exactly these types."""
+    poses = np.empty((steps.shape[0], 4, 4))
+    return _one(q, steps, poses, J, frame, point)

@@ -157,9 +157,9 @@ def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = Jaco
     (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
     ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned.
     ``method`` as :meth:`Robot.fk`: with numba, the compiled kernels of ``kinetree.compile(robot, link)``."""
-    frame = JacobianFrame.parse(frame)
     if use_compiled(method):
         return default_engine(robot, link).jacobian(q, frame, point, out)
+    frame = JacobianFrame.parse(frame)
     arrays = robot.arrays
     link_index = arrays.link_index(link)
     q = check_configuration(arrays, q)
