@@ -225,3 +225,35 @@ def test_chain_is_immutable_and_normalised():
     with pytest.raises(AttributeError):
         chain.gripper = 1.0  # type: ignore[misc]
     assert chain.robot().name == "slider"
+
+
+@pytest.mark.parametrize("structure, lengths", [("RRR", (1.0, 0.8, 0.5)), ("PRR", (0.4, 0.7, 0.3)),
+                                                ("RPRP", (1.0, 0.5, 0.7, -0.5)), ("RP", (0.6, 0.2))])
+def test_jacobian_is_the_derivative_of_xyphi(structure, lengths):
+    chain = PlanarChain.from_structure(structure, lengths, base=(0.3, -0.1, 0.7), gripper=0.15)
+    rng = np.random.default_rng(len(structure))
+    q = rng.uniform(-2, 2, (5, chain.n))
+    J = chain.jacobian(q)
+    assert J.shape == (5, 3, chain.n)
+    h = 1e-6
+    for i in range(chain.n):
+        dq = np.zeros(chain.n)
+        dq[i] = h
+        d = (chain.fk(q + dq).xyphi - chain.fk(q - dq).xyphi) / (2 * h)
+        d[..., 2] = (d[..., 2] + np.pi / h) % (2 * np.pi / h) - np.pi / h  # φ wraps at ±π
+        np.testing.assert_allclose(J[..., i], d, atol=1e-7)
+    robot = chain.robot()  # the same as the spatial robot's x, y and ω_z rows (local_world_aligned)
+    Js = robot.jacobian(q, robot.link_names[-1])
+    np.testing.assert_allclose(J, Js[..., [0, 1, 5], :], atol=1e-12)
+
+
+def test_lecture_3r_jacobian_closed_form():
+    L1, L2, L3 = 1.0, 0.8, 0.5
+    q = np.array([0.3, -0.5, 0.8])
+    J = PlanarChain.from_structure("RRR", (L1, L2, L3)).jacobian(q)
+    a1, a12, a123 = q[0], q[0] + q[1], q.sum()
+    expected = np.array([
+        [-L1 * np.sin(a1) - L2 * np.sin(a12) - L3 * np.sin(a123), -L2 * np.sin(a12) - L3 * np.sin(a123), -L3 * np.sin(a123)],
+        [L1 * np.cos(a1) + L2 * np.cos(a12) + L3 * np.cos(a123), L2 * np.cos(a12) + L3 * np.cos(a123), L3 * np.cos(a123)],
+        [1.0, 1.0, 1.0]])
+    np.testing.assert_allclose(J, expected, atol=1e-14)

@@ -167,6 +167,27 @@ class PlanarChain:
         T_base_flange = _se2(phi_n, x[..., -1] + g * np.cos(phi_n), y[..., -1] + g * np.sin(phi_n))
         return PlanarFK(T_base_flange, Ts_base_frame, se2_to_xyphi(T_base_flange))
 
+    def jacobian(self, q: Any) -> np.ndarray:
+        """``(*batch, 3, n)``: ∂(x, y, φ) of the flange / ∂q, in the base frame (the course convention).
+
+        A revolute joint i turns everything after frame i − 1 about its origin p_(i−1):
+        column ``(−(y − y_(i−1)), x − x_(i−1), 1)``; a prismatic joint slides along its direction φ_i:
+        ``(cos φ_i, sin φ_i, 0)``.
+        """
+        fk = self.fk(q)
+        frames = fk.Ts_base_frame  # (*batch, n + 1, 3, 3): frame 0 the base pose
+        x, y = fk.T_base_flange[..., 0, 2], fk.T_base_flange[..., 1, 2]
+        J = np.zeros(frames.shape[:-3] + (3, self.n))
+        for i, letter in enumerate(self.structure):
+            if letter == "R":
+                J[..., 0, i] = -(y - frames[..., i, 1, 2])
+                J[..., 1, i] = x - frames[..., i, 0, 2]
+                J[..., 2, i] = 1.0
+            else:  # the direction of frame i's x axis
+                J[..., 0, i] = frames[..., i + 1, 0, 0]
+                J[..., 1, i] = frames[..., i + 1, 1, 0]
+        return J
+
     def robot(self) -> Robot:
         """The chain as a spatial :class:`Robot` in the plane z = 0 (R ↔ Rz, Tx ↔ Tx; base Tx(x) Ty(y) Rz(φ)).
 
