@@ -114,3 +114,19 @@ def test_compiled_equals_reference_every_joint_type_and_bad_rows():
         engine.jacobian(q)
     one = kinetree.compile(robot, "l6")
     assert np.array_equal(one.jacobian(q[0], "local"), robot.jacobian(q[0], "l6", frame="local"))
+
+
+@pytest.mark.parametrize("frame", ["world", "local", "local_world_aligned"])
+def test_central_difference_matches_the_analytic_jacobian(frame):
+    from tests.conftest import CORPUS, corpus_id
+
+    robots = [_robot_all_types(), kinetree.load("lecture_chain")] + [
+        kinetree.load(p) for p in CORPUS if corpus_id(p) in ("panda_description/urdf/panda.urdf",
+                                                              "baxter_description/urdf/baxter.urdf")]
+    for robot in robots:  # floating and planar joints, general axes, mimic joints
+        q = robot.random_configuration(np.random.default_rng(10), (3,))
+        point = None if frame == "world" else np.array([0.1, -0.05, 0.2])
+        for link in robot.link_names[-3:]:
+            fd = robot.jacobian(q, link, frame=frame, point=point, method="central_difference")
+            exact = robot.jacobian(q, link, frame=frame, point=point, method="reference")
+            np.testing.assert_allclose(fd, exact, atol=2e-8, rtol=0, err_msg=f"{robot.name} {link}")

@@ -156,14 +156,23 @@ def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = Jaco
     """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
     (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
     ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned.
-    ``method`` as :meth:`Robot.fk`: with numba, the compiled kernels of ``kinetree.compile(robot, link)``."""
-    if use_compiled(method):
+    ``method`` as :meth:`Robot.fk` (with numba, the compiled kernels of ``kinetree.compile(robot, link)``),
+    or ``"central_difference"``: finite differences of the reference FK, to check derivations against."""
+    if method == "central_difference":
+        frame = JacobianFrame.parse(frame)
+        arrays = robot.arrays
+        q = check_configuration(arrays, q)
+        from kinetree.engine._jacobian_fd import central_difference_jacobian
+
+        J = central_difference_jacobian(arrays, q, arrays.link_index(link), frame.value,
+                                        check_point(point, frame, q.shape[:-1]))
+    elif use_compiled(method):
         return default_engine(robot, link).jacobian(q, frame, point, out)
-    frame = JacobianFrame.parse(frame)
-    arrays = robot.arrays
-    link_index = arrays.link_index(link)
-    q = check_configuration(arrays, q)
-    J = reference_jacobian(arrays, q, link_index, frame, check_point(point, frame, q.shape[:-1]))
+    else:
+        frame = JacobianFrame.parse(frame)
+        arrays = robot.arrays
+        q = check_configuration(arrays, q)
+        J = reference_jacobian(arrays, q, arrays.link_index(link), frame, check_point(point, frame, q.shape[:-1]))
     if out is None:
         return J
     check_out(out, J.shape)[...] = J
