@@ -130,3 +130,30 @@ def test_central_difference_matches_the_analytic_jacobian(frame):
             fd = robot.jacobian(q, link, frame=frame, point=point, method="central_difference")
             exact = robot.jacobian(q, link, frame=frame, point=point, method="reference")
             np.testing.assert_allclose(fd, exact, atol=2e-8, rtol=0, err_msg=f"{robot.name} {link}")
+
+
+def test_metrics_of_the_planar_3r_arm():
+    from kinetree.planar import PlanarChain
+
+    robot = PlanarChain.from_structure("RRR", (1.0, 0.8, 0.5)).robot()
+    bent, stretched = np.array([0.3, -0.5, 0.8]), np.zeros(3)
+    m = robot.jacobian_metrics(np.stack([bent, stretched]), "flange")
+    J = robot.jacobian(bent, "flange")
+    assert np.isclose(m.manipulability_translation[0], 0.0) and m.manipulability[0] == 0.0  # fewer than 6 freedoms
+    planar = J[[0, 1, 5]]  # (ẋ, ẏ, ω_z): the arm's own 3×3 Jacobian
+    np.testing.assert_allclose(np.sqrt(np.linalg.det(planar @ planar.T)), abs(np.linalg.det(planar)), rtol=1e-12)
+    assert m.sigma_min[0] > 0.05 and np.isfinite(m.condition[0])
+    assert m.sigma_min[1] < 1e-12 and m.condition[1] > 1e12  # stretched: a singularity
+    assert robot.singular(stretched, "flange") is True and robot.singular(bent, "flange") is False
+    assert robot.singular(np.stack([bent, stretched]), "flange").tolist() == [False, True]
+    with pytest.raises(ConfigurationError, match="tol must be"):
+        robot.singular(bent, "flange", tol=2)
+
+
+def test_manipulability_of_a_6r_arm_is_frame_independent():
+    robot = kinetree.load("lecture_chain")
+    q = robot.random_configuration(np.random.default_rng(12), (5,))
+    m = robot.jacobian_metrics(q, "flange")
+    for frame in ("world", "local"):
+        J = robot.jacobian(q, "flange", frame=frame)
+        np.testing.assert_allclose(np.sqrt(np.linalg.det(J @ np.swapaxes(J, -1, -2))), m.manipulability, rtol=1e-9)

@@ -4,17 +4,21 @@
 holds (:mod:`kinetree.engine`).
 """
 
-from kinetree.engine import Engine, FKMethod, JacobianFrame, compile, jacobian, spatial_jacobian, velocity_columns
+from kinetree.engine import (Engine, FKMethod, JacobianFrame, JacobianMetrics, compile, jacobian, jacobian_metrics,
+                             singular, spatial_jacobian, velocity_columns)
 from kinetree.fk._reference import forward_kinematics, relative_pose
 
 __all__ = [
     "Engine",
     "FKMethod",
     "JacobianFrame",
+    "JacobianMetrics",
     "compile",
     "forward_kinematics",
     "jacobian",
+    "jacobian_metrics",
     "relative_pose",
+    "singular",
     "spatial_jacobian",
     "velocity_columns",
 ]
