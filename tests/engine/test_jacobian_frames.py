@@ -157,3 +157,46 @@ def test_manipulability_of_a_6r_arm_is_frame_independent():
     for frame in ("world", "local"):
         J = robot.jacobian(q, "flange", frame=frame)
         np.testing.assert_allclose(np.sqrt(np.linalg.det(J @ np.swapaxes(J, -1, -2))), m.manipulability, rtol=1e-9)
+
+
+def _step(robot, q, v, h):
+    """q moved for time h at velocity v (a floating joint's quaternion turned about its child axes)."""
+
+    q = q.copy()
+    cols = velocity_columns(robot)
+    for name in robot.joint_names:
+        joint, s, c = robot.joint(name), robot.q_slice(name), cols[name]
+        if joint.type.value == "floating":
+            q[s.start:s.start + 3] += h * v[c.start:c.start + 3]
+            w = v[c.start + 3:c.stop]
+            quat = q[s.start + 3:s.stop] / np.linalg.norm(q[s.start + 3:s.stop])
+            angle = np.linalg.norm(w) * h
+            axis = w / np.linalg.norm(w)
+            d = np.concatenate([np.sin(angle / 2) * axis, [np.cos(angle / 2)]])
+            x, y, z, ww = quat
+            bx, by, bz, bw = d
+            q[s.start + 3:s.stop] = [ww * bx + x * bw + y * bz - z * by, ww * by - x * bz + y * bw + z * bx,
+                                     ww * bz + x * by - y * bx + z * bw, ww * bw - x * bx - y * by - z * bz]
+        else:
+            q[s] += h * v[c]
+    return q
+
+
+@pytest.mark.parametrize("frame", ["world", "local", "local_world_aligned"])
+def test_jacobian_derivative_is_the_derivative_along_the_motion(frame):
+    for robot in (_robot_all_types(), kinetree.load("lecture_chain"), kinetree.load("scara")):
+        rng = np.random.default_rng(13)
+        q, v = robot.random_configuration(rng), rng.uniform(-1, 1, robot.dof)
+        point = None if frame == "world" else np.array([0.1, 0.2, -0.1])
+        for link in robot.link_names[-3:]:
+            Jd = robot.jacobian_derivative(q, v, link, frame=frame, point=point)
+            h = 1e-5
+            Jp = robot.jacobian(_step(robot, q, v, h), link, frame=frame, point=point, method="reference")
+            Jm = robot.jacobian(_step(robot, q, v, -h), link, frame=frame, point=point, method="reference")
+            np.testing.assert_allclose(Jd, (Jp - Jm) / (2 * h), atol=1e-8, err_msg=f"{robot.name} {link}")
+    batch = kinetree.load("scara")
+    qs = batch.random_configuration(np.random.default_rng(14), (4,))
+    vs = np.random.default_rng(15).uniform(-1, 1, (4, batch.dof))
+    assert batch.jacobian_derivative(qs, vs, "tool", frame=frame).shape == (4, 6, batch.dof)
+    with pytest.raises(ConfigurationError, match="dof = 4"):
+        batch.jacobian_derivative(qs, vs[:, :3], "tool")

@@ -10,10 +10,11 @@ from kinetree._lazy import lazy_exports
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._dispatch import FKMethod, forward_kinematics
 from kinetree.engine._jacobian import JacobianFrame, jacobian, spatial_jacobian, velocity_columns
+from kinetree.engine._jacobian_dot import jacobian_derivative
 from kinetree.engine._metrics import JacobianMetrics, jacobian_metrics, singular
 
 __all__ = ["Engine", "FKMethod", "JacobianFrame", "JacobianMetrics", "KinematicArrays", "compile", "forward_kinematics",
-           "jacobian", "jacobian_metrics", "singular", "spatial_jacobian", "velocity_columns"]
+           "jacobian", "jacobian_derivative", "jacobian_metrics", "singular", "spatial_jacobian", "velocity_columns"]
 
 __getattr__, __dir__ = lazy_exports(__name__, {"Engine": "kinetree.engine._engine",
                                                "compile": "kinetree.engine._engine"})

@@ -4,8 +4,8 @@
 holds (:mod:`kinetree.engine`).
 """
 
-from kinetree.engine import (Engine, FKMethod, JacobianFrame, JacobianMetrics, compile, jacobian, jacobian_metrics,
-                             singular, spatial_jacobian, velocity_columns)
+from kinetree.engine import (Engine, FKMethod, JacobianFrame, JacobianMetrics, compile, jacobian, jacobian_derivative,
+                             jacobian_metrics, singular, spatial_jacobian, velocity_columns)
 from kinetree.fk._reference import forward_kinematics, relative_pose
 
 __all__ = [
@@ -16,6 +16,7 @@ __all__ = [
     "compile",
     "forward_kinematics",
     "jacobian",
+    "jacobian_derivative",
     "jacobian_metrics",
     "relative_pose",
     "singular",

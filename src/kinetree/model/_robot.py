@@ -11,7 +11,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
-from kinetree.engine import KinematicArrays, forward_kinematics, jacobian, jacobian_metrics, singular
+from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jacobian_derivative, jacobian_metrics,
+                             singular)
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
@@ -362,6 +363,8 @@ class Robot:
     #: ``robot.jacobian(q, link, *, frame="local_world_aligned", point=None, out=None)``: see
     #: :func:`kinetree.engine.jacobian` (frames: docs/conventions.md, "Jacobians")
     jacobian = jacobian
+    #: ``robot.jacobian_derivative(q, v, link, *, frame=…, point=None)``: J̇ along a motion with velocity v
+    jacobian_derivative = jacobian_derivative
     #: ``robot.jacobian_metrics(q, link, *, point=None)``: manipulability, condition number, σ_min
     jacobian_metrics = jacobian_metrics
     #: ``robot.singular(q, link, tol=1e-6)``: σ_min ≤ tol · σ_max (see :func:`kinetree.engine.singular`)
