@@ -200,3 +200,39 @@ def test_jacobian_derivative_is_the_derivative_along_the_motion(frame):
     assert batch.jacobian_derivative(qs, vs, "tool", frame=frame).shape == (4, 6, batch.dof)
     with pytest.raises(ConfigurationError, match="dof = 4"):
         batch.jacobian_derivative(qs, vs[:, :3], "tool")
+
+
+def test_metrics_of_a_row_do_not_depend_on_the_other_rows():
+    robot = kinetree.load("lecture_chain")
+    q0, q1 = np.full(robot.nq, 0.3), np.full(robot.nq, 2.5)
+    alone = robot.jacobian_metrics(q0, "flange")
+    both = robot.jacobian_metrics(np.stack([q0, q1]), "flange")
+    for a, b in zip(alone, both):
+        np.testing.assert_allclose(b[0], a, rtol=1e-12)
+    assert robot.singular(np.stack([q0, q1]), "flange", tol=0.1)[0] == robot.singular(q0, "flange", tol=0.1)
+    assert robot.singular(q0, "flange", tol=np.float32(1e-3)) in (True, False)
+    m = robot.jacobian_metrics(q0, "flange", method="central_difference")
+    np.testing.assert_allclose(m.manipulability, alone.manipulability, rtol=1e-6)
+
+
+def test_manipulability_is_zero_with_fewer_than_six_moving_joints():
+    robot = kinetree.load("lecture_chain")
+    q = robot.random_configuration(np.random.default_rng(16), (200,))
+    assert np.all(robot.jacobian_metrics(q, "link5").manipulability == 0.0)  # five joints move link5
+    assert np.all(robot.jacobian_metrics(q, "flange").manipulability > 0.0)
+
+
+def test_a_point_batch_bigger_than_q_is_an_error():
+    robot = kinetree.load("scara")
+    for method in ("reference", "fast", "central_difference"):
+        with pytest.raises(ConfigurationError, match="does not broadcast"):
+            robot.jacobian(np.zeros(robot.nq), "tool", point=np.ones((5, 3)), method=method)
+    with pytest.raises(ConfigurationError, match="does not broadcast"):
+        robot.jacobian_derivative(np.zeros(robot.nq), np.zeros(robot.dof), "tool", point=np.ones((5, 3)))
+
+
+def test_warm_up_compiles_the_batched_jacobian():
+    from kinetree.engine import _jac_kernels
+
+    kinetree.compile(kinetree.load("scara"), "tool").warm_up()
+    assert _jac_kernels.jacobian_batch.signatures and _jac_kernels.jacobian_one.signatures

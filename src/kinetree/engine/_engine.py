@@ -201,11 +201,11 @@ class Engine:
         B = math.prod(batch)
         if B == 0:
             return out
-        q2 = np.ascontiguousarray(q, dtype=np.float64).reshape(B, arrays.nq)
-        if np.may_share_memory(q2, out):
-            q2 = q2.copy()
+        q2 = q.reshape(B, arrays.nq) if q.ndim == 2 and q.flags.c_contiguous and q.flags.writeable else None
+        if q2 is None or np.may_share_memory(q2, out):  # fresh buffers: one numba type, q apart from out
+            q2 = np.array(q, dtype=np.float64, order="C").reshape(B, arrays.nq)
         points = (np.zeros((1, 3)) if point is None else
-                  np.ascontiguousarray(np.broadcast_to(point, batch + (3,)), dtype=np.float64).reshape(-1, 3))
+                  np.array(np.broadcast_to(point, batch + (3,)), dtype=np.float64, order="C").reshape(-1, 3))
         J3 = out.reshape(B, 6, arrays.nv)
         errs = np.zeros(B, dtype=np.int64)
         if _jac_kernels.jacobian_batch(q2, self._jac_steps, J3, code, points, errs):
@@ -227,6 +227,9 @@ class Engine:
         k.atomic_load(state, k.DONE)
         if self._generated() is not None:
             self._generated().claim(q, out4, state)
+        if "_jac_steps" in vars(self):  # the Jacobian's kernels too
+            self.jacobian(q[0])
+            self.jacobian(q)
         return self
 
     # ----- batches -----------------------------------------------------------------------------

@@ -144,10 +144,12 @@ def check_point(point: Any, frame: JacobianFrame, batch: tuple[int, ...]) -> np.
         raise ConfigurationError(f"point must be a finite array of shape (3,) or (*batch, 3) in the link "
                                  f"frame, got shape {point.shape}")
     try:
-        np.broadcast_shapes(point.shape[:-1], batch)
+        fits = np.broadcast_shapes(point.shape[:-1], batch) == tuple(batch)
     except ValueError:
+        fits = False
+    if not fits:
         raise ConfigurationError(f"point of shape {point.shape} does not broadcast with the batch {batch} "
-                                 "of q") from None
+                                 f"of q: give (3,) or (*batch, 3)") from None
     return point
 
 

@@ -2,20 +2,21 @@
 
 From the ``local_world_aligned`` Jacobian of the link (or of ``point``), linear rows first. Yoshikawa's
 manipulability ``w = sqrt(det(J Jᵀ))`` of the full 6-row Jacobian and of its translation and rotation
-rows; the singular values σ of J (``min(6, dof)`` of them, linear rows divided by the robot's size, so
-metres and radians compare): the condition number σ_max / σ_min and σ_min. A configuration is singular
+rows; the singular values σ of J (``min(6, dof)`` of them, linear rows divided by the robot's size — the
+sum of its joint offsets, the same for every configuration — so metres and radians compare): the condition number σ_max / σ_min and σ_min. A configuration is singular
 when σ_min ≤ tol · σ_max. det(J Jᵀ) does not depend on the frame (the frames are related by adjoints of
 determinant 1); the translation part does, and is that of the link origin (or ``point``).
 """
 
 from __future__ import annotations
 
+import numbers
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._dispatch import FKMethod, forward_kinematics
+from kinetree.engine._dispatch import FKMethod
 from kinetree.engine._jacobian import jacobian
 
 __all__ = ["JacobianMetrics", "jacobian_metrics", "singular"]
@@ -34,15 +35,26 @@ class JacobianMetrics(NamedTuple):
 
 
 def _yoshikawa(J: np.ndarray) -> np.ndarray:
-    det = np.linalg.det(J @ np.swapaxes(J, -1, -2))
-    return np.sqrt(np.maximum(det, 0.0))
+    """sqrt(det(J Jᵀ)) as the product of J's singular values: exactly 0 when fewer columns than rows move
+    the link (det(J Jᵀ) itself has a floor of ≈ √ε σ_max^r in floating point)."""
+    r = J.shape[-2]
+    moving = np.count_nonzero(np.any(J != 0.0, axis=-2), axis=-1)
+    if J.shape[-1] < r:
+        return np.zeros(J.shape[:-2])
+    sv = np.linalg.svd(J, compute_uv=False)
+    return np.where(moving >= r, np.prod(sv[..., :r], axis=-1), 0.0)
 
 
-def _scaled_singular_values(robot: Any, q: np.ndarray, J: np.ndarray, method: Any) -> np.ndarray:
-    Ts = forward_kinematics(robot, q, method=method)
-    size = max(float(np.max(np.linalg.norm(Ts[..., :3, 3], axis=-1), initial=0.0)), 1e-9)
+def robot_size(arrays: Any) -> float:
+    """A length that does not depend on the configuration: the sum of the joint origins' offsets (the
+    reach of an arm of revolute joints), or 1 m for a robot without offsets."""
+    size = float(np.sum(np.linalg.norm(arrays.T_parent_joint[:, :3, 3], axis=-1)))
+    return size if size > 0.0 else 1.0
+
+
+def _scaled_singular_values(robot: Any, J: np.ndarray) -> np.ndarray:
     Js = J.copy()
-    Js[..., :3, :] /= size
+    Js[..., :3, :] /= robot_size(robot.arrays)  # metres in units of the robot's size: they compare with radians
     return np.linalg.svd(Js, compute_uv=False) if Js.shape[-1] else np.zeros(Js.shape[:-2] + (0,))
 
 
@@ -51,7 +63,7 @@ def jacobian_metrics(robot: Any, q: Any, link: str, *, point: Any = None,
     """The metrics of :class:`JacobianMetrics` of ``link`` at ``q (*batch, nq)``."""
     q = robot.check_configuration(q)
     J = jacobian(robot, q, link, point=point, method=method)
-    sv = _scaled_singular_values(robot, q, J, method)
+    sv = _scaled_singular_values(robot, J)
     smax = sv[..., 0] if sv.shape[-1] else np.zeros(q.shape[:-1])
     smin = sv[..., -1] if sv.shape[-1] else np.zeros(q.shape[:-1])
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -62,11 +74,11 @@ def jacobian_metrics(robot: Any, q: Any, link: str, *, point: Any = None,
 def singular(robot: Any, q: Any, link: str, tol: float = 1e-6, *, method: FKMethod | str = FKMethod.AUTO) -> Any:
     """``(*batch,)`` bool (a bool for one configuration): whether ``link`` is at a singularity at ``q``,
     σ_min ≤ tol · σ_max of its Jacobian (lengths in units of the robot's size; module docstring)."""
-    if not (isinstance(tol, (int, float)) and not isinstance(tol, bool) and 0 <= tol < 1):
+    if isinstance(tol, bool) or not isinstance(tol, numbers.Real) or not 0 <= tol < 1:
         raise ConfigurationError(f"tol must be a number in [0, 1) (relative to the largest singular value), "
                                  f"got {tol!r}")
     q = robot.check_configuration(q)
-    sv = _scaled_singular_values(robot, q, jacobian(robot, q, link, method=method), method)
+    sv = _scaled_singular_values(robot, jacobian(robot, q, link, method=method))
     if not sv.shape[-1]:
         result = np.ones(q.shape[:-1], dtype=bool)
     else:
