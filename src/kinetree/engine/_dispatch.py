@@ -34,14 +34,19 @@ class FKMethod(enum.Enum):
     @classmethod
     def parse(cls, method: "FKMethod | str") -> "FKMethod":
         """``method`` as a member; the error lists the valid names."""
-        if isinstance(method, cls):
-            return method
-        try:
-            return cls(method)
-        except ValueError:
-            valid = ", ".join(repr(m.value) for m in cls)
-            raise ConfigurationError(f"method must be one of {valid} (or kinetree.engine.FKMethod), "
-                                     f"got {method!r}") from None
+        return parse_choice(cls, method, "method", "kinetree.engine.FKMethod")
+
+
+def parse_choice(cls: type, value: Any, what: str, where: str) -> Any:
+    """``value`` (a member of the string-valued enum ``cls``, or its value) as a member; else a
+    ConfigurationError naming ``what`` it is, the valid names, and the enum (``where``)."""
+    if isinstance(value, cls):
+        return value
+    try:
+        return cls(value)
+    except ValueError:
+        valid = ", ".join(repr(m.value) for m in cls)
+        raise ConfigurationError(f"{what} must be one of {valid} (or {where}), got {value!r}") from None
 
 
 _AUTO, _FAST, _REFERENCE = FKMethod.AUTO, FKMethod.FAST, FKMethod.REFERENCE

@@ -22,7 +22,7 @@ import enum
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import KinematicArrays
-from kinetree.engine._dispatch import FKMethod, default_engine, use_compiled
+from kinetree.engine._dispatch import FKMethod, default_engine, parse_choice, use_compiled
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
 from kinetree.joints import MotionKind
 
@@ -39,14 +39,7 @@ class JacobianFrame(enum.Enum):
     @classmethod
     def parse(cls, frame: "JacobianFrame | str") -> "JacobianFrame":
         """``frame`` as a member; the error lists the valid names."""
-        if isinstance(frame, cls):
-            return frame
-        try:
-            return cls(frame)
-        except ValueError:
-            valid = ", ".join(repr(f.value) for f in cls)
-            raise ConfigurationError(f"frame must be one of {valid} (or kinetree.fk.JacobianFrame), "
-                                     f"got {frame!r}") from None
+        return parse_choice(cls, frame, "frame", "kinetree.fk.JacobianFrame")
 
 
 _DOF = {MotionKind.FIXED: 0, MotionKind.REVOLUTE: 1, MotionKind.PRISMATIC: 1, MotionKind.PLANAR: 3,
