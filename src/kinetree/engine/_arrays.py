@@ -7,7 +7,7 @@ and every compiled kernel read only this (never a joint's attributes): one descr
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -74,10 +74,10 @@ class KinematicArrays:
 
     @classmethod
     def build(cls, name: str, link_names: Sequence[str], joints: Sequence[Joint], parent: Sequence[int],
-              coordinates: Sequence[tuple[int, int, float, float]], leaders: Sequence[str]) -> "KinematicArrays":
-        """From joints in topological order: ``parent[i]`` the link index of joint i's parent,
-        ``coordinates[i] = (q_start, q_count, multiplier, offset)`` (mimic chains resolved) and
-        ``leaders[i]`` the joint whose coordinates joint i reads (itself unless mimic)."""
+              coordinates: Sequence[Any]) -> "KinematicArrays":
+        """From joints in topological order: ``parent[i]`` the link index of joint i's parent and
+        ``coordinates[i]`` where it reads its value (``start``, ``nq``, ``multiplier``, ``offset``,
+        ``leader``: ``Robot.coordinates``, mimic chains resolved)."""
         n = len(joints)
         v_of: dict[str, int] = {}
         nv = 0
@@ -98,16 +98,16 @@ class KinematicArrays:
                 axis_index[i], axis_sign[i] = aligned
             if kind[i] == MotionKind.PLANAR:
                 e1[i], e2[i] = planar_basis(axis[i])
-        start = np.array([c[0] for c in coordinates], np.int64).reshape(n)
-        count = np.array([c[1] for c in coordinates], np.int64).reshape(n)
-        v_start = np.array([v_of.get(leader, -1) if k != MotionKind.FIXED else -1
-                            for leader, k in zip(leaders, kind)], np.int64).reshape(n)
+        start = np.array([c.start for c in coordinates], np.int64).reshape(n)
+        count = np.array([c.nq for c in coordinates], np.int64).reshape(n)
+        v_start = np.array([v_of.get(c.leader, -1) if k != MotionKind.FIXED else -1
+                            for c, k in zip(coordinates, kind)], np.int64).reshape(n)
         return cls(name, tuple(link_names), tuple(j.name for j in joints),
                    tuple(j.name for j in joints if j.nq), sum(j.nq for j in joints), nv,
                    np.array(parent, np.int64).reshape(n), T, kind, axis,
                    axis_index, axis_sign, start, count, v_start,
-                   np.array([c[2] for c in coordinates], float).reshape(n),
-                   np.array([c[3] for c in coordinates], float).reshape(n), e1, e2)
+                   np.array([c.multiplier for c in coordinates], float).reshape(n),
+                   np.array([c.offset for c in coordinates], float).reshape(n), e1, e2)
 
     @property
     def n_joints(self) -> int:
@@ -127,6 +127,13 @@ class KinematicArrays:
             path.append(i - 1)
             i = int(self.parent_indices[i - 1])
         return tuple(reversed(path))
+
+    @property
+    def length_scale(self) -> float:
+        """A length that does not depend on the configuration: the sum of the joint origins' offsets (the
+        reach of an arm of revolute joints), or 1 m for a robot without offsets."""
+        size = float(np.sum(np.linalg.norm(self.T_parent_joint[:, :3, 3], axis=-1)))
+        return size if size > 0.0 else 1.0
 
     def link_index(self, name: str) -> int:
         """Index of link ``name`` in ``link_names``; the error lists the links that exist."""

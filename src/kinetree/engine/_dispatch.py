@@ -92,18 +92,12 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.n
     kernels when numba is installed, else the numpy reference; "reference"; "fast" (compiled, needs numba).
     The rule and the paths: docs/conventions.md, "FK paths and the compiled engine". This function is
     ``Robot.fk``."""
-    if method is _AUTO or method == "auto":
-        if _COMPILED or (_COMPILED is None and _decide()):
-            try:  # the common case first: an engine made by an earlier call
-                fk = _ENGINES[id(robot)][link]
-            except (KeyError, TypeError):  # none yet (or an unhashable link: _engine_fk names the error)
-                fk = _engine_fk(robot, link)
-            return fk(q, out)
-    else:
-        method = FKMethod.parse(method)
-        if method is _FAST:
-            _require_numba("method='fast'")
-            return _engine_fk(robot, link)(q, out)
+    if (_COMPILED if method is _AUTO and _COMPILED is not None else use_compiled(method)):
+        try:  # the common case first: an engine made by an earlier call
+            fk = _ENGINES[id(robot)][link]
+        except (KeyError, TypeError):  # none yet (or an unhashable link: _engine_fk names the error)
+            fk = _engine_fk(robot, link)
+        return fk(q, out)
     arrays = robot.arrays
     result = reference_fk(arrays, q, None if link is None else arrays.link_index(link))
     if out is None:

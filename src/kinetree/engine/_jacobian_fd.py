@@ -69,8 +69,7 @@ def central_difference_jacobian(arrays: KinematicArrays, q: np.ndarray, link_ind
     """``(*batch, 6, nv)`` by central differences of the reference FK, in ``frame`` ("world",
     "local_world_aligned", "local"); ``point`` in the link frame."""
     T0 = reference_fk(arrays, q, link_index)
-    size = float(np.sum(np.linalg.norm(arrays.T_parent_joint[:, :3, 3], axis=-1)))
-    scale = max(1.0, size)  # the same for every configuration: a row's Jacobian depends on that row only
+    scale = max(1.0, arrays.length_scale)  # the same for every configuration: a row depends on that row only
     p_link = np.zeros(3) if point is None else point
     J = np.zeros(q.shape[:-1] + (6, arrays.nv))
     R0 = T0[..., :3, :3]

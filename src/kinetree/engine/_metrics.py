@@ -45,16 +45,9 @@ def _yoshikawa(J: np.ndarray) -> np.ndarray:
     return np.where(moving >= r, np.prod(sv[..., :r], axis=-1), 0.0)
 
 
-def robot_size(arrays: Any) -> float:
-    """A length that does not depend on the configuration: the sum of the joint origins' offsets (the
-    reach of an arm of revolute joints), or 1 m for a robot without offsets."""
-    size = float(np.sum(np.linalg.norm(arrays.T_parent_joint[:, :3, 3], axis=-1)))
-    return size if size > 0.0 else 1.0
-
-
 def _scaled_singular_values(robot: Any, J: np.ndarray) -> np.ndarray:
     Js = J.copy()
-    Js[..., :3, :] /= robot_size(robot.arrays)  # metres in units of the robot's size: they compare with radians
+    Js[..., :3, :] /= robot.arrays.length_scale  # metres in units of the robot's size: they compare with radians
     return np.linalg.svd(Js, compute_uv=False) if Js.shape[-1] else np.zeros(Js.shape[:-2] + (0,))
 
 

@@ -26,7 +26,8 @@ class JointCoordinates:
     """Where joint ``name`` reads its value: ``multiplier * q[start:start + nq] + offset``.
 
     An actuated joint has multiplier 1 and offset 0; a mimic joint reads its resolved leader's
-    coordinate (a chain of mimics composes); a fixed joint has nq = 0.
+    coordinate (a chain of mimics composes); a fixed joint has nq = 0. ``leader`` is the joint whose
+    coordinates these are (``name`` itself unless mimic).
     """
 
     name: str
@@ -34,6 +35,7 @@ class JointCoordinates:
     nq: int
     multiplier: float = 1.0
     offset: float = 0.0
+    leader: str = ""
 
 
 def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> list[TreeProblem]:
@@ -253,7 +255,8 @@ class Robot:
                 m = leader.mimic
                 multiplier, offset = multiplier * m.multiplier, offset + multiplier * m.offset
                 leader = self.joint(m.joint)
-            out.append(JointCoordinates(j.name, start.get(leader.name, 0), leader.type.nq, multiplier, offset))
+            out.append(JointCoordinates(j.name, start.get(leader.name, 0), leader.type.nq, multiplier, offset,
+                                        leader.name))
         return tuple(out)
 
     @cached_property
@@ -346,15 +349,7 @@ class Robot:
     @cached_property
     def arrays(self) -> KinematicArrays:
         """The array form every kinematics kernel reads (built once, read-only)."""
-        coordinates = [(c.start, c.nq, c.multiplier, c.offset) for c in self.coordinates]
-        leaders = []
-        for j in self.joints:
-            leader = j
-            while leader.mimic is not None:
-                leader = self._joint_by_name[leader.mimic.joint]
-            leaders.append(leader.name)
-        return KinematicArrays.build(self.name, self.link_names, self.joints, self.parent_indices, coordinates,
-                                     leaders)
+        return KinematicArrays.build(self.name, self.link_names, self.joints, self.parent_indices, self.coordinates)
 
     # ----- kinematics (kinetree.engine, on the array form) --------------------------------------
     #: ``robot.fk(q, link=None, *, out=None, method="auto")``: see :func:`kinetree.engine.forward_kinematics`
