@@ -108,8 +108,10 @@ def test_viewer_in_chromium(server, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     started = time.monotonic()
+    home = tmp_path / "home"  # Chromium's dconf and crash-report settings go here, not into the user's home
+    env = dict(os.environ, XDG_CACHE_HOME=str(home / "cache"), XDG_CONFIG_HOME=str(home / "config"))
     run = subprocess.run([node, str(HERE / "viewer_e2e.js"), url, str(watched), str(broken), expected, str(out)],
-                         cwd=HERE, capture_output=True, text=True, timeout=150)
+                         cwd=HERE, capture_output=True, text=True, timeout=150, env=env)
     assert run.returncode == 0, f"viewer_e2e.js failed:\n{run.stdout}\n{run.stderr}"
     result = json.loads((out / "result.json").read_text())
     print(f"e2e: {time.monotonic() - started:.1f} s; page ready in {result['page_ready_ms']} ms")
