@@ -132,8 +132,9 @@ def test_disk_cache_fresh_process(tmp_path):
     env = dict(os.environ, KINETREE_CACHE_DIR=str(tmp_path / "kernels"))
     runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
             for _ in range(2)]
-    assert runs[0].stdout.split() == ["0", "1", "True", "True"]  # built by warm_up, not by compile
-    assert runs[1].stdout.split() == ["0", "1", "True", "True"]
+    # FK's and the Jacobian's, built by warm_up, not by compile
+    assert runs[0].stdout.split() == ["0", "2", "True", "True"]
+    assert runs[1].stdout.split() == ["0", "2", "True", "True"]
     assert list((tmp_path / "kernels").glob("k_*.py"))
     numba_cache = Path(os.environ.get("NUMBA_CACHE_DIR") or tmp_path / "kernels" / "__pycache__")
     assert list(numba_cache.rglob("k_*.nbi"))  # numba's index: the next process loads the compiled code
@@ -142,4 +143,4 @@ def test_disk_cache_fresh_process(tmp_path):
     ro.chmod(0o500)
     env["KINETREE_CACHE_DIR"] = str(ro / "sub")  # no disk cache: warm_up builds in memory
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.split() == ["0", "1", "True", "True"]
+    assert out.stdout.split() == ["0", "2", "True", "True"]

@@ -97,9 +97,11 @@ def _origin_matrix(steps: np.ndarray, k: int) -> np.ndarray:
     return O
 
 
-def _body(steps: np.ndarray, root_pos: int, nq: int, split: int = 0) -> tuple[list[str], list, list[int]]:
+def _body(steps: np.ndarray, root_pos: int, nq: int, split: int = 0, poses: list | None = None
+          ) -> tuple[list[str], list, list[int]]:
     """Lines computing every output pose of one configuration ``i`` (q in ``buf[j * CHUNK + i]``),
-    the outputs ``(link, entries)`` and the part each output belongs to.
+    the outputs ``(link, entries)`` and the part each output belongs to (``poses``, when given, gets
+    every step's pose entries: floats or the names of locals).
 
     ``split`` (all links only): every ``split`` steps a ``_SPLIT`` line starts a new part, in which
     the poses of earlier parts are read back from ``buf`` where their part stored them (numba's
@@ -172,6 +174,8 @@ def _body(steps: np.ndarray, root_pos: int, nq: int, split: int = 0) -> tuple[li
             else:
                 return [], [], []  # planar / floating: the generic kernels
         slots[int(steps[k]["child"])] = A
+        if poses is not None:
+            poses.append(A)
         if steps[k]["out_index"] >= 0:
             stored[int(steps[k]["child"])] = len(outs)
             outs.append((int(steps[k]["out_index"]), A))
@@ -272,16 +276,22 @@ _MODULES: dict[str, Any] = {}
 
 def kernel_module(steps: np.ndarray, nq: int, all_links: bool, root_pos: int) -> Any:
     """The generated module (functions ``run(q, out, c0, c1)`` and ``claim(q, out, state)``, releasing the
-    GIL, and ``CHUNK``) or None
-    (planar/floating joints), loaded from the disk cache when it is there."""
+    GIL, and ``CHUNK``) or None (planar/floating joints), loaded from the disk cache when it is there."""
     src = _source(steps, nq, all_links, root_pos, True)
     if src is None:
         return None
+    return load_module(src, lambda: _source(steps, nq, all_links, root_pos, False), "kinetree_fk_kernel")
+
+
+def load_module(src: str, uncached: Any, prefix: str) -> Any:
+    """The module of generated source ``src`` (numba ``cache=True``): written under :func:`cache_dir` and
+    imported from there (so numba's cache works across processes), or, when that cannot be written, the
+    source ``uncached()`` (``cache=False``) executed in memory."""
     key = hashlib.sha256((VERSION + src).encode()).hexdigest()[:24]
     if key in _MODULES:
         return _MODULES[key]
     d = cache_dir()
-    name = f"kinetree_fk_kernel_{key}"
+    name = f"{prefix}_{key}"
     if d is not None:
         path = d / f"k_{key}.py"
         try:
@@ -298,6 +308,6 @@ def kernel_module(steps: np.ndarray, nq: int, all_links: bool, root_pos: int) ->
         except OSError:
             sys.modules.pop(name, None)
     mod = types.ModuleType(name)
-    exec(compile(_source(steps, nq, all_links, root_pos, False), f"<{name}>", "exec"), mod.__dict__)
+    exec(compile(uncached(), f"<{name}>", "exec"), mod.__dict__)
     _MODULES[key] = mod
     return mod

@@ -17,9 +17,10 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, MissingDependencyError
 from kinetree.engine._arrays import KinematicArrays
-from kinetree.engine._plan import jacobian_steps, plan_steps
+from kinetree.engine._plan import plan_steps
 from kinetree.engine._reference import check_configuration, check_out, reference_fk
 from kinetree.engine._batch import run_batch
+from kinetree.engine._jac_run import jacobian_batch, single_jacobian
 from kinetree.engine._threads import available_cores, idle_cores
 
 __all__ = ["Engine", "GENERATED_MAX_STEPS", "PARALLEL_MIN_WORK", "compile", "numba_available"]
@@ -80,8 +81,6 @@ def _entry_point(kernel: Any) -> Any:
 
 
 _F64 = np.dtype(np.float64)
-_FRAME_CODES = {"world": 0, "local_world_aligned": 1, "local": 2}  # as kinetree.engine._jac_kernels
-_ORIGIN = np.zeros(3)
 _ndarray, _empty = np.ndarray, np.empty
 
 
@@ -125,10 +124,9 @@ class Engine:
                           _threads=threads or available_cores(), _target=target, _steps=steps, _n_slots=n_slots,
                           _root_pos=root_pos, _tail=tail, _kernels=_kernels, _gen=[])
         if isinstance(target, int):
-            from kinetree.engine import _jac_kernels
-
-            vars(self).update(_jac_steps=jacobian_steps(arrays, target),
-                              _jac_one=_entry_point(_jac_kernels.jacobian_one))
+            vars(self)["_jac_gen"] = []
+            if not generated:  # (a generated engine's comes with its kernel: _jac_generated)
+                self._install_single_jacobian(None)
         if single is not None:  # the instance's own fk: one configuration in as few steps as possible
             vars(self)["fk"] = _single_call(self, single, steps, arrays.nq, tail)
 
@@ -172,47 +170,9 @@ class Engine:
     def jacobian(self, q: Any, frame: Any = "local_world_aligned", point: Any = None,
                  out: np.ndarray | None = None) -> np.ndarray:
         """``(*batch, 6, nv)`` Jacobian of the engine's link at ``q (*batch, nq)`` in ``frame``, as
-        :meth:`Robot.jacobian` (docs/conventions.md, "Jacobians"); an engine of one link only."""
-        arrays = self.arrays
-        code = _FRAME_CODES.get(frame if type(frame) is str else getattr(frame, "value", None))
-        if (code is not None and point is None and type(q) is _ndarray and q.dtype is _F64
-                and q.shape == (arrays.nq,) and "_jac_one" in vars(self)):  # one configuration, directly
-            if out is None:
-                out = _empty((6, arrays.nv))
-            if (type(out) is _ndarray and out.dtype is _F64 and out.shape == (6, arrays.nv)
-                    and out.flags.c_contiguous and out.flags.writeable):
-                if not vars(self)["_jac_one"](q, self._jac_steps, out, code, _ORIGIN):
-                    return out  # (q is read before out is written: they may overlap)
-        from kinetree.engine import _jac_kernels
-        from kinetree.engine._jacobian import JacobianFrame, check_point, reference_jacobian
-
-        if "_jac_steps" not in vars(self):
-            raise ConfigurationError("a Jacobian is of one link: kinetree.compile(robot, link), not of "
-                                     + (f"links={list(self.links)!r}" if self.links is not None else "every link"))
-        frame = JacobianFrame.parse(frame)
-        code = _FRAME_CODES[frame.value]
-        q = check_configuration(arrays, q) if not (type(q) is _ndarray and q.dtype == np.float64) else q
-        if q.shape[-1:] != (arrays.nq,):
-            q = check_configuration(arrays, q)
-        batch = q.shape[:-1]
-        point = check_point(point, frame, batch)
-        shape = batch + (6, arrays.nv)
-        out = np.empty(shape) if out is None else check_out(out, shape)
-        B = math.prod(batch)
-        if B == 0:
-            return out
-        q2 = q.reshape(B, arrays.nq) if q.ndim == 2 and q.flags.c_contiguous and q.flags.writeable else None
-        if q2 is None or np.may_share_memory(q2, out):  # fresh buffers: one numba type, q apart from out
-            q2 = np.array(q, dtype=np.float64, order="C").reshape(B, arrays.nq)
-        points = (np.zeros((1, 3)) if point is None else
-                  np.array(np.broadcast_to(point, batch + (3,)), dtype=np.float64, order="C").reshape(-1, 3))
-        J3 = out.reshape(B, 6, arrays.nv)
-        errs = np.zeros(B, dtype=np.int64)
-        if _jac_kernels.jacobian_batch(q2, self._jac_steps, J3, code, points, errs):
-            rows = errs != 0  # non-finite q, zero or extreme quaternions: those rows by the reference
-            J3[rows] = reference_jacobian(arrays, q2[rows], self._target, frame,
-                                          None if point is None else points[rows] if len(points) > 1 else points[0])
-        return out
+        :meth:`Robot.jacobian` (docs/conventions.md, "Jacobians"); an engine of one link only. ``out`` (a
+        writeable, C-contiguous float64 array of the result's shape) is filled and returned."""
+        return jacobian_batch(self, q, frame, point, out)
 
     def warm_up(self) -> "Engine":
         """Compile now (or load from the disk cache) every kernel this engine's calls use, the
@@ -227,9 +187,16 @@ class Engine:
         k.atomic_load(state, k.DONE)
         if self._generated() is not None:
             self._generated().claim(q, out4, state)
-        if "_jac_steps" in vars(self):  # the Jacobian's kernels too
+        if isinstance(self._target, int):  # the Jacobian's kernels too, the threads' included
             self.jacobian(q[0])
             self.jacobian(q)
+            from kinetree.engine import _jac_kernels
+
+            J = np.empty((1, 6, self.arrays.nv))
+            _jac_kernels.jacobian_claim(q, self._steps, J, 1, np.zeros((1, 3)), np.zeros(1, dtype=np.int64),
+                                        state)
+            if self._jac_generated() is not None:
+                self._jac_generated().claim(q, J, 1, np.zeros((1, 3)), state)
         return self
 
     # ----- batches -----------------------------------------------------------------------------
@@ -257,11 +224,12 @@ class Engine:
         else:  # a copy: a read-only or strided q would be another numba type, so another compilation
             q2 = np.array(q, dtype=np.float64, order="C").reshape(B, nq)
         out4 = out.reshape((B,) + self._tail) if len(self._tail) == 3 else out.reshape(B, 1, 4, 4)
-        threads = 1
-        if self._threads > 1 and B * (len(self._steps) + 4 * out4.shape[1]) >= PARALLEL_MIN_WORK:
-            threads = idle_cores(self._threads)
-        run_batch(self, q, q2, out4, threads)
+        run_batch(self, q, q2, out4, self._threads_for(B * (len(self._steps) + 4 * out4.shape[1])))
         return out
+
+    def _threads_for(self, work: int) -> int:
+        """The threads a batch of ``work`` (``B ×`` the steps and outputs of a row) runs on."""
+        return idle_cores(self._threads) if self._threads > 1 and work >= PARALLEL_MIN_WORK else 1
 
     def _generated(self) -> Any:
         """The generated kernel module, built on first use (None: not asked for, or not possible)."""
@@ -275,6 +243,34 @@ class Engine:
                 mod = kernel_module(self._steps, self.arrays.nq, self._target is None, self._root_pos)
             self._gen.append(mod)
         return self._gen[0]
+
+    def _jac_generated(self) -> Any:
+        """The generated Jacobian kernel module, built on first use (None: not asked for, or not possible)."""
+        if not self.generated:
+            return None
+        if not self._jac_gen:
+            mod = None
+            if len(self._steps) <= GENERATED_MAX_STEPS and self.arrays.nq:
+                from kinetree.engine._codegen_jac import jacobian_module
+
+                mod = jacobian_module(self._steps, self.arrays.nq, self.arrays.nv)
+            self._jac_gen.append(mod)
+            self._install_single_jacobian(mod)
+        return self._jac_gen[0]
+
+    def _install_single_jacobian(self, mod: Any) -> None:
+        """The instance's own ``jacobian``: one configuration straight into the one-configuration kernel
+        (the generated module's ``one`` once it is compiled, else the generic one; the general path takes
+        1-D q to the same kernel, so the result does not depend on which way a call goes)."""
+        if mod is not None:
+            if not mod.one.signatures:  # compiled on the first 1-D call (the general path), not for batches
+                return
+            kernel = _entry_point(mod.one)
+        else:
+            from kinetree.engine import _jac_kernels
+
+            kernel = _entry_point(_jac_kernels.jacobian_one)
+        vars(self)["jacobian"] = single_jacobian(self, kernel, mod is not None, Engine.jacobian)
 
 
 def _single_call(engine: Engine, kernel: Any, steps: np.ndarray, nq: int, tail: tuple) -> Any:

@@ -15,7 +15,7 @@ import numpy as np
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.joints import MotionKind
 
-__all__ = ["STEP", "jacobian_steps", "plan_steps"]
+__all__ = ["STEP", "plan_steps"]
 
 #: step motion codes (field ``motion``): the joint's MotionKind, split by whether its axis is aligned
 FIXED, REV_ALIGNED, REV_GENERAL, PRISM_ALIGNED, PRISM_GENERAL, PLANAR, FLOATING = range(7)
@@ -83,15 +83,6 @@ def plan_steps(arrays: KinematicArrays, target: int | tuple[int, ...] | None) ->
         r["parent"] = -1 if n == 0 else (n - 1) % 2
         r["child"], r["out_index"] = n % 2, (0 if n == len(rows) - 1 else -1)
     return _pack(rows), 2, -1
-
-
-def jacobian_steps(arrays: KinematicArrays, link_index: int) -> np.ndarray:
-    """The root path of a link as steps whose poses all go out (step k to output k; fixed joints folded,
-    the last step's pose is the link's): what the Jacobian kernels walk."""
-    steps, _, _ = plan_steps(arrays, link_index)
-    steps["parent"] = np.arange(-1, len(steps) - 1)
-    steps["child"] = steps["out_index"] = np.arange(len(steps))
-    return steps
 
 
 def _pack(rows: list[np.ndarray]) -> np.ndarray:

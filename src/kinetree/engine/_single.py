@@ -46,10 +46,15 @@ def _pick(i, a, b, c):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
-def _walk(q, steps, out):  # noqa: ANN001, ANN202, C901 - one loop over the steps, by joint kind
+def _walk(q, steps, out, jac, J, frame, point):  # noqa: ANN001, ANN202, C901, PLR0913 - one loop, by joint kind
     """The plan's steps; step k's pose goes to ``out[steps[k].out_index]`` when that is ≥ 0 (parents are read
     back from ``out`` when a step does not continue the previous one); 0, 1 for a non-finite q, 2
-    for a zero or extreme quaternion (out then undefined)."""
+    for a zero or extreme quaternion (out then undefined).
+
+    ``jac`` (a constant at each call site: the other branch is compiled away): the plan is a chain and
+    instead of storing poses, each joint's world twist columns are added into ``J (6, nv)`` as the walk
+    passes it (columns as :mod:`kinetree.engine._jac_kernels`), then turned into ``frame`` (1 or 2) at
+    ``point`` by :func:`to_frame`; ``J`` must be zero on entry."""
     for j in range(q.shape[0]):
         if not math.isfinite(q[j]):
             return 1
@@ -82,6 +87,19 @@ def _walk(q, steps, out):  # noqa: ANN001, ANN202, C901 - one loop over the step
             r20, r21, r22 = r20 * O[0] + r21 * O[4] + r22 * O[8], r20 * O[1] + r21 * O[5] + r22 * O[9], \
                 r20 * O[2] + r21 * O[6] + r22 * O[10]
         kind = steps[k].motion
+        if jac and kind == PLANAR:  # u e1 + w e2 in the joint frame
+            col, e1, e2 = steps[k].v_start, steps[k].e1, steps[k].e2
+            J[0, col] += r00 * e1[0] + r01 * e1[1] + r02 * e1[2]
+            J[1, col] += r10 * e1[0] + r11 * e1[1] + r12 * e1[2]
+            J[2, col] += r20 * e1[0] + r21 * e1[1] + r22 * e1[2]
+            J[0, col + 1] += r00 * e2[0] + r01 * e2[1] + r02 * e2[2]
+            J[1, col + 1] += r10 * e2[0] + r11 * e2[1] + r12 * e2[2]
+            J[2, col + 1] += r20 * e2[0] + r21 * e2[1] + r22 * e2[2]
+        elif jac and kind == FLOATING:  # the joint frame's axes
+            col = steps[k].v_start
+            J[0, col], J[1, col], J[2, col] = J[0, col] + r00, J[1, col] + r10, J[2, col] + r20
+            J[0, col + 1], J[1, col + 1], J[2, col + 1] = J[0, col + 1] + r01, J[1, col + 1] + r11, J[2, col + 1] + r21
+            J[0, col + 2], J[1, col + 2], J[2, col + 2] = J[0, col + 2] + r02, J[1, col + 2] + r12, J[2, col + 2] + r22
         if kind != FIXED:
             start, mult, off = steps[k].q_start, steps[k].multiplier, steps[k].offset
             v = mult * q[start] + off
@@ -147,15 +165,68 @@ def _walk(q, steps, out):  # noqa: ANN001, ANN202, C901 - one loop over the step
                     r10 * m2 + r11 * m5 + r12 * m8
                 r20, r21, r22 = r20 * m0 + r21 * m3 + r22 * m6, r20 * m1 + r21 * m4 + r22 * m7, \
                     r20 * m2 + r21 * m5 + r22 * m8
+        if jac and kind != FIXED:  # the joint's twists at the child frame
+            col, m = steps[k].v_start, steps[k].multiplier
+            if kind == FLOATING:  # rotations about the child frame's axes
+                add_rotation(J, col + 3, 1.0, t0, t1, t2, r00, r10, r20)
+                add_rotation(J, col + 4, 1.0, t0, t1, t2, r01, r11, r21)
+                add_rotation(J, col + 5, 1.0, t0, t1, t2, r02, r12, r22)
+            else:
+                if kind == PLANAR:
+                    col += 2
+                nx, ny, nz = steps[k].axis[0], steps[k].axis[1], steps[k].axis[2]
+                wx, wy, wz = r00 * nx + r01 * ny + r02 * nz, r10 * nx + r11 * ny + r12 * nz, r20 * nx + r21 * ny + r22 * nz
+                if kind == PRISM_ALIGNED or kind == PRISM_GENERAL:
+                    J[0, col] += m * wx
+                    J[1, col] += m * wy
+                    J[2, col] += m * wz
+                else:
+                    add_rotation(J, col, m, t0, t1, t2, wx, wy, wz)
         cur = steps[k].child
         lo = steps[k].out_index
-        if lo >= 0:
+        if lo >= 0 and not jac:
             A = out[lo]
             A[0, 0], A[0, 1], A[0, 2], A[0, 3] = r00, r01, r02, t0
             A[1, 0], A[1, 1], A[1, 2], A[1, 3] = r10, r11, r12, t1
             A[2, 0], A[2, 1], A[2, 2], A[2, 3] = r20, r21, r22, t2
             A[3, 0], A[3, 1], A[3, 2], A[3, 3] = 0.0, 0.0, 0.0, 1.0
+    if jac and frame != 0:
+        to_frame(J, (r00, r01, r02, t0, r10, r11, r12, t1, r20, r21, r22, t2), frame, point)
     return 0
+
+
+@nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+def add_rotation(J, col, m, px, py, pz, wx, wy, wz):  # noqa: ANN001, ANN201
+    """``m ×`` the twist of a rotation ω about a line through p, ``(p × ω, ω)``, into column ``col``."""
+    J[0, col] += m * (py * wz - pz * wy)
+    J[1, col] += m * (pz * wx - px * wz)
+    J[2, col] += m * (px * wy - py * wx)
+    J[3, col] += m * wx
+    J[4, col] += m * wy
+    J[5, col] += m * wz
+
+
+@nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
+def to_frame(J, L, frame, point):  # noqa: ANN001, ANN201
+    """World twist columns ``J (6, nv)`` to frame 1 (the velocity of ``point``, given in the link frame,
+    with base axes) or 2 (the link's body twist at ``point``), ``L`` the link's pose (12 scalars, rows
+    of the rotation with the translation last)."""
+    qx, qy, qz = point[0], point[1], point[2]
+    Px = L[3] + L[0] * qx + L[1] * qy + L[2] * qz
+    Py = L[7] + L[4] * qx + L[5] * qy + L[6] * qz
+    Pz = L[11] + L[8] * qx + L[9] * qy + L[10] * qz
+    for c in range(J.shape[1]):
+        wx, wy, wz = J[3, c], J[4, c], J[5, c]
+        vx = J[0, c] + wy * Pz - wz * Py  # v_point = v + ω × P
+        vy = J[1, c] + wz * Px - wx * Pz
+        vz = J[2, c] + wx * Py - wy * Px
+        if frame == 2:  # the link's axes
+            vx, vy, vz = (L[0] * vx + L[4] * vy + L[8] * vz, L[1] * vx + L[5] * vy + L[9] * vz,
+                          L[2] * vx + L[6] * vy + L[10] * vz)
+            wx, wy, wz = (L[0] * wx + L[4] * wy + L[8] * wz, L[1] * wx + L[5] * wy + L[9] * wz,
+                          L[2] * wx + L[6] * wy + L[10] * wz)
+            J[3, c], J[4, c], J[5, c] = wx, wy, wz
+        J[0, c], J[1, c], J[2, c] = vx, vy, vz
 
 
 @nb.njit(nb.int64(nb.float64[:], _STEPS, nb.float64[:, :, :], nb.int64), cache=True,
@@ -172,7 +243,7 @@ def fk_one_all(q, steps, out, nq):  # noqa: ANN001, ANN201
     for r in range(4):
         for c in range(4):
             out[0, r, c] = 1.0 if r == c else 0.0
-    return _walk(q, steps, out)
+    return _walk(q, steps, out, False, out[0], 0, q)
 
 
 @nb.njit(nb.int64(nb.float64[:], _STEPS, nb.float64[:, :], nb.int64), cache=True,
@@ -183,4 +254,4 @@ def fk_one_link(q, steps, out, nq):  # noqa: ANN001, ANN201
     if (q.shape[0] != nq or out.shape[0] != 4 or out.shape[1] != 4 or out.strides[1] != 8
             or out.strides[0] != 32):
         return 3
-    return _walk(_own(q, out), steps, out[None, :, :])
+    return _walk(_own(q, out), steps, out[None, :, :], False, out, 0, q)

@@ -1,0 +1,124 @@
+"""The generated Jacobian kernels (``kinetree.compile(robot, link, generated=True)``): every frame and a
+reference point against the reference, batched and one configuration; a row's Jacobian is its own
+(huge angles, non-finite q), whatever the threads; one configuration takes the same kernel whichever way
+the call goes; q overlapping out."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import kinetree
+from kinetree import ConfigurationError
+from kinetree.fk import JacobianFrame
+from kinetree.joints import Joint, JointType, Mimic
+from kinetree.model import Robot
+
+
+from tests.conftest import CORPUS, corpus_id
+from tests.engine.test_compiled import TOL, T, _random_q
+
+pytest.importorskip("numba")
+FRAMES = ("world", "local", "local_world_aligned")
+
+
+def _generatable_tree() -> Robot:
+    """Every joint type the generator takes (general and aligned axes, signed-permutation origins) and
+    mimic joints, on a tree."""
+    joints = [
+        Joint("r_gen", JointType.REVOLUTE, "base", "l1", T((0.1, 0.2, 0.3), (1.0, -0.5, 2.0)), axis=(1.0, 2.0, -0.5)),
+        Joint("p_gen", JointType.PRISMATIC, "l1", "l2", T((0, 0, 0.3), (0, np.pi / 2, 0)), axis=(0.0, 1.0, 1.0)),
+        Joint("r_neg", JointType.CONTINUOUS, "l2", "l3", T((0.2, 0, 0), (np.pi / 2, 0, -np.pi / 2)), axis=(0, -1, 0)),
+        Joint("p_x", JointType.PRISMATIC, "l3", "l4", axis=(-1, 0, 0)),
+        Joint("fix", JointType.FIXED, "l4", "l5", T((0.1, 0.1, 0.1), (0.1, 0.2, 0.3))),
+        Joint("mim", JointType.REVOLUTE, "l5", "l6", T((0, 0, 0.1), (0, 0, np.pi)), axis=(1, 0, 0),
+              mimic=Mimic("r_neg", -1.5, 0.25)),
+        Joint("mim2", JointType.PRISMATIC, "l3", "l7", axis=(0, 0, 1), mimic=Mimic("p_x", 2.0, -0.1)),
+        Joint("mim3", JointType.REVOLUTE, "l7", "l8", T((0.3, 0, 0), (0, 0, 0)), axis=(0, 1, 0),
+              mimic=Mimic("r_gen", 0.5, 0.0)),
+    ]
+    return Robot.from_joints("generatable", ["base"] + [f"l{i}" for i in range(1, 9)], joints)
+
+
+def _cases():
+    """(robot, links): each engine is a numba compilation of its own (seconds on a cold cache)."""
+    yield _generatable_tree(), ("l4", "l6", "l8")
+    yield kinetree.load("lecture_chain"), ("flange",)
+    for cid, link in (("panda_description/urdf/panda.urdf", "panda_hand"), ("ur_description/urdf/ur5_robot.urdf",
+                                                                           "tool0")):
+        yield kinetree.load(next(p for p in CORPUS if corpus_id(p) == cid)), (link,)
+
+
+def _scale(robot):
+    return max(1.0, robot.arrays.length_scale)
+
+
+@pytest.mark.parametrize(("robot", "links"), list(_cases()), ids=lambda x: getattr(x, "name", ""))
+def test_every_frame_against_the_reference(robot, links):
+    q = _random_q(robot, 7, 300)
+    point = np.random.default_rng(1).uniform(-0.3, 0.3, (300, 3))
+    for link in links:
+        engine = kinetree.compile(robot, link, generated=True)
+        assert engine._jac_generated() is not None
+        for frame in FRAMES:
+            ref = robot.jacobian(q, link, frame=frame, method="reference")
+            got = engine.jacobian(q, frame=frame)
+            assert np.max(np.abs(got - ref)) <= TOL * _scale(robot), (link, frame)
+            one = engine.jacobian(q[3], frame=frame)
+            assert np.max(np.abs(one - ref[3])) <= TOL * _scale(robot), (link, frame)
+            if frame != "world":
+                ref = robot.jacobian(q, link, frame=frame, point=point, method="reference")
+                assert np.max(np.abs(engine.jacobian(q, frame=frame, point=point) - ref)) <= TOL * _scale(robot)
+                assert np.max(np.abs(engine.jacobian(q[5], frame=frame, point=point[5]) - ref[5])) <= TOL
+
+
+def test_a_row_is_its_own():
+    robot = _generatable_tree()
+    engine = kinetree.compile(robot, "l6", generated=True)
+    q = _random_q(robot, 3, 1000)
+    clean = engine.jacobian(q)
+    q[500, 0] = 3.3e6  # beyond the polynomial's range: that row elsewhere
+    mixed = engine.jacobian(q)
+    rows = np.arange(1000) != 500
+    assert np.array_equal(mixed[rows], clean[rows])
+    ref = robot.jacobian(q[500], "l6", method="reference")
+    assert np.max(np.abs(mixed[500] - ref)) <= 1e-9  # (an angle of 3e6 rad: its rounding is 1e-10 rad)
+    assert np.array_equal(mixed[500], engine.jacobian(q[499:501])[1])
+    q[200, 1] = np.nan
+    with pytest.raises(ConfigurationError, match="finite"):
+        engine.jacobian(q)
+
+
+def test_threads_and_batch_size_do_not_change_a_row():
+    robot = kinetree.load(next(p for p in CORPUS if corpus_id(p) == "panda_description/urdf/panda.urdf"))
+    q = _random_q(robot, 11, 40_000)
+    one = kinetree.compile(robot, "panda_hand", generated=True, threads=1).jacobian(q)
+    two = kinetree.compile(robot, "panda_hand", generated=True, threads=2).jacobian(q)
+    assert np.array_equal(one, two)
+    engine = kinetree.compile(robot, "panda_hand", generated=True)
+    assert np.array_equal(engine.jacobian(q[:3]), one[:3])
+    generic = kinetree.compile(robot, "panda_hand", threads=2).jacobian(q)
+    assert np.array_equal(generic, kinetree.compile(robot, "panda_hand", threads=1).jacobian(q))
+
+
+@pytest.mark.parametrize("generated", [False, True])
+def test_one_configuration_takes_one_kernel_whichever_way(generated):
+    robot = kinetree.load("lecture_chain")
+    engine = kinetree.compile(robot, robot.link_names[-1], generated=generated)
+    q = _random_q(robot, 2, 1)[0]
+    fast = engine.jacobian(q)
+    with pytest.raises(ConfigurationError, match="C-contiguous"):
+        engine.jacobian(q, out=np.empty((6, 2 * robot.dof))[:, ::2])
+    assert np.array_equal(engine.jacobian(q, out=np.empty((1, 6, robot.dof))[0]), fast)
+    assert np.array_equal(engine.jacobian(list(q)), fast)
+    assert np.array_equal(engine.jacobian(q, point=np.zeros(3)), fast)
+    assert np.array_equal(engine.jacobian(q, frame=JacobianFrame.LOCAL_WORLD_ALIGNED), fast)
+    big = np.empty(6 * robot.dof + robot.nq)  # q read from out's own memory
+    out = big[:6 * robot.dof].reshape(6, robot.dof)
+    big[6 * robot.dof - robot.nq:6 * robot.dof] = q
+    q_view = big[6 * robot.dof - robot.nq:6 * robot.dof]
+    assert np.array_equal(engine.jacobian(q_view, out=out), fast)
+    with pytest.raises(ConfigurationError, match="shape"):
+        engine.jacobian(q, out=np.empty((6, robot.dof + 1)))
+    q[0] = 2e6  # beyond the polynomial: the reference
+    assert np.max(np.abs(engine.jacobian(q) - robot.jacobian(q, robot.link_names[-1], method="reference"))) <= 1e-9
