@@ -53,3 +53,12 @@ def test_zero_workers_is_an_error():
     with pytest.raises(DaskError, match="at least 1 worker"):
         with dask_client(workers=0):
             pass
+
+
+def test_metric_on_dask_matches_in_process(threads_client):
+    robot = kinetree.load("planar_3r")
+    expected = workspace(robot, samples=150_000, resolution=0.1, seed=3, metric="planar")
+    got = workspace(robot, samples=150_000, resolution=0.1, seed=3, metric="planar", client=threads_client,
+                    chunk_size=20_000)
+    _same(got, expected)
+    assert got.metric == expected.metric and np.array_equal(got.cell_metric_max, expected.cell_metric_max)

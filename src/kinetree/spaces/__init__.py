@@ -3,11 +3,14 @@
 ``ConfigurationSampler`` streams configurations (uniform, grid, Sobol, Halton; a sample stream that does not
 depend on the chunking); ``sample_task_space`` maps them to a link's pose; ``workspace`` measures bounds,
 reach and the reachable area (planar robots, ``motion_plane``) or volume (spatial) from an occupancy grid;
+``workspace(..., metric="manipulability")`` (a :class:`WorkspaceMetric`) also gives the Jacobian metric of
+every sample (largest per cell, min/median/max overall; per sample from ``task_space(..., metric=)``);
 ``dask_client`` runs the same computation on a Dask cluster with bit-identical results.
 Conventions: docs/conventions.md; lengths in metres, angles in radians, poses in the root link's frame.
 """
 
 from kinetree.spaces._dask import DaskError, dask_client
+from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import METHODS, ConfigurationSampler
 from kinetree.spaces._task import Plane, TaskSamples, default_link, motion_plane, sample_task_space, task_space
 from kinetree.spaces._workspace import OrientationConstraint, Workspace, workspace
@@ -16,13 +19,16 @@ __all__ = [
     "METHODS",
     "ConfigurationSampler",
     "DaskError",
+    "MetricSummary",
     "OrientationConstraint",
     "Plane",
     "TaskSamples",
     "Workspace",
+    "WorkspaceMetric",
     "dask_client",
     "default_link",
     "motion_plane",
+    "sample_metric",
     "sample_task_space",
     "task_space",
     "workspace",

@@ -20,6 +20,7 @@ import numpy as np
 
 from kinetree.joints import JointType, planar_basis
 from kinetree.model import Robot
+from kinetree.spaces._metric import WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler
 
 __all__ = ["Plane", "TaskSamples", "default_link", "motion_plane", "reach_bound", "sample_task_space",
@@ -53,11 +54,13 @@ class Plane(NamedTuple):
 
 class TaskSamples(NamedTuple):
     """A chunk of samples mapped to task space: ``q (n, nq)``; ``p_root_link (n, 3)`` positions (m) of the
-    link in the root frame; ``R_root_link (n, 3, 3)`` its orientation, or None when not asked for."""
+    link in the root frame; ``R_root_link (n, 3, 3)`` its orientation, or None when not asked for;
+    ``metric (n,)`` the Jacobian metric of each configuration (:class:`WorkspaceMetric`), or None."""
 
     q: np.ndarray
     p_root_link: np.ndarray
     R_root_link: np.ndarray | None
+    metric: np.ndarray | None = None
 
 
 def default_link(robot: Robot) -> str:
@@ -135,29 +138,35 @@ def reach_bound(robot: Robot, link: str | None = None) -> float:
     return total
 
 
-def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool = False) -> TaskSamples:
-    """Map configurations ``q: (n, nq)`` to the link's position ``(n, 3)`` (and orientation ``(n, 3, 3)``).
+def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool = False,
+               metric: WorkspaceMetric | str | None = None) -> TaskSamples:
+    """Map configurations ``q: (n, nq)`` to the link's position ``(n, 3)`` (and orientation ``(n, 3, 3)``;
+    with ``metric``, the link's Jacobian metric ``(n,)`` at each configuration, ``_metric``).
 
     Every configuration is computed by the same FK code whatever ``n`` (``robot.fk``'s batched path: the
     compiled generic kernel when numba is installed, else the numpy reference), so that a sample stream gives bit-identical
-    poses under any chunking or number of workers.
+    poses under any chunking or number of workers; the Jacobian follows the same rule (``robot.jacobian``).
     """
     link = default_link(robot) if link is None else link
     Ts_root_link = _fk_same_for_any_batch(robot, q, link)
     R = np.ascontiguousarray(Ts_root_link[..., :3, :3]) if orientation else None
-    return TaskSamples(np.asarray(q), np.ascontiguousarray(Ts_root_link[..., :3, 3]), R)
+    values = None if metric is None else sample_metric(robot, np.asarray(q).reshape(-1, robot.nq), link, metric
+                                                         ).reshape(np.shape(q)[:-1])
+    return TaskSamples(np.asarray(q), np.ascontiguousarray(Ts_root_link[..., :3, 3]), R, values)
 
 
 def sample_task_space(robot: Robot, samples: int, link: str | None = None, *, method: str = "uniform",
                       seed: int = 0, grid_points: int | None = None, orientation: bool = False,
-                      chunk_size: int = BLOCK) -> Iterator[TaskSamples]:
-    """Stream ``samples`` configurations of the sampler ``(method, seed)`` mapped to task space, in chunks
-    of at most ``chunk_size``: memory stays flat whatever ``samples`` is."""
+                      metric: WorkspaceMetric | str | None = None, chunk_size: int = BLOCK) -> Iterator[TaskSamples]:
+    """Stream ``samples`` configurations of the sampler ``(method, seed)`` mapped to task space (with
+    ``metric``, each configuration's Jacobian metric too), in chunks of at most ``chunk_size``: memory stays
+    flat whatever ``samples`` is."""
     sampler = ConfigurationSampler(robot, method, seed, grid_points)
     link = default_link(robot) if link is None else link
     robot.link_index(link)
+    metric = None if metric is None else WorkspaceMetric.parse(metric)
     for _, q in sampler.chunks(samples, chunk_size):
-        yield task_space(robot, q, link, orientation)
+        yield task_space(robot, q, link, orientation, metric)
 
 
 def _fk_same_for_any_batch(robot: Robot, q: Any, link: str) -> np.ndarray:

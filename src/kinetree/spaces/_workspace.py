@@ -6,8 +6,10 @@ Measures come from an occupancy grid at resolution R (m per pixel/voxel; see ``_
 and its estimates): the area for a planar robot (the rule in ``_task``: cells in the motion plane), the
 volume otherwise. With an :class:`OrientationConstraint` only samples whose tool axis points in a given
 direction count: the dexterous workspace for that orientation. Positions are ``p_root_link`` (root frame).
-Every quantity is an exact merge over chunks (min, max, integer counts, set union), so the result is
-bit-identical for a given seed whatever the chunk size or number of Dask workers.
+With a ``metric`` (:class:`~kinetree.spaces.WorkspaceMetric`, ``_metric``) each accepted sample also gets the
+Jacobian metric of its own configuration; each cell keeps the largest, and the result summarises them
+(min, median, max). Every quantity is an exact merge over chunks (min, max, integer counts, set union), so
+the result is bit-identical for a given seed whatever the chunk size or number of Dask workers.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.model import Robot
+from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, check_metric, sample_metric
 from kinetree.spaces._occupancy import ChunkStats, boundary_cells, cell_indices
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
 from kinetree.spaces._task import Plane, default_link, motion_plane, reach_bound, task_space
@@ -59,23 +62,26 @@ class OrientationConstraint:
 @dataclass(frozen=True)
 class WorkspaceSpec:
     """Everything one chunk needs (picklable, sent to Dask workers): the sampler, the link, the resolution
-    R (m), the motion ``plane`` (None: spatial) and the optional orientation constraint."""
+    R (m), the motion ``plane`` (None: spatial), the optional orientation constraint and metric."""
 
     sampler: ConfigurationSampler
     link: str
     resolution: float
     plane: Plane | None
     constraint: OrientationConstraint | None = None
+    metric: WorkspaceMetric | None = None
 
     def chunk(self, start: int, stop: int) -> ChunkStats:
         """The stats of samples ``[start, stop)`` of the stream."""
         robot = self.sampler.robot
         task = task_space(robot, self.sampler.configurations(start, stop), self.link, self.constraint is not None)
-        p = task.p_root_link
+        q, p = task.q, task.p_root_link
         if self.constraint is not None:
-            p = p[self.constraint.accepts(task.R_root_link)]
+            accepted = self.constraint.accepts(task.R_root_link)
+            q, p = q[accepted], p[accepted]
+        values = None if self.metric is None else sample_metric(robot, q, self.link, self.metric, self.plane)
         coordinates = self.plane.coordinates(p) if self.plane is not None else p
-        return ChunkStats.of_points(stop - start, p, coordinates, self.resolution)
+        return ChunkStats.of_points(stop - start, p, coordinates, self.resolution, values)
 
 
 def _chunk(spec: WorkspaceSpec, start: int, stop: int) -> ChunkStats:
@@ -88,7 +94,9 @@ class Workspace:
     constraint). ``bounds (2, 3)``: min and max position (m, root frame); ``reach_min``/``reach_max``: distance
     (m) from the root origin; ``measure`` ``"area"`` (m², planar, in ``plane``) or ``"volume"`` (m³) = occupied
     ``cells (k, d)`` (integer indices, cell i spans ``[i·R, (i+1)·R)`` in plane coordinates or root xyz)
-    × R^d; ``counts (k,)`` hits per cell; ``value_fine`` the measure at R/2; ``boundary_cells`` at R."""
+    × R^d; ``counts (k,)`` hits per cell; ``value_fine`` the measure at R/2; ``boundary_cells`` at R. With a
+    metric: ``metric`` its :class:`~kinetree.spaces.MetricSummary` over the accepted samples and
+    ``cell_metric_max (k,)`` the largest metric of the samples in each cell (None without a metric)."""
 
     robot: str
     link: str
@@ -106,6 +114,8 @@ class Workspace:
     value_fine: float
     boundary_cells: int
     constraint: OrientationConstraint | None = field(default=None)
+    metric: MetricSummary | None = field(default=None)
+    cell_metric_max: np.ndarray | None = field(default=None)
 
     @property
     def dimension(self) -> int:
@@ -129,7 +139,8 @@ class Workspace:
         return 0.5 * self.boundary_cells * self.resolution ** self.dimension
 
     def as_dict(self) -> dict[str, Any]:
-        """A JSON-ready summary: link, samples, bounds, reach, area or volume, resolution and the bias figures."""
+        """A JSON-ready summary: link, samples, bounds, reach, area or volume, resolution and the bias figures;
+        with a metric, ``"metric": {"name", "samples", "min", "median", "max"}``."""
         finite = self.accepted > 0
         doc: dict[str, Any] = {
             "robot": self.robot, "link": self.link, "samples": self.samples, "accepted": self.accepted,
@@ -150,6 +161,8 @@ class Workspace:
             c = self.constraint
             doc["orientation"] = {"direction": list(c.direction), "tool_axis": list(c.tool_axis),
                                   "tolerance_deg": math.degrees(c.tolerance)}
+        if self.metric is not None:
+            doc["metric"] = self.metric.as_dict()
         return doc
 
 
@@ -178,12 +191,16 @@ def default_resolution(robot: Robot, link: str | None = None, samples: int = 100
 
 def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, resolution: float | None = None,
               method: str = "uniform", seed: int = 0, orientation: OrientationConstraint | None = None,
-              chunk_size: int | None = None, client: Any = None, progress: bool = False) -> Workspace:
+              metric: WorkspaceMetric | str | None = None, chunk_size: int | None = None, client: Any = None,
+              progress: bool = False) -> Workspace:
     """Sample ``samples`` configurations and measure the workspace of ``link`` (default: the trunk's end,
     :func:`~kinetree.spaces.default_link`) at ``resolution`` (m; default: about 20 samples per cell over the
     reach's bounding box, rounded down to 1, 2 or 5 × 10^k; the result's ``resolution`` says which).
 
     ``method``/``seed``: the sample stream (``grid`` uses ``floor(samples^(1/nq))`` points per coordinate).
+    ``metric`` (a :class:`~kinetree.spaces.WorkspaceMetric` or its name, e.g. ``"manipulability"``): also
+    the Jacobian metric of each accepted sample at its own configuration — the result's ``metric`` (min,
+    median, max) and ``cell_metric_max`` (the largest per cell); per-sample values: :func:`task_space`.
     ``client``: a ``distributed.Client`` to run the chunks on (None: in this process). ``progress``: show a
     progress bar on stderr for jobs longer than about a second. The result does not depend on
     ``chunk_size`` (default 65536 samples in process, up to 262144 on Dask) nor on the workers.
@@ -197,12 +214,14 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
         samples = grid_points ** robot.nq
     sampler = ConfigurationSampler(robot, method, seed, grid_points)
     plane = motion_plane(robot, link)
+    if metric is not None:  # a bad name, or planar for a spatial link, fails before sampling
+        metric, _ = check_metric(robot, link, metric, plane)
     dimension = 2 if plane is not None else 3
     if resolution is None:
         resolution = default_resolution(robot, link, samples, dimension)
     if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
         raise ConfigurationError(f"resolution must be a positive number of metres, got {resolution!r}")
-    spec = WorkspaceSpec(sampler, link, float(resolution), plane, orientation)
+    spec = WorkspaceSpec(sampler, link, float(resolution), plane, orientation, metric)
     from kinetree.spaces._progress import ProgressBar
 
     with ProgressBar(samples, f"workspace of {robot.name}:{link}", enabled=progress) as bar:
@@ -217,7 +236,13 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
             stats = run_on_dask(client, spec, samples, chunk_size, bar)
     cells = stats.cells.merged()
     fine = stats.fine.merged()
+    summary = None
+    if metric is not None:
+        values = stats.values
+        summary = (MetricSummary(metric, values.samples, values.lo, values.median(), values.hi)
+                   if values is not None and values.samples else MetricSummary(metric, 0, math.nan, math.nan, math.nan))
     return Workspace(robot.name, link, samples, stats.accepted, method, int(seed), float(resolution), plane,
                      np.stack([stats.lo, stats.hi]), stats.reach_min, stats.reach_max,
                      cell_indices(cells.codes, dimension), cells.counts, len(fine.codes) * (resolution / 2) ** dimension,
-                     boundary_cells(cells.codes, dimension), orientation)
+                     boundary_cells(cells.codes, dimension), orientation, summary,
+                     None if metric is None else (cells.maxima if cells.maxima is not None else np.zeros(0)))
