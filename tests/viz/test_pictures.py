@@ -90,6 +90,26 @@ def test_spatial_workspace_three_projections_and_a_3d_view(tmp_path):
     _written(fig, tmp_path / "ws3.png")
 
 
+def test_a_workspace_with_a_metric_is_coloured_by_its_largest_value_per_cell(tmp_path):
+    robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    ws = workspace(robot, samples=40_000, resolution=0.05, metric="planar")
+    fig = plot_workspace(ws, robot)
+    ax = fig.axes[0]
+    image = ax.images[0].get_array()
+    assert np.nanmax(image) == ws.cell_metric_max.max() and np.nanmin(image) == ws.cell_metric_max.min()
+    assert np.count_nonzero(~np.isnan(np.ma.filled(image, np.nan))) == len(ws.cells)
+    assert ax.images[0].get_clim() == (0.0, ws.cell_metric_max.max())
+    assert "√det(Jₚ Jₚᵀ)" in fig.axes[1].get_ylabel() and "per pixel" in fig.axes[1].get_ylabel()
+    assert "in-plane manipulability" in ax.get_title() and "max per pixel" in ax.get_title()
+    _written(fig, tmp_path / "ws_metric.png")
+    spatial = kinetree.load("scara")
+    fig3 = plot_workspace(workspace(spatial, samples=10_000, resolution=0.1, metric="translational"), spatial)
+    bars = [ax.get_ylabel() for ax in fig3.axes if ax.get_label() == "<colorbar>"]
+    assert len(bars) == 3 and all("√det(Jᵥ Jᵥᵀ) per column" in b for b in bars)
+    assert "translational manipulability" in fig3.get_suptitle()
+    _written(fig3, tmp_path / "ws3_metric.png")
+
+
 def test_cspace_of_a_2r_is_coloured_by_reach(tmp_path):
     robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
     grid = configuration_grid(robot, quantity="reach", points=50)

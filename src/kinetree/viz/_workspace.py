@@ -2,7 +2,10 @@
 spatial — three orthographic projections (x–y, x–z, y–z) of the voxels and a 3-D view.
 
 Axes are metres in the root frame (planar: the motion plane's in-plane coordinates); colours are
-log10 of the samples per cell (planar) or per projected column (spatial). Needs the ``plot`` extra.
+log10 of the samples per cell (planar) or per projected column (spatial). A workspace measured with a
+``metric`` (``workspace(..., metric=...)``) is coloured by it instead, linearly from 0: the largest metric of
+the samples in each pixel, in each projected column, and in each voxel of the 3-D view. Needs the ``plot``
+extra.
 """
 
 from __future__ import annotations
@@ -27,20 +30,59 @@ def workspace_title(ws: Workspace) -> str:
             f"({ws.samples:.3g} samples, R = {ws.resolution:g} m)")
 
 
-def _image(cells: np.ndarray, weights: np.ndarray, axes: tuple[int, int]) -> tuple[np.ndarray, list[float]]:
-    """Counts summed onto the grid of ``axes``: ``(rows, cols)`` image (NaN where empty) and its index extent."""
+def _image(cells: np.ndarray, weights: np.ndarray, axes: tuple[int, int], largest: bool = False
+           ) -> tuple[np.ndarray, list[float]]:
+    """``weights`` summed (``largest``: their max) onto the grid of ``axes``: ``(rows, cols)`` image (NaN where
+    empty) and its index extent."""
     ij = cells[:, list(axes)]
     lo = ij.min(axis=0)
     shape = tuple(ij.max(axis=0) - lo + 1)
-    image = np.zeros(shape)
-    np.add.at(image, tuple((ij - lo).T), weights)
-    image[image == 0] = np.nan
+    if largest:
+        image = np.full(shape, -np.inf)
+        np.maximum.at(image, tuple((ij - lo).T), weights)
+        image[image == -np.inf] = np.nan
+    else:
+        image = np.zeros(shape)
+        np.add.at(image, tuple((ij - lo).T), weights)
+        image[image == 0] = np.nan
     return image.T, [lo[0], lo[0] + shape[0], lo[1], lo[1] + shape[1]]
 
 
+class _Colouring:
+    """What the cells are coloured by: log10 of the hits summed, or the metric's largest value, from 0."""
+
+    def __init__(self, ws: Workspace) -> None:
+        self.by_metric = ws.metric is not None and ws.cell_metric_max is not None
+        if self.by_metric:
+            self.weights = np.asarray(ws.cell_metric_max, dtype=float)
+            top = float(np.max(self.weights))
+            self.norm = {"vmin": 0.0, "vmax": top if top > 0 else 1.0}
+        else:
+            self.weights, self.norm = ws.counts.astype(float), {}
+        self.metric = ws.metric.metric if ws.metric is not None else None
+
+    def image(self, cells: np.ndarray, axes: tuple[int, int]) -> tuple[np.ndarray, list[float]]:
+        image, extent = _image(cells, self.weights, axes, largest=self.by_metric)
+        return (image if self.by_metric else np.log10(image)), extent
+
+    def label(self, per: str) -> str:
+        if not self.by_metric:
+            return f"log10 samples per {per}"
+        return f"max {self.metric.symbol} per {per}"  # type: ignore[union-attr]
+
+    def title(self, ws: Workspace) -> str:
+        """The workspace's title, with a second line saying what the colours are when it is a metric."""
+        if not self.by_metric:
+            return workspace_title(ws)
+        cell = "pixel" if ws.plane is not None else "voxel"
+        metric = self.metric
+        return f"{workspace_title(ws)}\ncolour: {metric.label}, max per {cell} ({metric.units})"  # type: ignore[union-attr]
+
+
 def plot_workspace(ws: Workspace, robot: Robot | None = None, q: Any = None) -> Any:
-    """The picture of ``ws`` (a :class:`~kinetree.spaces.Workspace`); with ``robot``, the robot at ``q``
-    (default neutral) is drawn over it. Returns the Figure."""
+    """The picture of ``ws`` (a :class:`~kinetree.spaces.Workspace`), coloured by sample density or, when it
+    was measured with a metric, by the largest metric per cell (module docstring); with ``robot``, the robot
+    at ``q`` (default neutral) is drawn over it. Returns the Figure."""
     if len(ws.cells) == 0:
         from kinetree._errors import ConfigurationError
 
@@ -50,10 +92,11 @@ def plot_workspace(ws: Workspace, robot: Robot | None = None, q: Any = None) -> 
 
 def _planar(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     fig, ax = new_figure((7.0, 6.0))
-    image, extent = _image(ws.cells, ws.counts.astype(float), (0, 1))
-    shown = ax.imshow(np.log10(image), origin="lower", extent=[e * ws.resolution for e in extent],
-                      cmap="viridis", interpolation="nearest", zorder=1)
-    fig.colorbar(shown, ax=ax, shrink=0.8, label="log10 samples per pixel")
+    colouring = _Colouring(ws)
+    image, extent = colouring.image(ws.cells, (0, 1))
+    shown = ax.imshow(image, origin="lower", extent=[e * ws.resolution for e in extent],
+                      cmap="viridis", interpolation="nearest", zorder=1, **colouring.norm)
+    fig.colorbar(shown, ax=ax, shrink=0.8, label=colouring.label("pixel"))
     if robot is not None:
         draw_planar_robot(robot, q, ax=ax, plane=ws.plane, labels=False)
     names = ws.plane.axis_names()  # type: ignore[union-attr]
@@ -63,7 +106,7 @@ def _planar(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     r = ws.resolution
     ax.set_xlim(extent[0] * r - 10 * r, extent[1] * r + 10 * r)
     ax.set_ylim(extent[2] * r - 10 * r, extent[3] * r + 10 * r)
-    ax.set_title(workspace_title(ws), fontsize=10)
+    ax.set_title(colouring.title(ws), fontsize=10 if not colouring.by_metric else 9)
     return fig
 
 
@@ -71,13 +114,13 @@ def _spatial(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     fig, _ = new_figure((10.0, 9.0))
     fig.clear()
     r, names = ws.resolution, "xyz"
-    weights = ws.counts.astype(float)
+    colouring = _Colouring(ws)
     for k, (a, b) in enumerate([(0, 1), (0, 2), (1, 2)]):
         ax = fig.add_subplot(2, 2, k + 1)
-        image, extent = _image(ws.cells, weights, (a, b))
-        shown = ax.imshow(np.log10(image), origin="lower", extent=[e * r for e in extent], cmap="viridis",
-                          interpolation="nearest")
-        fig.colorbar(shown, ax=ax, shrink=0.8, label="log10 samples per column")
+        image, extent = colouring.image(ws.cells, (a, b))
+        shown = ax.imshow(image, origin="lower", extent=[e * r for e in extent], cmap="viridis",
+                          interpolation="nearest", **colouring.norm)
+        fig.colorbar(shown, ax=ax, shrink=0.8, label=colouring.label("column"))
         if robot is not None:
             p = robot.fk(robot.neutral_configuration() if q is None else q)[:, :3, 3]
             for i in range(len(robot.joints)):
@@ -90,7 +133,8 @@ def _spatial(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     ax3 = fig.add_subplot(2, 2, 4, projection="3d")
     centres = (ws.cells + 0.5) * r
     keep = np.random.default_rng(0).permutation(len(centres))[:20000]  # a fixed subset: the picture is reproducible
-    ax3.scatter(*centres[keep].T, c=centres[keep, 2], s=2, cmap="viridis", alpha=0.15, depthshade=False)
+    colours = colouring.weights[keep] if colouring.by_metric else centres[keep, 2]
+    ax3.scatter(*centres[keep].T, c=colours, s=2, cmap="viridis", alpha=0.15, depthshade=False, **colouring.norm)
     if robot is not None:
         draw_spatial_robot(robot, q, ax=ax3, frames=False, title=f"{ws.robot}: 3-D view")
     lo, hi = centres.min(axis=0) - r, centres.max(axis=0) + r
@@ -101,5 +145,5 @@ def _spatial(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("z [m]")
     ax3.set_title(f"{ws.robot}: 3-D view", fontsize=10)
-    fig.suptitle(workspace_title(ws), fontsize=11)
+    fig.suptitle(colouring.title(ws), fontsize=11)
     return fig
