@@ -48,11 +48,59 @@ def test_workspace_spatial_volume_and_dexterous(capsys):
 
 
 def test_workspace_on_a_local_dask_cluster_matches(capsys):
-    args = ["workspace", "--planar", "RR", "--lengths", "1 0.5", "--samples", "100000", "--json"]
+    args = ["workspace", "--planar", "RR", "--lengths", "1 0.5", "--samples", "100000", "--json", "--color", "planar"]
     _, local, _ = run(capsys, *args)
     code, dask, err = run(capsys, *args, "--workers", "2")
     assert code == 0, err
-    assert json.loads(dask) == json.loads(local)
+    assert json.loads(dask) == json.loads(local) and "median" in json.loads(dask)["metric"]
+
+
+def test_workspace_color_planar_summarises_the_2r_manipulability(capsys, tmp_path):
+    """0.5 |sin θ2| for θ2 uniform on a full turn: max 0.5, median 0.5 sin(π/4)."""
+    png = tmp_path / "ws.png"
+    args = ["workspace", "--planar", "RR", "--lengths", "1 0.5", "--samples", "100000", "--resolution", "0.05"]
+    code, out, err = run(capsys, *args, "--color", "planar", "--json", "--plot", str(png))
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["metric"]["name"] == "planar" and doc["metric"]["samples"] == 100000
+    assert doc["metric"]["max"] == pytest.approx(0.5, abs=1e-4) and 0 <= doc["metric"]["min"] < 1e-3
+    assert doc["metric"]["median"] == pytest.approx(0.5 * math.sin(math.pi / 4), abs=3e-3)
+    assert png.stat().st_size > 1000 and f"wrote {png}" in err
+    code, plain, _ = run(capsys, *args, "--json")
+    code, none, _ = run(capsys, *args, "--json", "--color", "none")
+    assert "metric" not in json.loads(plain) and json.loads(none) == json.loads(plain)
+    doc.pop("metric")
+    assert doc == json.loads(plain)  # the measures themselves do not change
+
+
+def test_workspace_color_text_and_the_zero_metric_note(capsys, tmp_path):
+    png = tmp_path / "scara.png"
+    code, out, err = run(capsys, "workspace", "scara", "--samples", "20000", "--color", "translational",
+                         "--plot", str(png), "--quiet")
+    assert code == 0, err
+    line = [ln for ln in out.splitlines() if ln.startswith("translational")][0]
+    assert "min" in line and "median" in line and "max" in line and "√det(Jᵥ Jᵥᵀ)" in line
+    assert png.stat().st_size > 1000 and "note:" not in err
+    code, out, err = run(capsys, "workspace", "planar_3r", "--samples", "5000", "--color", "manipulability")
+    assert code == 0 and "max 0 " in out
+    assert "note: manipulability is 0 at every sample" in err and "--color planar" in err
+
+
+def test_workspace_color_choices_are_the_metrics():
+    from kinetree.cli._spaces import _COLORS
+    from kinetree.spaces import WorkspaceMetric
+
+    assert _COLORS == ("none",) + tuple(m.value for m in WorkspaceMetric)
+
+
+def test_workspace_bad_color_lists_the_valid_ones(capsys):
+    code, _, err = run(capsys, "workspace", "planar_3r", "--color", "yoshikawa")
+    assert code == 2 and "Traceback" not in err
+    assert "'yoshikawa' is not one of 'none', 'manipulability', 'translational', 'rotational', 'planar', " \
+           "'inverse_condition'" in err
+    code, _, err = run(capsys, "workspace", "scara", "--color", "planar", "--samples", "10")
+    assert code == 2 and err.strip().splitlines()[-1].startswith("kinetree: error: metric 'planar'")
+    assert "choose one of 'manipulability', 'translational', 'rotational', 'inverse_condition'" in err
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -2,7 +2,8 @@
 
 Module-level :class:`click.Command` objects; ``kinetree.cli._main`` registers them with ``cli.add_command``.
 Pictures need the ``plot`` extra, Sobol/Halton sampling and the progress bar the ``workspace`` extra, and
-``--scheduler``/``--workers`` the ``dask`` extra; a missing extra is one error line naming it.
+``--scheduler``/``--workers`` the ``dask`` extra; a missing extra is one error line naming it. ``workspace
+--color METRIC`` adds a Jacobian metric of the samples (``kinetree.spaces.WorkspaceMetric``).
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from kinetree.cli._source import check_picture_path, robot_from_options, source_
 __all__ = ["SPACES_COMMANDS", "animate", "cspace", "plot", "workspace"]
 
 _METHODS = ("uniform", "sobol", "halton", "grid")  # kinetree.spaces.METHODS, without importing numpy here
+#: ``--color``: none, then the values of kinetree.spaces.WorkspaceMetric (without importing numpy here)
+_COLORS = ("none", "manipulability", "translational", "rotational", "planar", "inverse_condition")
 _Q_HELP = "nq numbers, or name=value pairs (the rest neutral)"
 
 
@@ -81,7 +84,20 @@ def _text(ws: Any, seconds: float) -> str:
     lines.append(f"{ws.measure:<11} {ws.value:.6g} {unit} at resolution {ws.resolution:g} m ({len(ws.cells)} {kind}, "
                  f"{ws.boundary_cells} on the boundary: overestimate ≈ {ws.boundary_bias:.3g} {unit}); "
                  f"at {ws.resolution / 2:g} m: {ws.value_fine:.6g} {unit}")
+    if ws.metric is not None and ws.metric.samples:
+        m = ws.metric
+        lines.append(f"{m.metric.value:<11} min {m.min:.4g}, median {m.median:.4g}, max {m.max:.4g} "
+                     f"over {m.samples} samples: {m.metric.label}, {m.metric.units}")
     return "\n".join(lines)
+
+
+def _zero_metric_note(ws: Any, robot: Any) -> str | None:
+    """A hint when the metric is 0 at every sample (fewer joints than rows move the link)."""
+    if ws.metric is None or not ws.metric.samples or ws.metric.max > 0:
+        return None
+    hint = "--color planar (in-plane)" if ws.plane is not None else "--color translational or rotational"
+    return (f"note: {ws.metric.metric.value} is 0 at every sample: the joints moving {ws.link} of {robot.name} "
+            f"do not span the rows it measures; try {hint}")
 
 
 @click.command("workspace")
@@ -100,20 +116,27 @@ def _text(ws: Any, seconds: float) -> str:
 @click.option("--tool-axis", metavar="'ax ay az'", help="The tool axis in the link frame for --pointing "
               "(default: x for planar robots, z for spatial ones).")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), help="Also draw the workspace to this file.")
+@click.option("--color", "color", type=click.Choice(_COLORS), default="none", show_default=True,
+              help="Colour --plot by a Jacobian metric of the sampled configurations, the largest per pixel/voxel "
+                   "(none: by sample density); the text and --json give its min, median, max. manipulability: "
+                   "√det(J Jᵀ) of all 6 rows; translational/rotational: of the 3 linear/angular rows; planar: of "
+                   "the 2 in-plane linear rows (planar robots); inverse_condition: σ_min/σ_max.")
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help=f"Configuration of the robot drawn over --plot: {_Q_HELP}.")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"link", "samples", "bounds", "reach", "area" or '
-              '"volume", "resolution", …}.')
+              '"volume", "resolution", …, "metric" with --color}.')
 @click.option("--scheduler", metavar="ADDR", help="Run on an existing Dask cluster (e.g. tcp://host:8786).")
 @click.option("--workers", type=int, help="Run on a local Dask cluster of N workers (0: in this process). "
               "Default: in this process, a local cluster from 20,000,000 samples.")
 @click.option("--chunk-size", type=click.IntRange(min=1), help="Samples per task (the result does not depend on it).")
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def workspace(link: str | None, samples: int, resolution: float | None, method: str, seed: int,
-              pointing: str | None, within: float, tool_axis: str | None, plot_path: str | None, q_text: str | None,
-              as_json: bool,
+              pointing: str | None, within: float, tool_axis: str | None, plot_path: str | None, color: str,
+              q_text: str | None, as_json: bool,
               scheduler: str | None, workers: int | None, chunk_size: int | None, quiet: bool, **source: Any) -> None:
-    """Bounds, reach and reachable area (planar robots) or volume (spatial) of a link's workspace."""
-    from kinetree.spaces import OrientationConstraint, motion_plane
+    """Bounds, reach and reachable area (planar robots) or volume (spatial) of a link's workspace; with
+    --color, a Jacobian metric of the samples too (min, median, max; the picture coloured by its largest)."""
+    from kinetree.spaces import OrientationConstraint, default_link, motion_plane
+    from kinetree.spaces._metric import check_metric
     from kinetree.spaces._progress import progress_enabled
 
     robot = robot_from_options(**source)
@@ -126,8 +149,11 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
         constraint = OrientationConstraint(_vector("--pointing", pointing), math.radians(within), axis)
     elif tool_axis is not None:
         raise KinetreeError("--tool-axis is the axis --pointing constrains; give --pointing too")
+    metric = None
+    if color != "none":  # planar for a spatial link fails now, not after starting a cluster
+        metric, _ = check_metric(robot, default_link(robot) if link is None else link, color)
     options = {"link": link, "samples": samples, "resolution": resolution, "method": method, "seed": seed,
-               "orientation": constraint, "chunk_size": chunk_size}
+               "orientation": constraint, "metric": metric, "chunk_size": chunk_size}
     q_plot = None
     if plot_path is not None:  # fail on a bad picture name or --q now, not after sampling
         check_picture_path(plot_path)
@@ -136,6 +162,8 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
     ws = _run(robot, options, scheduler, workers, progress_enabled(quiet))
     seconds = time.perf_counter() - start
     click.echo(json.dumps(ws.as_dict(), indent=2) if as_json else _text(ws, seconds))
+    if (note := _zero_metric_note(ws, robot)) is not None:
+        click.echo(note, err=True)
     if plot_path is not None:
         from kinetree.viz import plot_workspace
 
