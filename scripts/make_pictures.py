@@ -18,6 +18,8 @@ COMMANDS = [
     ["workspace", "--planar", "RR", "--lengths", "1 0.5", "--samples", "1000000", "--resolution", "0.01",
      "--quiet", "--plot", "workspace_2r.png"],
     ["cspace", "--planar", "RR", "--lengths", "1 0.5", "--quantity", "reach", "-o", "cspace_2r.png"],
+    ["workspace", "planar_3r", "--samples", "1000000", "--resolution", "0.04", "--seed", "0", "--quiet",
+     "--color", "planar", "--q", "0.5 -0.9 0.7", "--plot", "workspace_manipulability.png"],
 ]
 
 
