@@ -272,6 +272,56 @@ def test_analytic_jacobians_match_central_differences(robot, seed):
             _assert_close(auto, ref, COMPILED_TOL * size, f"default (compiled) vs reference, {what}")
 
 
+@SETTINGS
+@given(trees(), st.integers(0, 2**32 - 1))
+def test_jacobian_times_velocity_is_the_derivative_of_fk_along_the_motion(robot, seed):
+    rng = np.random.default_rng(seed)
+    q = _configuration(robot, rng)
+    v = rng.uniform(-1.0, 1.0, robot.dof)
+    point = rng.uniform(-1.0, 1.0, 3)
+    speed = _speed(robot, v)
+    h = 2e-3 / speed
+    T = robot.fk(q, method="reference")
+    dT = _curve_derivative(lambda t: robot.fk(_along(robot, q, v, t), method="reference"), h)
+    size = _size(robot, q, point) * speed
+    for i, link in enumerate(robot.link_names):
+        R, p, Rd, pd = T[i, :3, :3], T[i, :3, 3], dT[i, :3, :3], dT[i, :3, 3]
+        W = Rd @ R.T
+        W = (W - W.T) / 2  # Ṙ Rᵀ = [ω]×
+        omega = np.array([W[2, 1], W[0, 2], W[1, 0]])
+        for frame, with_point in CASES:
+            pt = point if with_point else np.zeros(3)
+            p_point, v_point = R @ pt + p, Rd @ pt + pd
+            expected = {"world": np.concatenate([pd - np.cross(omega, p), omega]),
+                        "local_world_aligned": np.concatenate([v_point, omega]),
+                        "local": np.concatenate([R.T @ v_point, R.T @ omega])}[frame]
+            assert p_point.shape == (3,)
+            for method in ("auto", "reference"):
+                J = robot.jacobian(q, link, frame=frame, point=pt if with_point else None, method=method)
+                _assert_close(J @ v, expected, CURVE_TOL * size, f"J v, {link} {frame} {method} point={with_point}")
+
+
+@SETTINGS
+@given(trees(), st.integers(0, 2**32 - 1))
+def test_jacobian_derivative_is_the_derivative_of_the_jacobian_along_the_motion(robot, seed):
+    rng = np.random.default_rng(seed)
+    q = _configuration(robot, rng)
+    v = rng.uniform(-1.0, 1.0, robot.dof)
+    point = rng.uniform(-1.0, 1.0, 3)
+    speed = _speed(robot, v)
+    h = 2e-3 / speed
+    curve = np.stack([_along(robot, q, v, k * h) for k, _ in STENCIL])
+    size = _size(robot, q, point) * speed
+    for link in robot.link_names:
+        for frame, with_point in CASES:
+            pt = point if with_point else None
+            Jd = robot.jacobian_derivative(q, v, link, frame=frame, point=pt)
+            Js = robot.jacobian(curve, link, frame=frame, point=pt, method="reference")
+            fd = sum(w * Js[n] for n, (_, w) in enumerate(STENCIL)) / h
+            assert Jd.shape == (6, robot.dof)
+            _assert_close(Jd, fd, JDOT_TOL * size, f"J̇, {link} {frame} point={with_point}")
+
+
 def test_the_strategy_covers_every_joint_type_mimic_chains_and_quarter_turns():
     """The generator reaches what the tests claim (asserted over a fixed sample of its trees)."""
     seen: dict[str, int] = {}
