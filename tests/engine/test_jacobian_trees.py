@@ -322,6 +322,54 @@ def test_jacobian_derivative_is_the_derivative_of_the_jacobian_along_the_motion(
             _assert_close(Jd, fd, JDOT_TOL * size, f"J̇, {link} {frame} point={with_point}")
 
 
+@settings(SETTINGS, max_examples=20)
+@given(trees(), st.integers(0, 2**32 - 1), st.sampled_from([(1,), (5,), (2, 3)]))
+def test_a_batch_gives_each_row_its_single_configuration_result(robot, seed, batch):
+    rng = np.random.default_rng(seed)
+    qs = _configuration(robot, rng, batch)
+    vs = rng.uniform(-1.0, 1.0, batch + (robot.dof,))
+    points = rng.uniform(-1.0, 1.0, batch + (3,))
+    size = max(_size(robot, qs[b], points[b]) for b in np.ndindex(*batch))
+    compiled = _compiled_available()
+    for link in robot.link_names:
+        numpy_too = link == robot.link_names[-1]  # the numpy paths (finite differences, J̇) for one link
+        for frame, with_point in CASES:
+            pts = points if with_point else None
+            fast = robot.jacobian(qs, link, frame=frame, point=pts, method="fast") if compiled else None
+            ref = robot.jacobian(qs, link, frame=frame, point=pts, method="reference")
+            if numpy_too:
+                fd = robot.jacobian(qs, link, frame=frame, point=pts, method="central_difference")
+                jd = robot.jacobian_derivative(qs, vs, link, frame=frame, point=pts)
+            shared = None if not with_point else points.reshape(-1, 3)[0]  # one point for every row
+            if compiled and with_point:
+                one_point = robot.jacobian(qs, link, frame=frame, point=shared, method="fast")
+            for b in np.ndindex(*batch):
+                pt = None if not with_point else points[b]
+                what = f"{link} {frame} point={with_point} row {b}"
+                if compiled:
+                    single = robot.jacobian(qs[b], link, frame=frame, point=pt, method="fast")
+                    assert np.array_equal(fast[b], single), f"compiled batch vs single, {what}"
+                    if with_point:
+                        alone = robot.jacobian(qs[b], link, frame=frame, point=shared, method="fast")
+                        assert np.array_equal(one_point[b], alone), f"compiled shared point, {what}"
+                _assert_close(ref[b], robot.jacobian(qs[b], link, frame=frame, point=pt, method="reference"),
+                              1e-14 * size, f"reference batch vs single, {what}")
+                if not numpy_too:
+                    continue
+                _assert_close(fd[b], robot.jacobian(qs[b], link, frame=frame, point=pt, method="central_difference"),
+                              1e-9 * size, f"central difference batch vs single, {what}")
+                _assert_close(jd[b], robot.jacobian_derivative(qs[b], vs[b], link, frame=frame, point=pt),
+                              1e-14 * size * (1 + np.abs(vs[b]).sum()), f"J̇ batch vs single, {what}")
+
+
+def _compiled_available() -> bool:
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def test_the_strategy_covers_every_joint_type_mimic_chains_and_quarter_turns():
     """The generator reaches what the tests claim (asserted over a fixed sample of its trees)."""
     seen: dict[str, int] = {}
