@@ -61,6 +61,9 @@ def loaded_rows(robot_name: str, robot, link: str, pin_one, to_pin, quick: bool,
     cores = available_cores()
     engine = kinetree.compile(robot, link).warm_up()  # the generic kernels, as robot.fk
     one_thread = kinetree.compile(robot, link, threads=1).warm_up()
+    jac_all = kinetree.compile(robot, link, generated=True).warm_up()  # the Jacobian's generated kernels
+    jac_one = kinetree.compile(robot, link, generated=True, threads=1).warm_up()
+    J = np.empty((100_000, 6, robot.dof))
     rng = np.random.default_rng(5)
     sizes = (2048, 10_000) if quick else (2048, 10_000, 100_000)
     qs = {B: robot.random_configuration(rng, (B,)) for B in sizes}
@@ -84,5 +87,10 @@ def loaded_rows(robot_name: str, robot, link: str, pin_one, to_pin, quick: bool,
                                  "kinetree reference"))
                     rows.append((robot_name, what + ": engine vs Pinocchio loop", t["threads"] / B,
                                  t["pin"] / len(pins[B]), "pin loop fk+1 frame"))
+                q = qs[sizes[-1]][:len(J)]
+                t = interleave({"threads": lambda: jac_all.jacobian(q, out=J[:len(q)]),
+                                "one": lambda: jac_one.jacobian(q, out=J[:len(q)])}, 5 if quick else 15, 1)
+                rows.append((robot_name, f"Jacobian B={len(q)}, {label}: generated engine (all cores) vs 1 thread",
+                             t["threads"] / len(q), t["one"] / len(q), "kinetree threads=1"))
         except Exception as e:  # noqa: BLE001 - e.g. Dask not installed
             notes.append(f"{robot_name}: background {label!r} not measured: {type(e).__name__}: {str(e)[:120]}")

@@ -33,8 +33,9 @@ def pinocchio(path, robot, link):
     return to_pin, fk, fk_frames, fk_one
 
 
-def pinocchio_jacobian(path, link):
-    """Pinocchio's one-call frame Jacobian (LOCAL_WORLD_ALIGNED) of ``link``: ``f(q_pin) -> (6, nv)``."""
+def pinocchio_jacobian(path, link, two_calls=False):
+    """Pinocchio's frame Jacobian (LOCAL_WORLD_ALIGNED) of ``link``: ``f(q_pin) -> (6, nv)``, by
+    ``computeFrameJacobian`` or (``two_calls``) ``computeJointJacobians`` then ``getFrameJacobian``."""
     import pinocchio as pin
 
     model = pin.buildModelFromUrdf(str(path))
@@ -45,7 +46,11 @@ def pinocchio_jacobian(path, link):
     def jac(qp):
         return pin.computeFrameJacobian(model, data, qp, fid, ref)
 
-    return jac
+    def jac2(qp):
+        pin.computeJointJacobians(model, data, qp)
+        return pin.getFrameJacobian(model, data, fid, ref)
+
+    return jac2 if two_calls else jac
 
 
 def load_times():

@@ -154,30 +154,40 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
 
 
 def jacobian_rows(name, path, robot, link, to_pin, quick, reps, rows) -> None:
-    """Jacobian of ``link`` (local_world_aligned): one configuration into out=, and batches, against
-    Pinocchio's computeFrameJacobian (one call per configuration)."""
-    pin_jac = _peers.pinocchio_jacobian(path, link)
-    engine = kinetree.compile(robot, link).warm_up()
+    """Jacobian of ``link`` (local_world_aligned): one configuration into out=, and batches, on the generic
+    engine (``kinetree.compile(robot, link)``) and the generated one (``generated=True``), against the faster
+    of Pinocchio's ``computeFrameJacobian`` and ``computeJointJacobians + getFrameJacobian`` (one call per
+    configuration)."""
+    pins = {"computeFrameJacobian": _peers.pinocchio_jacobian(path, link),
+            "computeJointJacobians+getFrameJacobian": _peers.pinocchio_jacobian(path, link, two_calls=True)}
+    generic = kinetree.compile(robot, link).warm_up()
+    generated = kinetree.compile(robot, link, generated=True).warm_up()
     rng = np.random.default_rng(3)
     q1 = robot.random_configuration(rng)
     (qp1,) = to_pin([q1])
     out1 = np.empty((6, robot.dof))
-    engine.jacobian(q1, out=out1)
-    t = interleave({"eng": lambda: engine.jacobian(q1, out=out1), "plain": lambda: robot.jacobian(q1, link),
-                    "pin": lambda: pin_jac(qp1)}, reps, 2000 if not quick else 200)
-    rows.append((name, f"Jacobian 6×{robot.dof}, single config, engine.jacobian(q, out=)", t["eng"], t["pin"],
-                 "pin computeFrameJacobian"))
-    rows.append((name, f"Jacobian 6×{robot.dof}, single config, robot.jacobian(q)", t["plain"], t["pin"],
-                 "pin computeFrameJacobian"))
+    generated.jacobian(q1, out=out1)
+    fns = {"gen": lambda: generated.jacobian(q1, out=out1), "eng": lambda: generic.jacobian(q1, out=out1),
+           "plain": lambda: robot.jacobian(q1, link)} | {k: (lambda f=f: f(qp1)) for k, f in pins.items()}
+    t = interleave(fns, reps, 2000 if not quick else 200)
+    peer = min(pins, key=lambda k: t[k])
+    label = f"pin {peer}"
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, generated engine.jacobian(q, out=)", t["gen"], t[peer],
+                 label))
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, engine.jacobian(q, out=)", t["eng"], t[peer], label))
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, robot.jacobian(q)", t["plain"], t[peer], label))
     for B in ((1000,) if quick else (1000, 100_000)):
         q = robot.random_configuration(rng, (B,))
         n_pin = min(B, 2000 if quick else 20_000)
         qps = to_pin(q[:n_pin])
         out = np.empty((B, 6, robot.dof))
-        t = interleave({"eng": lambda: engine.jacobian(q, out=out), "pin": lambda: [pin_jac(x) for x in qps]},
-                       reps, 1)
+        f = pins[peer]
+        t = interleave({"gen": lambda: generated.jacobian(q, out=out), "eng": lambda: generic.jacobian(q, out=out),
+                        "pin": lambda: [f(x) for x in qps]}, reps, 1)
+        rows.append((name, f"Jacobian B={B:.0e}, generated engine.jacobian(q, out=)", t["gen"] / B, t["pin"] / n_pin,
+                     f"pin loop {peer}"))
         rows.append((name, f"Jacobian B={B:.0e}, engine.jacobian(q, out=)", t["eng"] / B, t["pin"] / n_pin,
-                     "pin loop computeFrameJacobian"))
+                     f"pin loop {peer}"))
 
 
 def peer_rows(name, path, robot, link, q1, reps, rows, notes) -> None:
