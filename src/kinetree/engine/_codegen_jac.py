@@ -4,8 +4,9 @@ The poses along the path come from the FK generator (:func:`kinetree.engine._cod
 inlined as literals, zeros and ones folded away); each joint's world twist columns are written as scalar
 expressions of them (a mimic joint's terms summed into its leader's column). Batches: one configuration
 per iteration of loops over a chunk (structure-of-arrays in a buffer) that LLVM vectorises across
-configurations: the world columns, then the frame at the reference point (``v + ω × P``, then the link's
-axes for ``local``, the same arithmetic as the generic kernels), then a copy out. One configuration
+configurations: the world columns of the joints on the path (the others are zero), then the frame at the
+reference point (``v + ω × P``, then the link's axes for ``local``, the same arithmetic as the generic
+kernels), then a copy out. One configuration
 (``one``, compiled on first use, for one signature): the same expressions with q read directly and the frame by
 :func:`kinetree.engine._single.to_frame`. A non-finite q returns 1, an angle beyond the polynomial sin/cos
 range 2 (the caller takes those rows elsewhere). Paths with planar or floating joints: None (the generic
@@ -52,15 +53,16 @@ def _columns(g: _Gen, steps: np.ndarray, poses: list, nv: int) -> list[list[Any]
     return [[g.lin(terms[r][c]) for c in range(nv)] for r in range(6)]
 
 
-def _frame_lines(nv: int, local: bool, at: Any) -> list[str]:
-    """Per configuration ``i``: world columns at ``at(e)`` (entry e = r·nv + c, then the pose at 6·nv …,
-    the point at 6·nv + 12 …) to the point's velocity (and, ``local``, the link's axes), in place."""
-    L = [at(6 * nv + e) for e in range(12)]
-    p = [at(6 * nv + 12 + j) for j in range(3)]
+def _frame_lines(nl: int, local: bool, at: Any) -> list[str]:
+    """Per configuration ``i``: the world columns at ``at(e)`` (entry e = r·nl + c over the ``nl`` columns of
+    the path's joints, then the pose at 6·nl …, the point at 6·nl + 12 …) to the point's velocity (and,
+    ``local``, the link's axes), in place."""
+    L = [at(6 * nl + e) for e in range(12)]
+    p = [at(6 * nl + 12 + j) for j in range(3)]
     out = [f"P{r} = {L[4 * r + 3]} + {L[4 * r]} * {p[0]} + {L[4 * r + 1]} * {p[1]} + {L[4 * r + 2]} * {p[2]}"
            for r in range(3)]
-    for c in range(nv):
-        v, w = [at(r * nv + c) for r in range(3)], [at((3 + r) * nv + c) for r in range(3)]
+    for c in range(nl):
+        v, w = [at(r * nl + c) for r in range(3)], [at((3 + r) * nl + c) for r in range(3)]
         out += [f"w0, w1, w2 = {w[0]}, {w[1]}, {w[2]}",
                 f"v0 = {v[0]} + w1 * P2 - w2 * P1", f"v1 = {v[1]} + w2 * P0 - w0 * P2",
                 f"v2 = {v[2]} + w0 * P1 - w1 * P0"]
@@ -84,10 +86,13 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
     g = _Gen()
     g.n = 10 ** 6  # names apart from the poses'
     J = _columns(g, steps, poses, nv)
+    live = sorted({int(c) for c in steps["v_start"][steps["motion"] != FIXED]})  # the path's columns: the rest is 0
+    live = [c for c in range(nv) if c in live or any(J[r][c] != 0.0 for r in range(6))]
+    nl = len(live)
     L = poses[-1]
-    entries = [J[r][c] for r in range(6) for c in range(nv)] + list(L)
-    base = nq  # buf: q transposed, then 6·nv columns, the link's pose (12), the point (3)
-    size = nq + 6 * nv + 15
+    entries = [J[r][c] for r in range(6) for c in live] + list(L)
+    base = nq  # buf: q transposed, then 6·nl path columns, the link's pose (12), the point (3)
+    size = nq + 6 * nl + 15
 
     def at(e: int) -> str:
         return f"buf[{(base + e) * CHUNK} + i]"
@@ -100,12 +105,12 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
     src = ["import math", "import numba as nb", "import numpy as np",
            "from kinetree.engine._kernels import _sincos, fetch_add, fetch_or",
            "from kinetree.engine._single import _own, to_frame", "",
-           "_FM = {'contract'}", f"CHUNK = {CHUNK}", "",
+           "_FM = {'contract'}", f"CHUNK = {CHUNK}", f"LIVE = np.array({live!r}, dtype=np.int64)", "",
            jit, "def _world(buf, n):", "    big = 0", "    for i in range(n):"] + [ind + x for x in body]
     src += ["    return big", "", "", jit, "def _lwa(buf, n):", "    for i in range(n):"]
-    src += [ind + x for x in _frame_lines(nv, False, at)]
+    src += [ind + x for x in _frame_lines(nl, False, at)]
     src += ["", "", jit, "def _local(buf, n):", "    for i in range(n):"]
-    src += [ind + x for x in _frame_lines(nv, True, at)]
+    src += [ind + x for x in _frame_lines(nl, True, at)]
     src += ["", "", jit,
             "def run(q, J, frame, points, c0, c1):",
             "    B, nq = q.shape",
@@ -125,7 +130,7 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
             "                buf[j * CHUNK + i] = q[b0 + i, j]",
             "            pt = points[b0 + i if points.shape[0] > 1 else 0]",
             "            for j in range(3):",
-            f"                buf[({base + 6 * nv + 12} + j) * CHUNK + i] = pt[j]",
+            f"                buf[({base + 6 * nl + 12} + j) * CHUNK + i] = pt[j]",
             "        if _world(buf, n):",
             "            return 2  # an angle beyond the polynomial's range",
             "        if frame == 1:",
@@ -133,8 +138,10 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
             "        elif frame == 2:",
             "            _local(buf, n)",
             "        for i in range(n):",
-            f"            for e in range({6 * nv}):",
-            f"                J2[b0 + i, e] = buf[({base} + e) * CHUNK + i]",
+            *(["            for e in range(%d):" % (6 * nv), "                J2[b0 + i, e] = 0.0"] if nl < nv else []),
+            "            for r in range(6):",
+            f"                for c in range({nl}):",
+            f"                    J2[b0 + i, r * {nv} + LIVE[c]] = buf[({base} + r * {nl} + c) * CHUNK + i]",
             "    return 0", "", "",
             jit,
             "def claim(q, J, frame, points, state):  # chunks claimed from a shared state, as fk_claim",

@@ -15,10 +15,10 @@ import numba as nb
 import numpy as np
 
 from kinetree.engine._kernels import DONE, ERRORS, N_CHUNKS, NEXT, fetch_add, fetch_or
-from kinetree.engine._plan import FIXED, FLOATING, PLANAR, PRISM_ALIGNED, PRISM_GENERAL, STEP
-from kinetree.engine._single import _own, _walk, to_frame
+from kinetree.engine._plan import STEP
+from kinetree.engine._single import _own, _walk
 
-__all__ = ["CHUNK", "jacobian_batch", "jacobian_claim", "jacobian_one", "jacobian_one_at", "store_chunk"]
+__all__ = ["CHUNK", "jacobian_batch", "jacobian_claim", "jacobian_one", "jacobian_one_at"]
 
 CHUNK = 128  # rows per claimed chunk
 
@@ -90,22 +90,3 @@ def jacobian_one_at(q, steps, J, frame, nq, nv, point):  # noqa: ANN001, ANN201
             or point.shape[0] != 3):
         return 3
     return _one(_own(q, J), steps, J, frame, point)
-
-
-@_jit
-def store_chunk(buf, base, n, chunk, J, b0, frame, points):  # noqa: ANN001, ANN201
-    """A generated kernel's chunk (world columns ``J[r, c]`` at ``buf[(base + r·nv + c)·chunk + i]``, then
-    the link's pose) into rows ``b0 …`` of ``J``, in ``frame`` (as :func:`to_frame`)."""
-    nv = J.shape[2]
-    o = (base + 6 * nv) * chunk
-    for i in range(n):
-        b = b0 + i
-        Jb = J[b]
-        for r in range(6):
-            for c in range(nv):
-                Jb[r, c] = buf[(base + r * nv + c) * chunk + i]
-        if frame != 0:
-            L = (buf[o + i], buf[o + chunk + i], buf[o + 2 * chunk + i], buf[o + 3 * chunk + i],
-                 buf[o + 4 * chunk + i], buf[o + 5 * chunk + i], buf[o + 6 * chunk + i], buf[o + 7 * chunk + i],
-                 buf[o + 8 * chunk + i], buf[o + 9 * chunk + i], buf[o + 10 * chunk + i], buf[o + 11 * chunk + i])
-            to_frame(Jb, L, frame, points[b if points.shape[0] > 1 else 0])

@@ -46,7 +46,7 @@ def _pick(i, a, b, c):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
-def _walk(q, steps, out, jac, J, frame, point):  # noqa: ANN001, ANN202, C901, PLR0913 - one loop, by joint kind
+def _walk(q, steps, out, jac, J, frame, point, keep=False):  # noqa: ANN001, ANN202, C901, PLR0913 - by joint kind
     """The plan's steps; step k's pose goes to ``out[steps[k].out_index]`` when that is ≥ 0 (parents are read
     back from ``out`` when a step does not continue the previous one); 0, 1 for a non-finite q, 2
     for a zero or extreme quaternion (out then undefined).
@@ -54,7 +54,8 @@ def _walk(q, steps, out, jac, J, frame, point):  # noqa: ANN001, ANN202, C901, P
     ``jac`` (a constant at each call site: the other branch is compiled away): the plan is a chain and
     instead of storing poses, each joint's world twist columns are added into ``J (6, nv)`` as the walk
     passes it (columns as :mod:`kinetree.engine._jac_kernels`), then turned into ``frame`` (1 or 2) at
-    ``point`` by :func:`to_frame`; ``J`` must be zero on entry."""
+    ``point`` by :func:`to_frame`; ``J`` must be zero on entry. The link's pose then goes to ``out`` only with
+    ``keep`` (a constant too)."""
     for j in range(q.shape[0]):
         if not math.isfinite(q[j]):
             return 1
@@ -184,7 +185,7 @@ def _walk(q, steps, out, jac, J, frame, point):  # noqa: ANN001, ANN202, C901, P
                     add_rotation(J, col, m, t0, t1, t2, wx, wy, wz)
         cur = steps[k].child
         lo = steps[k].out_index
-        if lo >= 0 and not jac:
+        if lo >= 0 and (keep or not jac):
             A = out[lo]
             A[0, 0], A[0, 1], A[0, 2], A[0, 3] = r00, r01, r02, t0
             A[1, 0], A[1, 1], A[1, 2], A[1, 3] = r10, r11, r12, t1
