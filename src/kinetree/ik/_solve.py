@@ -1,0 +1,234 @@
+"""``kinetree.ik.solve``: which configuration puts a link at a pose, for any robot, batched over targets.
+
+The problem is set up here (the link's path and its velocity columns, bounds, seeds, the targets
+checked); the iterations run in :mod:`kinetree.ik._kernels` (numba, every target and its seeds in
+compiled code, on the idle cores). Conventions: docs/conventions.md, "Inverse kinematics".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from kinetree._errors import ConfigurationError
+from kinetree.engine._plan import FIXED, FLOATING, PLANAR, plan_steps
+from kinetree.joints import JointType
+
+__all__ = ["IKResult", "solve"]
+
+#: how far a target's rotation may be from orthonormal (‖RᵀR − I‖ max entry) and its last row from (0 0 0 1)
+RIGID_TOL = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class IKResult:
+    """What :func:`solve` found for each target (``batch`` = the targets' batch shape)."""
+
+    #: ``(*batch, nq)`` the configuration (within every joint's limits); the best one found when not converged
+    q: np.ndarray
+    #: ``(*batch,)`` bool: position error ≤ tol_position and (unless position_only) rotation error ≤ tol_rotation
+    converged: np.ndarray
+    #: ``(*batch,)`` ‖p_target − p(q)‖ in metres
+    position_error: np.ndarray
+    #: ``(*batch,)`` the angle of R_target R(q)ᵀ in radians (reported even with position_only)
+    rotation_error: np.ndarray
+    #: ``(*batch,)`` Levenberg–Marquardt iterations, summed over the seeds tried
+    iterations: np.ndarray
+    #: ``(*batch,)`` the seed q came from (0: ``q0`` when given; the seeds are tried in order)
+    seed: np.ndarray
+
+    def __repr__(self) -> str:
+        n = self.converged.size
+        return (f"IKResult({int(self.converged.sum())}/{n} converged, max position error "
+                f"{float(np.max(self.position_error, initial=0.0)):.3g} m, max rotation error "
+                f"{float(np.max(self.rotation_error, initial=0.0)):.3g} rad)")
+
+
+def _columns(robot: Any, steps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The velocity columns that move the link (its path's joints, mimic joints as their leaders),
+    each one's q coordinate and, for a floating joint's rotation, its axis (else −1)."""
+    found: dict[int, tuple[int, int]] = {}
+    for s in steps[steps["motion"] != FIXED]:
+        v, q = int(s["v_start"]), int(s["q_start"])
+        if s["motion"] == FLOATING:
+            for k in range(3):
+                found[v + k], found[v + 3 + k] = (q + k, -1), (q + 3, k)
+        elif s["motion"] == PLANAR:
+            for k in range(3):
+                found[v + k] = (q + k, -1)
+        else:
+            found[v] = (q, -1)
+    cols = np.array(sorted(found), dtype=np.int64)
+    qidx = np.array([found[c][0] for c in cols], dtype=np.int64)
+    rot = np.array([found[c][1] for c in cols], dtype=np.int64)
+    return cols, qidx, rot
+
+
+def _bounds(robot: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(lo, hi, wrap)`` per coordinate: the box (±inf: none; quaternions not boxed), and the angles
+    that wrap: 1 without limits (to (−π, π]), 2 with limits a turn or more apart (a turn back inside)."""
+    lo, hi = np.array(robot.lower_limits, dtype=float), np.array(robot.upper_limits, dtype=float)
+    wrap = np.zeros(robot.nq, dtype=np.int64)
+    for j, c in zip(robot.joints, robot.coordinates):
+        if not j.nq:
+            continue
+        if j.type is JointType.FLOATING:
+            lo[c.start + 3:c.start + 7], hi[c.start + 3:c.start + 7] = -np.inf, np.inf
+        elif j.type in (JointType.CONTINUOUS, JointType.REVOLUTE):
+            if not np.isfinite(lo[c.start]) and not np.isfinite(hi[c.start]):
+                wrap[c.start] = 1  # into (−π, π]
+            elif hi[c.start] - lo[c.start] >= 2 * math.pi:
+                wrap[c.start] = 2  # a turn back inside the limits
+    return lo, hi, wrap
+
+
+def _targets(target: Any, position_only: bool) -> tuple[np.ndarray, tuple[int, ...]]:
+    """``(B, 4, 4)`` float64 targets and their batch shape, or the error naming the bad one."""
+    try:
+        t = np.asarray(target, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ConfigurationError(f"target must be numbers: {e}") from None
+    if position_only:
+        if t.shape[-1:] != (3,):
+            raise ConfigurationError(f"with position_only, target is a position of shape (*batch, 3), got shape "
+                                     f"{t.shape}")
+        batch = t.shape[:-1]
+        T = np.broadcast_to(np.eye(4), batch + (4, 4)).copy()
+        T[..., :3, 3] = t
+    else:
+        if t.shape[-2:] != (4, 4):
+            raise ConfigurationError(f"target is a pose T_root_link of shape (*batch, 4, 4), got shape {t.shape} "
+                                     "(a position (*batch, 3) needs position_only=True)")
+        batch, T = t.shape[:-2], t
+    T = np.ascontiguousarray(T.reshape((-1, 4, 4)))
+    bad = ~np.isfinite(T).all(axis=(1, 2))
+    if bad.any():
+        i = np.unravel_index(int(np.argmax(bad)), batch) if batch else ()
+        raise ConfigurationError(f"target{list(i) if batch else ''} is not finite (nan or inf)")
+    if not position_only:
+        R = T[:, :3, :3]
+        dev = np.abs(np.einsum("bji,bjk->bik", R, R) - np.eye(3)).max(axis=(1, 2))
+        row = np.abs(T[:, 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
+        bad = (dev > RIGID_TOL) | (row > RIGID_TOL) | (np.linalg.det(R) < 0)
+        if bad.any():
+            k = int(np.argmax(bad))
+            i = list(np.unravel_index(k, batch)) if batch else ""
+            why = (f"its last row is {T[k, 3].tolist()}, not (0, 0, 0, 1)" if row[k] > RIGID_TOL else
+                   f"its rotation is not orthonormal (max |RᵀR − I| = {dev[k]:.3g})" if dev[k] > RIGID_TOL else
+                   "its rotation is a reflection (det R < 0)")
+            raise ConfigurationError(f"target{i} is not a rigid transform: {why}; allowed deviation {RIGID_TOL:g}")
+    return T, batch
+
+
+def _weights(weights: Any, position_only: bool) -> np.ndarray:
+    if weights is None:
+        w = np.ones(6)
+    else:
+        try:
+            w = np.asarray(weights, dtype=float).reshape(-1)
+        except (TypeError, ValueError) as e:
+            raise ConfigurationError(f"weights must be numbers: {e}") from None
+        if w.shape == (2,):
+            w = np.repeat(w, 3)
+        if w.shape != (6,) or not np.all(np.isfinite(w)) or np.any(w < 0) or not np.any(w[:3] > 0):
+            raise ConfigurationError(f"weights are 6 non-negative numbers (x y z, then rotation about x y z) or 2 "
+                                     f"(position, rotation), with some position weight > 0; got {weights!r}")
+    if position_only:
+        w = w.copy()
+        w[3:] = 0.0
+    return w
+
+
+def _rng(rng: Any) -> np.random.Generator:
+    if rng is None:
+        return np.random.default_rng(0)
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        return np.random.default_rng(int(rng))
+    if isinstance(rng, np.random.Generator):
+        return rng
+    raise ConfigurationError(f"rng must be None (a fixed seed), an int seed or a numpy.random.Generator, got "
+                             f"{type(rng).__name__}")
+
+
+def _seeds(robot: Any, q0: Any, n_seeds: int, B: int, batch: tuple[int, ...], moving: np.ndarray,
+           lo: np.ndarray, hi: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """``(B, n_seeds, nq)``: seed 0 is q0 (when given), the others random within the limits; the
+    coordinates that do not move the link keep q0 (or the neutral configuration)."""
+    seeds = robot.random_configuration(rng, (B, n_seeds))
+    if q0 is None:
+        base = np.broadcast_to(robot.neutral_configuration(), (B, robot.nq))
+    else:
+        q0 = robot.check_configuration(q0)
+        try:
+            base = np.broadcast_to(q0, batch + (robot.nq,)).reshape(B, robot.nq)
+        except ValueError:
+            raise ConfigurationError(f"q0 of shape {q0.shape} does not broadcast with the targets' batch {batch}: "
+                                     f"give ({robot.nq},) or (*batch, {robot.nq})") from None
+        margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
+        outside = (base < lo - margin) | (base > hi + margin)
+        if outside.any():
+            k = int(np.argmax(outside.any(axis=0)))
+            name = next(j.name for j, c in zip(robot.joints, robot.coordinates) if j.nq and c.start <= k < c.start + j.nq)
+            raise ConfigurationError(f"q0: joint {name!r} = {base[np.argmax(outside[:, k]), k]!r} is outside its "
+                                     f"limits [{lo[k]}, {hi[k]}]")
+        base = np.clip(base, lo, hi)
+        seeds[:, 0] = base
+    fixed = ~moving
+    seeds[:, :, fixed] = base[:, None, fixed]
+    return np.ascontiguousarray(seeds)
+
+
+def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = 8, rng: Any = None,
+          position_only: bool = False, weights: Any = None, tol_position: float = 1e-6,
+          tol_rotation: float = 1e-6, max_iterations: int = 100, threads: int | None = None) -> IKResult:
+    """Configurations that put ``link`` at ``target`` — ``T_root_link (*batch, 4, 4)``, or a position
+    ``(*batch, 3)`` with ``position_only`` — within every joint's limits.
+
+    Levenberg–Marquardt on the pose error (docs/conventions.md, "Inverse kinematics"), from ``q0`` (seed
+    0, when given) then random configurations within the limits (drawn from ``rng``: None is a fixed seed,
+    so a call's result depends only on its arguments) until one converges: position error ≤
+    ``tol_position`` (m) and rotation error ≤ ``tol_rotation`` (rad). Only the joints on the path to
+    ``link`` move; the others keep ``q0`` (or the neutral configuration). ``weights``: 6 (x y z, rx ry rz)
+    or 2 (position, rotation) non-negative weights of the error. Needs numba (``kinetree[fast]``).
+    """
+    from kinetree.engine._engine import compiled_kernels
+    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
+
+    arrays = robot.arrays
+    steps, _, _ = plan_steps(arrays, arrays.link_index(link))
+    cols, qidx, rot = _columns(robot, steps)
+    if not len(cols):
+        raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
+                                 f"{robot.root_link!r}: no configuration moves it")
+    for name, value in (("seeds", seeds), ("max_iterations", max_iterations)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise ConfigurationError(f"{name} must be a positive integer, got {value!r}")
+    for name, value in (("tol_position", tol_position), ("tol_rotation", tol_rotation)):
+        if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
+            raise ConfigurationError(f"{name} must be a positive number, got {value!r}")
+    T, batch = _targets(target, position_only)
+    w = _weights(weights, position_only)
+    lo, hi, wrap = _bounds(robot)
+    moving = np.zeros(robot.nq, dtype=bool)
+    moving[qidx] = True
+    moving[[q + k for q, r in zip(qidx, rot) if r == 0 for k in range(4)]] = True
+    B = len(T)
+    S = _seeds(robot, q0, int(seeds), B, batch, moving, lo, hi, _rng(rng))
+    kernels, _ = compiled_kernels()
+    from kinetree.ik import _kernels as k
+
+    q_out = np.empty((B, robot.nq))
+    info = np.zeros((B, 5))
+    args = (q_out, S, steps, arrays.nv, T, w, lo, hi, wrap, cols, qidx, rot, float(tol_position),
+            float(tol_rotation), int(max_iterations), info)
+    n_chunks = (B + k.CHUNK - 1) // k.CHUNK
+    n_threads = idle_cores(threads or available_cores()) if B >= 2 * k.CHUNK else 1
+    if B:
+        run_claimed(lambda state: k.ik_claim(*args, state), n_chunks, n_threads, kernels)
+    shape = batch
+    return IKResult(q_out.reshape(shape + (robot.nq,)), info[:, 0].astype(bool).reshape(shape),
+                    info[:, 1].reshape(shape), info[:, 2].reshape(shape), info[:, 3].astype(np.int64).reshape(shape),
+                    info[:, 4].astype(np.int64).reshape(shape))
