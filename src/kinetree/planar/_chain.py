@@ -188,6 +188,15 @@ class PlanarChain:
                 J[..., 1, i] = frames[..., i + 1, 1, 0]
         return J
 
+    def ik(self, target: Any, *, within_limits: bool = False) -> np.ndarray:
+        """Every solution branch ``(k, n)`` for the flange at ``target`` — ``(x, y)`` for a chain of two
+        joints (RR, RP, PR, PP), ``(x, y, φ)`` for three (RRR, PRR, RPR, RRP, PPR, PRP, RPP) — angles in
+        (−π, π]; ``(0, n)`` when unreachable (RRR: elbow up and down, two rows). ``within_limits``: only
+        solutions inside ``limits``. Other structures: ``kinetree.ik.solve(chain.robot(), …)``."""
+        from kinetree.planar._ik import planar_ik
+
+        return planar_ik(self, target, within_limits)
+
     def robot(self) -> Robot:
         """The chain as a spatial :class:`Robot` in the plane z = 0 (R ↔ Rz, Tx ↔ Tx; base Tx(x) Ty(y) Rz(φ)).
 
