@@ -169,12 +169,14 @@ def convert(output: str | None, **source: Any) -> None:
 
 def _register() -> None:
     from kinetree.cli._dof import dof
+    from kinetree.cli._ik import ik
     from kinetree.cli._jacobian import jacobian
     from kinetree.cli._spaces import SPACES_COMMANDS
     from kinetree.cli._viewer import render, view
 
     cli.add_command(dof)
     cli.add_command(jacobian)
+    cli.add_command(ik)
     cli.add_command(view)
     cli.add_command(render)
     for command in SPACES_COMMANDS:  # workspace, plot, animate, cspace
