@@ -161,3 +161,22 @@ def test_bad_input_names_the_problem():
     q0[lim] = robot.upper_limits[lim] + 0.5
     with pytest.raises(ConfigurationError, match="outside its limits"):
         ik.solve(robot, T, link, q0=q0)
+
+
+def test_solver_set_up_once_pickles_and_matches_solve():
+    import pickle
+
+    robot = kinetree.load("lecture_chain")
+    link = robot.link_names[-1]
+    T = robot.fk(robot.random_configuration(np.random.default_rng(9), (12,)), link)
+    solver = ik.Solver(robot, link, seeds=4)
+    again = pickle.loads(pickle.dumps(solver))
+    a, b = solver.solve(T), again.solve(T)
+    assert np.array_equal(a.q, b.q)
+    assert np.array_equal(a.q, ik.solve(robot, T, link, seeds=4).q)
+    assert np.array_equal(solver.solve(T[3]).q, a.q[3])  # a target's result does not depend on the batch
+    assert "lecture_chain" in repr(solver) and "converged" in repr(a)
+    with pytest.raises(AttributeError, match="immutable"):
+        solver.seeds = 3
+    with pytest.raises(ConfigurationError, match="threads"):
+        ik.Solver(robot, link, threads=0)

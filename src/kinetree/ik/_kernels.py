@@ -23,7 +23,7 @@ import numpy as np
 from kinetree.engine._kernels import DONE, ERRORS, N_CHUNKS, NEXT, fetch_add, fetch_or
 from kinetree.engine._single import _walk
 
-__all__ = ["CHUNK", "ik_claim", "ik_range"]
+__all__ = ["CHUNK", "first_not_rigid", "ik_claim", "ik_range"]
 
 CHUNK = 4  # targets per claimed chunk (their cost varies: small chunks balance the threads)
 _FM = {"contract"}
@@ -37,11 +37,19 @@ STALL, STALL_ITERATIONS = 1e-2, 10
 
 
 @_inline
-def _log3(M):  # noqa: ANN001, ANN202
-    """The rotation vector of the rotation matrix ``M (3, 3)`` (any angle, π included)."""
-    vx, vy, vz = M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]  # 2 sin θ · axis
+def _m(A, P, r, c):  # noqa: ANN001, ANN202
+    return A[r, 0] * P[c, 0] + A[r, 1] * P[c, 1] + A[r, 2] * P[c, 2]
+
+
+@_inline
+def _log3(A, P):  # noqa: ANN001, ANN202
+    """The rotation vector of ``M = A Pᵀ`` (the rotation parts of two poses; any angle, π included)."""
+    m00, m01, m02 = _m(A, P, 0, 0), _m(A, P, 0, 1), _m(A, P, 0, 2)
+    m10, m11, m12 = _m(A, P, 1, 0), _m(A, P, 1, 1), _m(A, P, 1, 2)
+    m20, m21, m22 = _m(A, P, 2, 0), _m(A, P, 2, 1), _m(A, P, 2, 2)
+    vx, vy, vz = m21 - m12, m02 - m20, m10 - m01  # 2 sin θ · axis
     s = 0.5 * math.sqrt(vx * vx + vy * vy + vz * vz)
-    c = 0.5 * (M[0, 0] + M[1, 1] + M[2, 2] - 1.0)
+    c = 0.5 * (m00 + m11 + m22 - 1.0)
     theta = math.atan2(s, c)
     if theta < 1e-6:
         f = 0.5 * (1.0 + theta * theta / 6.0)
@@ -49,15 +57,13 @@ def _log3(M):  # noqa: ANN001, ANN202
     if theta < math.pi - 1e-6:
         f = theta / (2.0 * math.sin(theta))
         return f * vx, f * vy, f * vz
-    k = 0  # near π: the axis from the symmetric part, (S − cos θ I) / (1 − cos θ) = a aᵀ
-    if M[1, 1] > M[k, k]:
-        k = 1
-    if M[2, 2] > M[k, k]:
-        k = 2
-    d = 1.0 - c
-    a0 = (0.5 * (M[0, k] + M[k, 0]) - (c if k == 0 else 0.0)) / d
-    a1 = (0.5 * (M[1, k] + M[k, 1]) - (c if k == 1 else 0.0)) / d
-    a2 = (0.5 * (M[2, k] + M[k, 2]) - (c if k == 2 else 0.0)) / d
+    d = 1.0 - c  # near π: the axis from the symmetric part, (S − cos θ I) / (1 − cos θ) = a aᵀ, its largest column
+    if m00 >= m11 and m00 >= m22:
+        a0, a1, a2 = (m00 - c) / d, 0.5 * (m10 + m01) / d, 0.5 * (m20 + m02) / d
+    elif m11 >= m22:
+        a0, a1, a2 = 0.5 * (m01 + m10) / d, (m11 - c) / d, 0.5 * (m21 + m12) / d
+    else:
+        a0, a1, a2 = 0.5 * (m02 + m20) / d, 0.5 * (m12 + m21) / d, (m22 - c) / d
     n = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
     a0, a1, a2 = a0 / n, a1 / n, a2 / n
     if a0 * vx + a1 * vy + a2 * vz < 0.0:
@@ -75,12 +81,9 @@ def _evaluate(q, steps, tgt, w, T, J, e, origin):  # noqa: ANN001, ANN202
     if _walk(q, steps, T, True, J, 1, origin, True):
         return -1.0
     P = T[0]
-    M = np.empty((3, 3))
     for r in range(3):
         e[r] = tgt[r, 3] - P[r, 3]
-        for c in range(3):  # R_t Rᵀ
-            M[r, c] = tgt[r, 0] * P[c, 0] + tgt[r, 1] * P[c, 1] + tgt[r, 2] * P[c, 2]
-    e[3], e[4], e[5] = _log3(M)
+    e[3], e[4], e[5] = _log3(tgt, P)
     F = 0.0
     for r in range(6):
         F += 0.5 * w[r] * e[r] * e[r]
@@ -257,15 +260,59 @@ def _lm(q, steps, nv, tgt, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, 
 
 
 @_inline
-def _target(b, q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
-            info, origin):  # noqa: ANN001, ANN202, PLR0913
+def _mix(x):  # noqa: ANN001, ANN202
+    """splitmix64's finaliser (uint64 arithmetic wraps)."""
+    x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return x ^ (x >> np.uint64(31))
+
+
+@_inline
+def _uniform(state):  # noqa: ANN001, ANN202
+    """(a double in [0, 1), the next state) of a splitmix64 stream."""
+    state = state + np.uint64(0x9E3779B97F4A7C15)
+    return float(_mix(state) >> np.uint64(11)) * (1.0 / 9007199254740992.0), state
+
+
+@_inline
+def _draw(q, b, s, tbits, seeding):  # noqa: ANN001, ANN202
+    """Seed ``s`` of target b into ``q``: q0 for s = 0 when given; else uniform within the sampling ranges
+    (quaternions uniform on SO(3)), from a stream keyed by the target's own bits, the seed index and the
+    user's key: a target gets the same seeds whatever batch it is in. Coordinates that do not move the
+    link keep the base (q0 or the neutral configuration)."""
+    base, lo_s, hi_s, moving, quats, first, key = seeding
+    row = base[b if base.shape[0] > 1 else 0]
+    for j in range(q.shape[0]):
+        q[j] = row[j]
+    if s == 0 and first:
+        return
+    h = key
+    for k in range(16):
+        h = _mix(h ^ tbits[b, k])
+    state = _mix(h ^ np.uint64(s + 1))
+    for j in range(q.shape[0]):
+        if moving[j]:
+            u, state = _uniform(state)
+            q[j] = lo_s[j] * (1.0 - u) + hi_s[j] * u
+    for k in range(quats.shape[0]):  # Shoemake's uniform quaternion
+        j = quats[k]
+        u1, state = _uniform(state)
+        u2, state = _uniform(state)
+        u3, state = _uniform(state)
+        a, c = math.sqrt(1.0 - u1), math.sqrt(u1)
+        q[j], q[j + 1] = a * math.sin(_TWO_PI * u2), a * math.cos(_TWO_PI * u2)
+        q[j + 2], q[j + 3] = c * math.sin(_TWO_PI * u3), c * math.cos(_TWO_PI * u3)
+
+
+@_inline
+def _target(b, q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p,
+            tol_r, max_it, info, origin):  # noqa: ANN001, ANN202, PLR0913
     """Target b: its seeds in order until one converges, else the one of least cost. ``info[b]`` =
     (converged, position error, rotation error, iterations, seed)."""
     best, total = np.inf, 0
     q = np.empty(q_out.shape[1])
-    for s in range(seeds.shape[1]):
-        for j in range(q.shape[0]):
-            q[j] = seeds[b, s, j]
+    for s in range(n_seeds):
+        _draw(q, b, s, tbits, seeding)
         ok, F, pe, re, it = _lm(q, steps, nv, tgts[b], w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
                                 origin)
         total += it
@@ -280,19 +327,19 @@ def _target(b, q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_a
 
 
 @_jit
-def ik_range(q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
+def ik_range(q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
              c0, c1):  # noqa: ANN001, ANN201, PLR0913
     """Targets of chunks ``c0 … c1 − 1`` (``CHUNK`` each)."""
     origin = np.zeros(3)
     B = tgts.shape[0]
     for b in range(min(c0 * CHUNK, B), min(c1 * CHUNK, B)):
-        _target(b, q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
+        _target(b, q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
                 origin)
     return 0
 
 
 @_jit
-def ik_claim(q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
+def ik_claim(q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
              state):  # noqa: ANN001, ANN201, PLR0913
     """As :func:`ik_range`, chunks claimed from a shared state (:func:`kinetree.engine._kernels.fk_claim`)."""
     n_chunks = state[N_CHUNKS]
@@ -300,8 +347,34 @@ def ik_claim(q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axi
         c = fetch_add(state, NEXT, 1)
         if c >= n_chunks:
             return 0
-        err = ik_range(q_out, seeds, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
+        err = ik_range(q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
                        info, c, c + 1)
         if err:
             fetch_or(state, ERRORS, err)
         fetch_add(state, DONE, 1)
+
+
+@_jit
+def first_not_rigid(T, tol, rotation):  # noqa: ANN001, ANN201
+    """The index of the first of ``T (B, 4, 4)`` that is not finite, or (``rotation``) not a rigid transform
+    within ``tol`` (|RᵀR − I|, the last row (0 0 0 1), det R > 0); −1 when all are."""
+    for b in range(T.shape[0]):
+        A = T[b]
+        for r in range(4):
+            for c in range(4):
+                if not math.isfinite(A[r, c]):
+                    return b
+        if not rotation:
+            continue
+        if abs(A[3, 0]) > tol or abs(A[3, 1]) > tol or abs(A[3, 2]) > tol or abs(A[3, 3] - 1.0) > tol:
+            return b
+        for i in range(3):
+            for j in range(3):
+                s = A[0, i] * A[0, j] + A[1, i] * A[1, j] + A[2, i] * A[2, j]
+                if abs(s - (1.0 if i == j else 0.0)) > tol:
+                    return b
+        det = (A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1]) - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
+               + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]))
+        if det <= 0.0:
+            return b
+    return -1

@@ -17,7 +17,7 @@ from kinetree._errors import ConfigurationError
 from kinetree.engine._plan import FIXED, FLOATING, PLANAR, plan_steps
 from kinetree.joints import JointType
 
-__all__ = ["IKResult", "solve"]
+__all__ = ["IKResult", "Solver", "solve"]
 
 #: how far a target's rotation may be from orthonormal (‖RᵀR − I‖ max entry) and its last row from (0 0 0 1)
 RIGID_TOL = 1e-6
@@ -103,23 +103,21 @@ def _targets(target: Any, position_only: bool) -> tuple[np.ndarray, tuple[int, .
             raise ConfigurationError(f"target is a pose T_root_link of shape (*batch, 4, 4), got shape {t.shape} "
                                      "(a position (*batch, 3) needs position_only=True)")
         batch, T = t.shape[:-2], t
-    T = np.ascontiguousarray(T.reshape((-1, 4, 4)))
-    bad = ~np.isfinite(T).all(axis=(1, 2))
-    if bad.any():
-        i = np.unravel_index(int(np.argmax(bad)), batch) if batch else ()
-        raise ConfigurationError(f"target{list(i) if batch else ''} is not finite (nan or inf)")
-    if not position_only:
-        R = T[:, :3, :3]
-        dev = np.abs(np.einsum("bji,bjk->bik", R, R) - np.eye(3)).max(axis=(1, 2))
-        row = np.abs(T[:, 3, :] - (0.0, 0.0, 0.0, 1.0)).max(axis=1)
-        bad = (dev > RIGID_TOL) | (row > RIGID_TOL) | (np.linalg.det(R) < 0)
-        if bad.any():
-            k = int(np.argmax(bad))
-            i = list(np.unravel_index(k, batch)) if batch else ""
-            why = (f"its last row is {T[k, 3].tolist()}, not (0, 0, 0, 1)" if row[k] > RIGID_TOL else
-                   f"its rotation is not orthonormal (max |RᵀR − I| = {dev[k]:.3g})" if dev[k] > RIGID_TOL else
-                   "its rotation is a reflection (det R < 0)")
-            raise ConfigurationError(f"target{i} is not a rigid transform: {why}; allowed deviation {RIGID_TOL:g}")
+    T = np.ascontiguousarray(T.reshape((-1, 4, 4)), dtype=np.float64)
+    from kinetree.ik._kernels import first_not_rigid
+
+    k = first_not_rigid(T, RIGID_TOL, not position_only)  # (compiled: a single target costs a µs, not 30)
+    if k >= 0:
+        i = list(np.unravel_index(k, batch)) if batch else ""
+        if not np.isfinite(T[k]).all():
+            raise ConfigurationError(f"target{i} is not finite (nan or inf)")
+        R = T[k, :3, :3]
+        dev = float(np.abs(R.T @ R - np.eye(3)).max())
+        row = float(np.abs(T[k, 3] - (0.0, 0.0, 0.0, 1.0)).max())
+        why = (f"its last row is {T[k, 3].tolist()}, not (0, 0, 0, 1)" if row > RIGID_TOL else
+               f"its rotation is not orthonormal (max |RᵀR − I| = {dev:.3g})" if dev > RIGID_TOL else
+               "its rotation is a reflection (det R < 0)")
+        raise ConfigurationError(f"target{i} is not a rigid transform: {why}; allowed deviation {RIGID_TOL:g}")
     return T, batch
 
 
@@ -142,43 +140,132 @@ def _weights(weights: Any, position_only: bool) -> np.ndarray:
     return w
 
 
-def _rng(rng: Any) -> np.random.Generator:
+def _key(rng: Any) -> np.uint64:
+    """The key of the seeds' streams: None → 0, an int → itself, a Generator → one draw from it."""
     if rng is None:
-        return np.random.default_rng(0)
+        return np.uint64(0)
     if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
-        return np.random.default_rng(int(rng))
+        return np.uint64(int(rng) % 2**64)
     if isinstance(rng, np.random.Generator):
-        return rng
-    raise ConfigurationError(f"rng must be None (a fixed seed), an int seed or a numpy.random.Generator, got "
+        return np.uint64(int(rng.integers(0, 2**63)))
+    raise ConfigurationError(f"rng must be None (a fixed key), an int or a numpy.random.Generator, got "
                              f"{type(rng).__name__}")
 
 
-def _seeds(robot: Any, q0: Any, n_seeds: int, B: int, batch: tuple[int, ...], moving: np.ndarray,
-           lo: np.ndarray, hi: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """``(B, n_seeds, nq)``: seed 0 is q0 (when given), the others random within the limits; the
-    coordinates that do not move the link keep q0 (or the neutral configuration)."""
-    seeds = robot.random_configuration(rng, (B, n_seeds))
+def _base(robot: Any, q0: Any, B: int, batch: tuple[int, ...], setup: dict) -> np.ndarray:
+    """``(B or 1, nq)``: q0 (checked against the limits, to 1e-9) or the neutral configuration: seed 0 when
+    q0 is given, and the value of every coordinate that does not move the link."""
     if q0 is None:
-        base = np.broadcast_to(robot.neutral_configuration(), (B, robot.nq))
-    else:
-        q0 = robot.check_configuration(q0)
-        try:
-            base = np.broadcast_to(q0, batch + (robot.nq,)).reshape(B, robot.nq)
-        except ValueError:
-            raise ConfigurationError(f"q0 of shape {q0.shape} does not broadcast with the targets' batch {batch}: "
-                                     f"give ({robot.nq},) or (*batch, {robot.nq})") from None
-        margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
-        outside = (base < lo - margin) | (base > hi + margin)
-        if outside.any():
-            k = int(np.argmax(outside.any(axis=0)))
-            name = next(j.name for j, c in zip(robot.joints, robot.coordinates) if j.nq and c.start <= k < c.start + j.nq)
-            raise ConfigurationError(f"q0: joint {name!r} = {base[np.argmax(outside[:, k]), k]!r} is outside its "
-                                     f"limits [{lo[k]}, {hi[k]}]")
-        base = np.clip(base, lo, hi)
-        seeds[:, 0] = base
-    fixed = ~moving
-    seeds[:, :, fixed] = base[:, None, fixed]
-    return np.ascontiguousarray(seeds)
+        return setup["neutral"][None]
+    lo, hi = setup["lo"], setup["hi"]
+    q0 = robot.check_configuration(q0)
+    try:
+        base = np.broadcast_to(q0, batch + (robot.nq,)).reshape(-1, robot.nq)
+    except ValueError:
+        raise ConfigurationError(f"q0 of shape {q0.shape} does not broadcast with the targets' batch {batch}: "
+                                 f"give ({robot.nq},) or (*batch, {robot.nq})") from None
+    margin = 1e-9 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
+    outside = (base < lo - margin) | (base > hi + margin)
+    if outside.any():
+        k = int(np.argmax(outside.any(axis=0)))
+        name = next(j.name for j, c in zip(robot.joints, robot.coordinates) if j.nq and c.start <= k < c.start + j.nq)
+        raise ConfigurationError(f"q0: joint {name!r} = {base[np.argmax(outside[:, k]), k]!r} is outside its "
+                                 f"limits [{lo[k]}, {hi[k]}]")
+    return np.ascontiguousarray(np.clip(base, lo, hi))
+
+
+def _setup(robot: Any, lo: np.ndarray, hi: np.ndarray, moving: np.ndarray) -> dict:
+    """What drawing seeds needs: the sampling ranges, the coordinates drawn uniformly (moving, not a
+    quaternion), the moving quaternions' starts, the limits and the neutral configuration."""
+    quats = np.array([c.start + 3 for j, c in zip(robot.joints, robot.coordinates)
+                      if j.nq and j.type is JointType.FLOATING and moving[c.start + 3]], dtype=np.int64)
+    draw = moving.copy()
+    for k in quats:
+        draw[k:k + 4] = False
+    lo_s, hi_s = robot.sampling_ranges()
+    return {"sampling": (np.ascontiguousarray(lo_s), np.ascontiguousarray(hi_s)), "moving_draw": draw,
+            "quaternions": quats, "lo": lo, "hi": hi, "neutral": robot.neutral_configuration()}
+
+
+class Solver:
+    """The IK of one robot's link, set up once (the link's path and its columns, the bounds, the options)
+    and compiled on first use: ``Solver(robot, link, …).solve(target, q0=None, rng=None)``. Immutable and
+    picklable; a result depends only on the solver and the call's arguments. See :func:`solve`."""
+
+    def __init__(self, robot: Any, link: str, *, seeds: int = 8, position_only: bool = False, weights: Any = None,
+                 tol_position: float = 1e-6, tol_rotation: float = 1e-6, max_iterations: int = 100,
+                 threads: int | None = None) -> None:
+        from kinetree.engine._engine import compiled_kernels
+
+        arrays = robot.arrays
+        steps, _, _ = plan_steps(arrays, arrays.link_index(link))
+        cols, qidx, rot = _columns(robot, steps)
+        if not len(cols):
+            raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
+                                     f"{robot.root_link!r}: no configuration moves it")
+        for name, value in (("seeds", seeds), ("max_iterations", max_iterations)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ConfigurationError(f"{name} must be a positive integer, got {value!r}")
+        for name, value in (("tol_position", tol_position), ("tol_rotation", tol_rotation)):
+            if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
+                raise ConfigurationError(f"{name} must be a positive number, got {value!r}")
+        if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+            raise ConfigurationError(f"threads must be a positive integer or None (every core), got {threads!r}")
+        lo, hi, wrap = _bounds(robot)
+        moving = np.zeros(robot.nq, dtype=bool)
+        moving[qidx] = True
+        moving[[q + k for q, r in zip(qidx, rot) if r == 0 for k in range(4)]] = True
+        compiled_kernels()  # numba, or the error naming the extra
+        vars(self).update(robot=robot, link=link, seeds=int(seeds), position_only=bool(position_only),
+                          weights=weights, tol_position=float(tol_position), tol_rotation=float(tol_rotation),
+                          max_iterations=int(max_iterations), threads=threads, _steps=steps, _cols=cols, _qidx=qidx,
+                          _rot=rot, _lo=lo, _hi=hi, _wrap=wrap, _moving=moving, _w=_weights(weights, position_only),
+                          _setup=_setup(robot, lo, hi, moving))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Solver is immutable: cannot set {name!r}; make another one")
+
+    def __reduce__(self) -> tuple:
+        return (_rebuild, (self.robot, self.link, dict(seeds=self.seeds, position_only=self.position_only,
+                                                         weights=self.weights, tol_position=self.tol_position,
+                                                         tol_rotation=self.tol_rotation,
+                                                         max_iterations=self.max_iterations, threads=self.threads)))
+
+    def __repr__(self) -> str:
+        return (f"Solver({self.robot.name!r}, {self.link!r}, seeds={self.seeds}, position_only={self.position_only}, "
+                f"tol=({self.tol_position:g} m, {self.tol_rotation:g} rad), joints moving={int(self._moving.sum())})")
+
+    def solve(self, target: Any, *, q0: Any = None, rng: Any = None) -> IKResult:
+        """Configurations for ``target`` (``(*batch, 4, 4)``, or ``(*batch, 3)`` for a position-only solver),
+        from ``q0`` then seeds keyed by each target and ``rng``; see :func:`solve`."""
+        from kinetree.engine._engine import compiled_kernels
+        from kinetree.engine._threads import available_cores, idle_cores, run_claimed
+        from kinetree.ik import _kernels as k
+
+        robot = self.robot
+        T, batch = _targets(target, self.position_only)
+        B = len(T)
+        st = self._setup
+        seeding = (_base(robot, q0, B, batch, st), st["sampling"][0], st["sampling"][1], st["moving_draw"],
+                   st["quaternions"], q0 is not None, _key(rng))
+        q_out = np.empty((B, robot.nq))
+        info = np.zeros((B, 5))
+        args = (q_out, self.seeds, T.reshape(B, 16).view(np.uint64), seeding, self._steps, robot.arrays.nv, T, self._w, self._lo, self._hi, self._wrap, self._cols,
+                self._qidx, self._rot, self.tol_position, self.tol_rotation, self.max_iterations, info)
+        if B:
+            n_chunks = (B + k.CHUNK - 1) // k.CHUNK
+            if n_chunks == 1:
+                k.ik_range(*args, 0, 1)
+            else:
+                n_threads = idle_cores(self.threads or available_cores())
+                run_claimed(lambda state: k.ik_claim(*args, state), n_chunks, n_threads, compiled_kernels()[0])
+        return IKResult(q_out.reshape(batch + (robot.nq,)), info[:, 0].astype(bool).reshape(batch),
+                        info[:, 1].reshape(batch), info[:, 2].reshape(batch),
+                        info[:, 3].astype(np.int64).reshape(batch), info[:, 4].astype(np.int64).reshape(batch))
+
+
+def _rebuild(robot: Any, link: str, options: dict) -> Solver:
+    return Solver(robot, link, **options)
 
 
 def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = 8, rng: Any = None,
@@ -188,47 +275,14 @@ def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = 8,
     ``(*batch, 3)`` with ``position_only`` — within every joint's limits.
 
     Levenberg–Marquardt on the pose error (docs/conventions.md, "Inverse kinematics"), from ``q0`` (seed
-    0, when given) then random configurations within the limits (drawn from ``rng``: None is a fixed seed,
-    so a call's result depends only on its arguments) until one converges: position error ≤
+    0, when given) then random configurations within the limits until one converges; a target's seeds come
+    from a stream keyed by the target itself and ``rng`` (None: key 0; an int: that key; a Generator: one
+    draw), so its result depends on nothing else — not the other targets of the batch, nor the threads: position error ≤
     ``tol_position`` (m) and rotation error ≤ ``tol_rotation`` (rad). Only the joints on the path to
     ``link`` move; the others keep ``q0`` (or the neutral configuration). ``weights``: 6 (x y z, rx ry rz)
-    or 2 (position, rotation) non-negative weights of the error. Needs numba (``kinetree[fast]``).
+    or 2 (position, rotation) non-negative weights of the error. Needs numba (``kinetree[fast]``). In a
+    loop over targets, make a :class:`Solver` once and call its ``solve``.
     """
-    from kinetree.engine._engine import compiled_kernels
-    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
-
-    arrays = robot.arrays
-    steps, _, _ = plan_steps(arrays, arrays.link_index(link))
-    cols, qidx, rot = _columns(robot, steps)
-    if not len(cols):
-        raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
-                                 f"{robot.root_link!r}: no configuration moves it")
-    for name, value in (("seeds", seeds), ("max_iterations", max_iterations)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise ConfigurationError(f"{name} must be a positive integer, got {value!r}")
-    for name, value in (("tol_position", tol_position), ("tol_rotation", tol_rotation)):
-        if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
-            raise ConfigurationError(f"{name} must be a positive number, got {value!r}")
-    T, batch = _targets(target, position_only)
-    w = _weights(weights, position_only)
-    lo, hi, wrap = _bounds(robot)
-    moving = np.zeros(robot.nq, dtype=bool)
-    moving[qidx] = True
-    moving[[q + k for q, r in zip(qidx, rot) if r == 0 for k in range(4)]] = True
-    B = len(T)
-    S = _seeds(robot, q0, int(seeds), B, batch, moving, lo, hi, _rng(rng))
-    kernels, _ = compiled_kernels()
-    from kinetree.ik import _kernels as k
-
-    q_out = np.empty((B, robot.nq))
-    info = np.zeros((B, 5))
-    args = (q_out, S, steps, arrays.nv, T, w, lo, hi, wrap, cols, qidx, rot, float(tol_position),
-            float(tol_rotation), int(max_iterations), info)
-    n_chunks = (B + k.CHUNK - 1) // k.CHUNK
-    n_threads = idle_cores(threads or available_cores()) if B >= 2 * k.CHUNK else 1
-    if B:
-        run_claimed(lambda state: k.ik_claim(*args, state), n_chunks, n_threads, kernels)
-    shape = batch
-    return IKResult(q_out.reshape(shape + (robot.nq,)), info[:, 0].astype(bool).reshape(shape),
-                    info[:, 1].reshape(shape), info[:, 2].reshape(shape), info[:, 3].astype(np.int64).reshape(shape),
-                    info[:, 4].astype(np.int64).reshape(shape))
+    return Solver(robot, link, seeds=seeds, position_only=position_only, weights=weights, tol_position=tol_position,
+                  tol_rotation=tol_rotation, max_iterations=max_iterations, threads=threads).solve(target, q0=q0,
+                                                                                                 rng=rng)
