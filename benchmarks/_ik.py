@@ -57,18 +57,25 @@ def ik_rows(name, path, robot, link, n, quick, rows, notes):  # noqa: ANN001, C9
     rng = np.random.default_rng(11)
     T = robot.fk(robot.random_configuration(rng, (n,)), link)
     base = robot.neutral_configuration()
-    ik.solve(robot, T[:8], link)  # compile
+    solver = ik.Solver(robot, link)  # seeds=8
+    solver.solve(T[:8])  # compile
+    solver.solve(T[0])
     t = time.perf_counter()
-    r = ik.solve(robot, T, link)
+    r = solver.solve(T)
     batch = (time.perf_counter() - t) / n
     ok, inside = _errors(robot, link, r.q, T)
     assert np.array_equal(ok, r.converged) or np.mean(ok == r.converged) > 0.999, "converged flag disagrees with FK"
-    rows.append((name, "kinetree ik.solve, batched (8 seeds)", n, 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
+    rows.append((name, "kinetree Solver.solve, batched (8 seeds)", n, 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
                  batch * 1e6, float("nan"), "per target: batch time / N"))
-    res, times = _timed(lambda x: ik.solve(robot, x, link), T[: min(n, 200)])
+    res, times = _timed(solver.solve, T[: min(n, 200)])
     q = np.array([x.q for x in res])
     ok1, in1 = _errors(robot, link, q, T[: len(q)])
-    _row(rows, name, "kinetree ik.solve, one call per target", ok1, in1, times)
+    _row(rows, name, "kinetree Solver.solve, one call per target", ok1, in1, times, "the Solver made once")
+    t = time.perf_counter()
+    for x in T[:20]:
+        ik.solve(robot, x, link)
+    notes.append(f"{name}: ik.solve(robot, target, link) for one target, setting the problem up each call: "
+                 f"{(time.perf_counter() - t) / 20 * 1e6:.0f} µs per call (a Solver made once saves the set-up)")
     m = min(n, 50 if quick else 200)
     for solver, make in (("Pinocchio DLS loop (CLIK example)", _pinocchio), ("RTB ETS.ik_LM (C++, tol=1e-14)", _rtb_cpp),
                          ("RTB ETS.ikine_LM (Python)", _rtb_py), ("ikpy inverse_kinematics_frame", _ikpy),

@@ -24,7 +24,7 @@ sys.path[:0] = [str(ROOT / "src"), str(ROOT)]
 import numpy as np  # noqa: E402
 
 import kinetree  # noqa: E402
-from benchmarks import _loaded, _peers  # noqa: E402
+from benchmarks import _ik, _loaded, _peers  # noqa: E402
 
 ROBOTS = {"Panda": ("panda_description/urdf/panda.urdf", "panda_hand"),
           "UR5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
@@ -262,24 +262,50 @@ def main(argv=None) -> int:
     ap.add_argument("--no-cold", action="store_true", help="skip the fresh-process timings")
     ap.add_argument("--no-loaded", action="store_true", help="skip the rows measured with every core busy")
     ap.add_argument("--only-loaded", action="store_true", help="only the Panda rows measured under load")
+    ap.add_argument("--no-ik", action="store_true", help="skip the IK table")
+    ap.add_argument("--only-ik", action="store_true", help="only the IK table")
     args = ap.parse_args(argv)
-    rows, notes = [], []
+    rows, notes, ik = [], [], []
     if args.only_loaded:
         robot = kinetree.load(corpus_path(ROBOTS["Panda"][0]))
         to_pin, _, _, pin_one = _peers.pinocchio(corpus_path(ROBOTS["Panda"][0]), robot, ROBOTS["Panda"][1])
         _loaded.loaded_rows("Panda", robot, ROBOTS["Panda"][1], pin_one, to_pin, args.quick, interleave, rows, notes)
         args.no_cold = True
-    for name in [] if args.only_loaded else args.robots.split(","):
+    for name in [] if args.only_loaded or args.only_ik else args.robots.split(","):
         cid, link = ROBOTS[name]
         bench_robot(name, cid, link, args.quick, rows, notes, loaded=name == "Panda" and not args.no_loaded)
-    colds = [] if args.no_cold else cold(args.quick)
-    text = report(rows, notes, colds, args.quick)
+    if not args.no_ik and not args.only_loaded:
+        ik_cases(args.quick, ik, notes)
+    colds = [] if args.no_cold or args.only_ik else cold(args.quick)
+    text = report(rows, notes, colds, args.quick, ik)
     Path(args.out).write_text(text)
     print(text)
     return 0
 
 
-def report(rows, notes, colds, quick) -> str:
+def ik_cases(quick, ik, notes) -> None:
+    """The IK table: Panda and UR5 full poses, a 5-link planar chain (x, y, φ), Talos' left arm (with its two
+    torso joints, from the base), the same targets for every solver (benchmarks/_ik.py)."""
+    import tempfile
+
+    from kinetree.io.urdf import write_urdf
+    from kinetree.planar import PlanarChain
+
+    n = 100 if quick else 1000
+    for name in ("Panda", "UR5", "Talos"):
+        cid, link = ROBOTS[name]
+        path = corpus_path(cid)
+        _ik.ik_rows(name if name != "Talos" else "Talos arm + torso", path, kinetree.load(path), link, n, quick, ik,
+                    notes)
+    chain = PlanarChain.from_structure("RRRRR", [0.4, 0.35, 0.3, 0.25, 0.2], name="planar_5r")
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "planar_5r.urdf"
+        robot = chain.robot()
+        write_urdf(robot, path)
+        _ik.ik_rows("planar 5R (x, y, φ)", path, kinetree.load(path), robot.link_names[-1], n, quick, ik, notes)
+
+
+def report(rows, notes, colds, quick, ik=()) -> str:
     lines = ["# kinetree benchmarks", "", f"Machine: {machine()}.", "",
              f"`python benchmarks/run.py{' --quick' if quick else ''}`, {time.strftime('%Y-%m-%d %H:%M')}. "
              "Medians; per-configuration times for batches; ratio = peer / kinetree (> 1: kinetree faster). "
@@ -287,6 +313,11 @@ def report(rows, notes, colds, quick) -> str:
              "| robot | measure | kinetree | peer | peer time | ratio |", "|---|---|---|---|---|---|"]
     for robot, what, kt, peer_t, peer in rows:
         lines.append(f"| {robot} | {what} | {fmt(kt)} | {peer} | {fmt(peer_t)} | {peer_t / kt:.2f}× |")
+    if ik:
+        lines += ["", "## Inverse kinematics", "", "Targets: poses of random in-limit configurations, the same for "
+                  "every solver; success: position and rotation error ≤ 1e-6 (m, rad) by kinetree's FK at the "
+                  "returned q; per-target times one call per target unless the row says batched (2 threads).",
+                  ""] + _ik.ik_table(ik)
     if colds:
         lines += ["", "| fresh process | wall time (median) |", "|---|---|"]
         lines += [f"| {label} | {fmt(s)} |" for label, s in colds]
