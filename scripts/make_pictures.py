@@ -38,13 +38,49 @@ def kinetree(argv: list[str]) -> None:
             raise
 
 
+def ik_picture(path: Path) -> None:
+    """The planar 3R arm's two closed-form branches (``PlanarChain.ik``) for one target, and what the
+    numeric solver (``kinetree.ik.solve``) finds from the stretched-out arm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from kinetree import ik
+    from kinetree.planar import PlanarChain, se2_to_se3
+    from kinetree.viz._robot import draw_planar_robot
+
+    chain = PlanarChain.from_structure("RRR", [1.0, 0.8, 0.5], name="planar_3r")
+    robot = chain.robot()
+    target = np.array([1.1, 0.9, 0.6])  # x, y, φ
+    branches = chain.ik(target)
+    numeric = ik.solve(robot, se2_to_se3(chain.fk(branches[0]).T_base_flange), robot.link_names[-1],
+                       q0=np.zeros(3))
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 4.6))
+    names = ["closed form: elbow down", "closed form: elbow up",
+             f"ik.solve from q0 = 0: {numeric.iterations} iterations"]
+    for ax, q, name in zip(axes, [branches[0], branches[1], numeric.q], names):
+        draw_planar_robot(robot, q, ax=ax, frames=False, labels=False,
+                          title=f"{name}\nq = ({', '.join(f'{v:.3f}' for v in q)})")
+        ax.plot(*target[:2], marker="x", ms=14, mew=3, color="crimson", zorder=7)
+        ax.annotate("", xy=target[:2] + 0.35 * np.array([np.cos(target[2]), np.sin(target[2])]), xytext=target[:2],
+                    arrowprops={"arrowstyle": "-|>", "color": "crimson", "lw": 2}, zorder=7)
+        ax.set_xlim(-0.4, 2.2)
+        ax.set_ylim(-0.6, 1.9)
+    fig.suptitle("Inverse kinematics of the planar 3R arm: target (x, y, φ) = (1.1, 0.9, 0.6)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
 def run() -> None:
-    """Write every picture of :data:`COMMANDS` into docs/images/."""
+    """Write every picture of :data:`COMMANDS` into docs/images/, then the IK picture."""
     IMAGES.mkdir(parents=True, exist_ok=True)
     for argv in COMMANDS:
         argv = [str(IMAGES / a) if a.endswith(".png") else a for a in argv]
         print("kinetree", " ".join(f"'{a}'" if " " in a else a for a in argv), file=sys.stderr)
         kinetree(argv)
+    ik_picture(IMAGES / "ik_planar_3r.png")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._plan import FIXED, FLOATING, PLANAR, plan_steps
+from kinetree.engine._plan import FIXED, FLOATING, PLANAR
 from kinetree.joints import JointType
 
 __all__ = ["IKResult", "Solver", "solve"]
@@ -195,10 +195,12 @@ class Solver:
     def __init__(self, robot: Any, link: str, *, seeds: int = 8, position_only: bool = False, weights: Any = None,
                  tol_position: float = 1e-6, tol_rotation: float = 1e-6, max_iterations: int = 100,
                  threads: int | None = None) -> None:
+        from kinetree.engine._dispatch import default_engine
         from kinetree.engine._engine import compiled_kernels
 
         arrays = robot.arrays
-        steps, _, _ = plan_steps(arrays, arrays.link_index(link))
+        arrays.link_index(link)  # (the error listing the links)
+        steps = default_engine(robot, link)._steps  # the link's FK plan, as robot.fk(q, link) runs it
         cols, qidx, rot = _columns(robot, steps)
         if not len(cols):
             raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
