@@ -14,7 +14,6 @@ import time
 
 import numpy as np
 
-import kinetree
 from kinetree import ik
 from kinetree.spatial import so3_log
 

@@ -11,12 +11,12 @@ import pytest
 import kinetree
 from kinetree import ConfigurationError
 from kinetree.fk import JacobianFrame
-from kinetree.joints import Joint, JointType, Mimic
 from kinetree.model import Robot
 
 
 from tests.conftest import CORPUS, corpus_id
-from tests.engine.test_compiled import TOL, T, _random_q
+from tests.engine.test_compiled import TOL, _random_q
+from tests.engine.test_generated import _robot_general_axes_and_mimic
 
 pytest.importorskip("numba")
 FRAMES = ("world", "local", "local_world_aligned")
@@ -24,20 +24,8 @@ FRAMES = ("world", "local", "local_world_aligned")
 
 def _generatable_tree() -> Robot:
     """Every joint type the generator takes (general and aligned axes, signed-permutation origins) and
-    mimic joints, on a tree."""
-    joints = [
-        Joint("r_gen", JointType.REVOLUTE, "base", "l1", T((0.1, 0.2, 0.3), (1.0, -0.5, 2.0)), axis=(1.0, 2.0, -0.5)),
-        Joint("p_gen", JointType.PRISMATIC, "l1", "l2", T((0, 0, 0.3), (0, np.pi / 2, 0)), axis=(0.0, 1.0, 1.0)),
-        Joint("r_neg", JointType.CONTINUOUS, "l2", "l3", T((0.2, 0, 0), (np.pi / 2, 0, -np.pi / 2)), axis=(0, -1, 0)),
-        Joint("p_x", JointType.PRISMATIC, "l3", "l4", axis=(-1, 0, 0)),
-        Joint("fix", JointType.FIXED, "l4", "l5", T((0.1, 0.1, 0.1), (0.1, 0.2, 0.3))),
-        Joint("mim", JointType.REVOLUTE, "l5", "l6", T((0, 0, 0.1), (0, 0, np.pi)), axis=(1, 0, 0),
-              mimic=Mimic("r_neg", -1.5, 0.25)),
-        Joint("mim2", JointType.PRISMATIC, "l3", "l7", axis=(0, 0, 1), mimic=Mimic("p_x", 2.0, -0.1)),
-        Joint("mim3", JointType.REVOLUTE, "l7", "l8", T((0.3, 0, 0), (0, 0, 0)), axis=(0, 1, 0),
-              mimic=Mimic("r_gen", 0.5, 0.0)),
-    ]
-    return Robot.from_joints("generatable", ["base"] + [f"l{i}" for i in range(1, 9)], joints)
+    mimic joints, on a tree (links base, l1 … l8)."""
+    return _robot_general_axes_and_mimic()
 
 
 def _cases():

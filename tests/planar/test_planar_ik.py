@@ -3,7 +3,6 @@ it covers, the branch count, unreachable targets, limits, and the numeric solver
 
 from __future__ import annotations
 
-import itertools
 
 import numpy as np
 import pytest

@@ -214,17 +214,7 @@ def _source(steps: np.ndarray, nq: int, all_links: bool, root_pos: int, cache: b
           "    B, nq = q.shape",
           "    qbits = q.reshape(-1).view(np.int64)",
           f"    buf = np.empty({(nq + nres) * CHUNK})  # q transposed, then the poses: one base, constant offsets",
-          "    for ch in range(c0, c1):",
-          "        b0 = ch * CHUNK",
-          "        n = min(CHUNK, B - b0)",
-          "        top = 0",
-          "        for j in range(b0 * nq, (b0 + n) * nq):",
-          "            top = max(top, qbits[j] & 0x7FF0000000000000)",
-          "        if top == 0x7FF0000000000000:",
-          "            return 1",
-          "        for i in range(n):",
-          "            for j in range(nq):",
-          "                buf[j * CHUNK + i] = q[b0 + i, j]",
+          *CHUNK_PROLOGUE,
           "        big = 0"]
     L += [f"        big += _part{n}(buf, n)" for n in range(len(parts))]
     L += ["        if big:", "            return 2  # an angle beyond the polynomial's range: the generic kernels"]
@@ -238,18 +228,39 @@ def _source(steps: np.ndarray, nq: int, all_links: bool, root_pos: int, cache: b
         L.append(f"            out[b, {lo}, 3, 2] = 0.0")
         L.append(f"            out[b, {lo}, 3, 3] = 1.0")
     L += ["    return 0", "", "",
-          jit,
-          "def claim(q, out, state):  # chunks claimed from a shared state, as kinetree.engine._kernels.fk_claim",
-          "    n_chunks = state[2]",
-          "    while True:",
-          "        c = fetch_add(state, 0, 1)",
-          "        if c >= n_chunks:",
-          "            return 0",
-          "        err = run(q, out, c, c + 1)",
-          "        if err:",
-          "            fetch_or(state, 3, err)",
-          "        fetch_add(state, 1, 1)", ""]
+          jit, *claim_source("q, out")]
     return "\n".join(L)
+
+
+#: generated lines of ``run(q, …, c0, c1)`` opening each chunk: its rows, a non-finite q (returns 1), q transposed
+CHUNK_PROLOGUE = (
+    "    for ch in range(c0, c1):",
+    "        b0 = ch * CHUNK",
+    "        n = min(CHUNK, B - b0)",
+    "        top = 0",
+    "        for j in range(b0 * nq, (b0 + n) * nq):",
+    "            top = max(top, qbits[j] & 0x7FF0000000000000)",
+    "        if top == 0x7FF0000000000000:",
+    "            return 1",
+    "        for i in range(n):",
+    "            for j in range(nq):",
+    "                buf[j * CHUNK + i] = q[b0 + i, j]",
+)
+
+
+def claim_source(args: str) -> list[str]:
+    """The generated ``claim(ARGS, state)``: ``run(ARGS, c, c + 1)`` on chunks claimed from a shared state,
+    as :func:`kinetree.engine._kernels.fk_claim`."""
+    return [f"def claim({args}, state):  # chunks claimed from a shared state, as kinetree.engine._kernels.fk_claim",
+            "    n_chunks = state[2]",
+            "    while True:",
+            "        c = fetch_add(state, 0, 1)",
+            "        if c >= n_chunks:",
+            "            return 0",
+            f"        err = run({args}, c, c + 1)",
+            "        if err:",
+            "            fetch_or(state, 3, err)",
+            "        fetch_add(state, 1, 1)", ""]
 
 
 def cache_dir() -> Path | None:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from kinetree.engine._codegen import CHUNK, _body, _Gen, load_module
+from kinetree.engine._codegen import CHUNK, CHUNK_PROLOGUE, _body, _Gen, claim_source, load_module
 from kinetree.engine._plan import FIXED, PRISM_ALIGNED, PRISM_GENERAL, REV_ALIGNED
 
 __all__ = ["jacobian_module"]
@@ -117,17 +117,7 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
             "    qbits = q.reshape(-1).view(np.int64)",
             "    J2 = J.reshape(B, -1)",
             f"    buf = np.empty({size * CHUNK})",
-            "    for ch in range(c0, c1):",
-            "        b0 = ch * CHUNK",
-            "        n = min(CHUNK, B - b0)",
-            "        top = 0",
-            "        for j in range(b0 * nq, (b0 + n) * nq):",
-            "            top = max(top, qbits[j] & 0x7FF0000000000000)",
-            "        if top == 0x7FF0000000000000:",
-            "            return 1",
-            "        for i in range(n):",
-            "            for j in range(nq):",
-            "                buf[j * CHUNK + i] = q[b0 + i, j]",
+            *CHUNK_PROLOGUE,
             "            pt = points[b0 + i if points.shape[0] > 1 else 0]",
             "            for j in range(3):",
             f"                buf[({base + 6 * nl + 12} + j) * CHUNK + i] = pt[j]",
@@ -143,17 +133,7 @@ def _source(steps: np.ndarray, nq: int, nv: int, cache: bool) -> str | None:
             f"                for c in range({nl}):",
             f"                    J2[b0 + i, r * {nv} + LIVE[c]] = buf[({base} + r * {nl} + c) * CHUNK + i]",
             "    return 0", "", "",
-            jit,
-            "def claim(q, J, frame, points, state):  # chunks claimed from a shared state, as fk_claim",
-            "    n_chunks = state[2]",
-            "    while True:",
-            "        c = fetch_add(state, 0, 1)",
-            "        if c >= n_chunks:",
-            "            return 0",
-            "        err = run(q, J, frame, points, c, c + 1)",
-            "        if err:",
-            "            fetch_or(state, 3, err)",
-            "        fetch_add(state, 1, 1)", "", "",
+            jit, *claim_source("q, J, frame, points"), "",
             f"@nb.njit(cache={cache}, error_model='numpy', boundscheck=False, fastmath=_FM)",
             "def one(q, J, frame, nq, nv, point):",
             "    # one configuration, as kinetree.engine._jac_kernels.jacobian_one_at",

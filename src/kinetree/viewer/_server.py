@@ -2,7 +2,8 @@
 
 ``Viewer`` serves one page (bound to 127.0.0.1 unless told otherwise) with the robot's visual geometry,
 toggles for collision geometry and link frames, a slider per joint coordinate, "random" and "zero"
-buttons, the selected link's pose, and the diagnostics of a broken edit. Needs the ``view`` extra.
+buttons, the selected link's pose and an IK handle for it (drag the gizmo, the sliders follow), and the
+diagnostics of a broken edit. Needs the ``view`` extra.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
+from kinetree.viewer._ik_handle import IKHandle
 from kinetree.viewer._readout import pose_markdown
 from kinetree.viewer._reload import ModelSource, Reloader
 from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
@@ -84,6 +86,7 @@ class Viewer:
         self._collision_handles: list[Any] | None = None
         self._batch = False
         self._selected: str | None = None
+        self.ik_handle = IKHandle(self)
 
         self.server = viser.ViserServer(host=host, port=port, label="kinetree", verbose=False)
         self._gui()
@@ -175,7 +178,10 @@ class Viewer:
         with gui.add_folder("selected link"):
             self._link_dropdown = gui.add_dropdown("link", ("—",))
             self._readout = gui.add_markdown("")
+            self._ik_checkbox = gui.add_checkbox("IK handle (drag the link)", False)
+            self._ik_status = gui.add_markdown("")
         self._link_dropdown.on_update(lambda _: self._select(self._link_dropdown.value))
+        self._ik_checkbox.on_update(lambda _: self._toggle_ik())
         self._rng = np.random.default_rng()
 
     def _show_status(self, text: str, *, failed: bool) -> None:
@@ -217,6 +223,8 @@ class Viewer:
             self._selected = selected
             self._show_status("", failed=False)
             self._update_poses()
+            if self._ik_checkbox.value:  # the gizmo on the new robot's link
+                self.ik_handle.attach()
 
     def _clear_scene(self) -> None:
         for handle in self._scene_handles + self._frames + (self._collision_handles or []):
@@ -301,6 +309,16 @@ class Viewer:
             if self._link_dropdown.value != link:
                 self._link_dropdown.value = link
             self._update_readout(link_poses(self.robot, self.q))
+            if self._ik_checkbox.value:
+                self.ik_handle.attach()
+
+    def _toggle_ik(self) -> None:
+        with self._lock:
+            if self._ik_checkbox.value:
+                self.ik_handle.attach()
+            else:
+                self.ik_handle.detach()
+                self._ik_status.content = ""
 
     def _update_poses(self) -> None:
         if self._batch:
