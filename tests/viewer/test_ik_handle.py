@@ -27,9 +27,15 @@ def test_dragging_the_gizmo_moves_the_sliders_to_the_solution():
         assert control is not None
         np.testing.assert_allclose(control.position, robot.fk(viewer.q, link)[:3, 3], atol=1e-9)
         T = robot.fk(robot.random_configuration(np.random.default_rng(3)), link)
+        seen = []
+        solve = viewer.ik_handle.move_to
+        viewer.ik_handle.move_to = seen.append  # the gizmo's update asks for its own pose
         control.position = tuple(T[:3, 3])
         control.wxyz = tuple(matrix_to_quat_wxyz(T[:3, :3]))
-        viewer.ik_handle._moved()  # what the gizmo's update does
+        viewer.ik_handle._moved()
+        viewer.ik_handle.move_to = solve
+        np.testing.assert_allclose(seen[-1], T, atol=1e-9)
+        assert solve(T).converged
         T_now = robot.fk(viewer.q, link)
         assert np.abs(T_now[:3, 3] - T[:3, 3]).max() <= 1e-5  # (the sliders' step rounds q)
         assert "reached" in viewer.ik_handle.status and "not" not in viewer.ik_handle.status

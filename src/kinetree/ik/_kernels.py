@@ -31,9 +31,12 @@ _jit = nb.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False, f
 _inline = nb.njit(cache=True, inline="always", nogil=True, error_model="numpy", boundscheck=False, fastmath=_FM)
 _TWO_PI = 2.0 * math.pi
 #: λ: LAMBDA0 × the largest diagonal entry of JᵀWJ at the start; × at least LAMBDA_DOWN after a good step
-LAMBDA0, LAMBDA_DOWN = 1e-3, 1.0 / 3.0
+LAMBDA0, LAMBDA_DOWN = 1e-1, 1.0 / 3.0
 #: a seed is given up when its cost fell by less than STALL (relative) over STALL_ITERATIONS iterations
 STALL, STALL_ITERATIONS = 1e-2, 10
+#: seeds 0, 2, 4, … draw a joint whose limits are less than a turn apart from the middle NARROW_WIDTH of its
+#: range (a start near a limit is often trapped there), the others from all of it (targets near a limit)
+NARROW_WIDTH = 0.35
 
 
 @_inline
@@ -277,10 +280,11 @@ def _uniform(state):  # noqa: ANN001, ANN202
 @_inline
 def _draw(q, b, s, tbits, seeding):  # noqa: ANN001, ANN202
     """Seed ``s`` of target b into ``q``: q0 for s = 0 when given; else uniform within the sampling ranges
-    (quaternions uniform on SO(3)), from a stream keyed by the target's own bits, the seed index and the
+    (``narrow`` coordinates: the middle part of the range for the first seeds, see NARROW; quaternions
+    uniform on SO(3)), from a stream keyed by the target's own bits, the seed index and the
     user's key: a target gets the same seeds whatever batch it is in. Coordinates that do not move the
     link keep the base (q0 or the neutral configuration)."""
-    base, lo_s, hi_s, moving, quats, first, key = seeding
+    base, lo_s, hi_s, narrow, moving, quats, first, key = seeding
     row = base[b if base.shape[0] > 1 else 0]
     for j in range(q.shape[0]):
         q[j] = row[j]
@@ -290,9 +294,12 @@ def _draw(q, b, s, tbits, seeding):  # noqa: ANN001, ANN202
     for k in range(16):
         h = _mix(h ^ tbits[b, k])
     state = _mix(h ^ np.uint64(s + 1))
+    width = NARROW_WIDTH if s % 2 == 0 else 1.0  # every other seed near the middle
     for j in range(q.shape[0]):
         if moving[j]:
             u, state = _uniform(state)
+            if narrow[j]:
+                u = 0.5 + (u - 0.5) * width
             q[j] = lo_s[j] * (1.0 - u) + hi_s[j] * u
     for k in range(quats.shape[0]):  # Shoemake's uniform quaternion
         j = quats[k]

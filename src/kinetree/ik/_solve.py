@@ -183,7 +183,8 @@ def _setup(robot: Any, lo: np.ndarray, hi: np.ndarray, moving: np.ndarray) -> di
     for k in quats:
         draw[k:k + 4] = False
     lo_s, hi_s = robot.sampling_ranges()
-    return {"sampling": (np.ascontiguousarray(lo_s), np.ascontiguousarray(hi_s)), "moving_draw": draw,
+    narrow = np.isfinite(lo) & np.isfinite(hi) & (hi - lo < 2 * math.pi)  # limits less than a turn apart
+    return {"sampling": (np.ascontiguousarray(lo_s), np.ascontiguousarray(hi_s)), "narrow": narrow, "moving_draw": draw,
             "quaternions": quats, "lo": lo, "hi": hi, "neutral": robot.neutral_configuration()}
 
 
@@ -248,7 +249,8 @@ class Solver:
         T, batch = _targets(target, self.position_only)
         B = len(T)
         st = self._setup
-        seeding = (_base(robot, q0, B, batch, st), st["sampling"][0], st["sampling"][1], st["moving_draw"],
+        seeding = (_base(robot, q0, B, batch, st), st["sampling"][0], st["sampling"][1], st["narrow"],
+                   st["moving_draw"],
                    st["quaternions"], q0 is not None, _key(rng))
         q_out = np.empty((B, robot.nq))
         info = np.zeros((B, 5))

@@ -70,7 +70,7 @@ class IKHandle:
             key = (id(robot), link)
             try:
                 if key not in self._solvers:
-                    self._solvers = {key: ik.Solver(robot, link, seeds=4)}  # (one robot at a time)
+                    self._solvers = {key: ik.Solver(robot, link)}  # (one robot at a time)
                 result = self._solvers[key].solve(T_root_link, q0=v.q)
             except KinetreeError as e:
                 self.status = f"IK: {e}"
