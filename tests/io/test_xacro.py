@@ -119,3 +119,19 @@ def test_cli_check_and_info_on_xacro(package, monkeypatch, capsys):
     capsys.readouterr()
     main(["fk", str(path), "--q", "0 0", "--link", "b", "--json"])  # returns normally on success
     assert '"b"' in capsys.readouterr().out
+
+
+def test_package_roots_expand_the_home_folder(package, monkeypatch, capsys):
+    """``package_roots=["~/ws"]`` and ``--package-root "~/ws"`` (quoted: no shell expansion) as a shell would."""
+    from kinetree.cli import main
+
+    root, path = package
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    monkeypatch.setenv("HOME", str(root.parent))
+    assert kinetree.load(path, package_roots=["~/ws"]).nq == 2
+    monkeypatch.setenv("ROS_PACKAGE_PATH", "~/ws")
+    assert kinetree.load(path).nq == 2
+    monkeypatch.delenv("ROS_PACKAGE_PATH")
+    with pytest.raises(SystemExit) as info:
+        main(["check", str(path), "--package-root", "~/ws"])
+    assert info.value.code == 0, capsys.readouterr()

@@ -56,10 +56,10 @@ def resolve_mesh_path(uri: str, *, package_roots: Sequence[PathLike] = (),
 
 def _search_roots(package_roots: Sequence[PathLike]) -> list[Path]:
     """The caller's roots, then the entries of ``$ROS_PACKAGE_PATH``."""
-    roots = [Path(root) for root in package_roots]
+    roots = [Path(root).expanduser() for root in package_roots]  # "~/ws/src" as a shell would
     ros_path = os.environ.get("ROS_PACKAGE_PATH")
     if ros_path:
-        roots += [Path(entry) for entry in ros_path.split(os.pathsep) if entry]
+        roots += [Path(entry).expanduser() for entry in ros_path.split(os.pathsep) if entry]
     return roots
 
 
