@@ -69,7 +69,9 @@ def test_limits_neutral_random():
     q2 = robot.random_configuration(np.random.default_rng(1), (1000,))
     np.testing.assert_array_equal(q, q2)
     with pytest.raises(ConfigurationError, match="Generator"):
-        robot.random_configuration(1)  # type: ignore[arg-type]
+        robot.random_configuration(1.5)  # type: ignore[arg-type]
+    np.testing.assert_array_equal(robot.random_configuration(1, (3,)), robot.random_configuration(
+        np.random.default_rng(1), (3,)))  # an int seed
 
 
 def test_neutral_moves_into_limits():

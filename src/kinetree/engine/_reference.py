@@ -20,7 +20,25 @@ __all__ = ["check_configuration", "check_out", "reference_fk"]
 
 
 def check_configuration(arrays: KinematicArrays, q: Any) -> np.ndarray:
-    """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout."""
+    """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout (and a masked,
+    complex, date or time value, which a float conversion would silently change)."""
+    if isinstance(q, np.ma.MaskedArray):
+        if np.ma.getmaskarray(q).any():
+            raise ConfigurationError(f"{arrays.name}: q has masked values; give every coordinate (q.filled(...))")
+        q = np.ma.getdata(q)
+    try:
+        raw = q if isinstance(q, np.ndarray) else np.asarray(q)
+    except (TypeError, ValueError):  # (ragged: the float conversion below says so)
+        raw = None
+    if raw is not None:
+        kind = raw.dtype.kind
+        if kind in "mM":
+            raise ConfigurationError(f"{arrays.name}: q must be numbers (radians, metres), got {raw.dtype} values")
+        if kind == "c":
+            if np.any(raw.imag != 0):
+                raise ConfigurationError(f"{arrays.name}: q is complex with a nonzero imaginary part "
+                                         f"(e.g. {raw.flat[int(np.argmax(raw.imag.ravel() != 0))]}); give real numbers")
+            q = raw.real
     try:
         arr = np.asarray(q, dtype=float)
     except (TypeError, ValueError) as e:

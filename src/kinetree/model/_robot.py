@@ -38,6 +38,19 @@ class JointCoordinates:
     leader: str = ""
 
 
+def _batch_shape(batch_shape: Any) -> tuple[int, ...]:
+    """``batch_shape`` as a tuple of non-negative ints (one int is a shape of one dimension), or the error."""
+    dims = (batch_shape,) if isinstance(batch_shape, (int, np.integer)) else batch_shape
+    try:
+        dims = tuple(dims)
+    except TypeError:
+        dims = None
+    if dims is None or not all(isinstance(d, (int, np.integer)) and not isinstance(d, (bool, np.bool_)) and d >= 0
+                               for d in dims):
+        raise ConfigurationError(f"batch_shape must be non-negative ints, e.g. (1000,) or (10, 20), got {batch_shape!r}")
+    return tuple(int(d) for d in dims)
+
+
 def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> list[TreeProblem]:
     """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed mimics."""
     _, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
@@ -313,15 +326,18 @@ class Robot:
                 lo[c.start:c.start + n_trans], hi[c.start:c.start + n_trans] = -1.0, 1.0
         return lo, hi
 
-    def random_configuration(self, rng: np.random.Generator, batch_shape: tuple[int, ...] = ()
+    def random_configuration(self, rng: np.random.Generator | int, batch_shape: int | tuple[int, ...] = ()
                              ) -> np.ndarray:
         """``(*batch_shape, nq)`` uniform within limits; a one-sided limit spans one turn (2π) from its
         finite side; unlimited coordinates: angles in [−π, π),
-        translations of planar/floating joints in [−1, 1) m, floating rotations uniform on SO(3)."""
+        translations of planar/floating joints in [−1, 1) m, floating rotations uniform on SO(3).
+        ``rng``: a numpy Generator or an int seed; ``batch_shape``: non-negative ints (or one int)."""
+        if isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_)) and rng >= 0:
+            rng = np.random.default_rng(int(rng))
         if not isinstance(rng, np.random.Generator):
-            raise ConfigurationError(f"rng must be a numpy.random.Generator (np.random.default_rng(seed)), "
-                                     f"got {type(rng).__name__}")
-        shape = tuple(batch_shape) + (self.nq,)
+            raise ConfigurationError(f"rng must be a numpy.random.Generator (np.random.default_rng(seed)) or a "
+                                     f"non-negative int seed, got {rng!r}")
+        shape = _batch_shape(batch_shape) + (self.nq,)
         lo, hi = self.sampling_ranges()
         u = rng.random(size=shape)
         q = lo * (1.0 - u) + hi * u  # hi − lo could overflow for huge finite limits
@@ -334,9 +350,16 @@ class Robot:
     def configuration(self, values: Mapping[str, float | Sequence[float]]) -> np.ndarray:
         """``(nq,)`` from ``{joint name: value}``; joints not named take their neutral value."""
         q = self.neutral_configuration()
+        if not isinstance(values, Mapping):
+            raise ConfigurationError(f"values must be a mapping {{joint name: value}}, got {type(values).__name__}")
         for name, value in values.items():
             s = self.q_slice(name)
-            v = np.atleast_1d(np.asarray(value, dtype=float))
+            try:
+                v = np.atleast_1d(np.asarray(value, dtype=float))
+            except (TypeError, ValueError):
+                raise ConfigurationError(f"joint {name!r}: {value!r} is not a number") from None
+            if not np.all(np.isfinite(v)):
+                raise ConfigurationError(f"joint {name!r}: {value!r} is not finite")
             if v.shape != (s.stop - s.start,):
                 raise ConfigurationError(f"joint {name!r} takes {s.stop - s.start} value(s), got {value!r}")
             q[s] = v
