@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import kinetree.io
 import kinetree.io.urdf as urdf
 
@@ -51,3 +53,16 @@ def test_importing_kinetree_io_is_lazy():
 def test_modules_stay_small():
     for module in SRC.glob("*.py"):
         assert len(module.read_text().splitlines()) < 400, module.name
+
+
+def test_a_lone_surrogate_is_a_diagnostic_not_an_exception():
+    """A str holding a lone surrogate (e.g. decoded with errors='surrogateescape') cannot be encoded: its
+    line in the diagnostics, never a UnicodeEncodeError (issue "Reliability", item 2)."""
+    from kinetree import URDFError
+    from kinetree.io.urdf import check_urdf_string, parse_urdf_string
+
+    text = '<robot name="a">\n<link name="b\udcff"/></robot>'
+    (d,) = check_urdf_string(text)
+    assert d.severity == "error" and d.line == 2 and "U+DCFF" in d.message
+    with pytest.raises(URDFError, match="lone surrogate"):
+        parse_urdf_string(text)

@@ -135,3 +135,15 @@ def test_package_roots_expand_the_home_folder(package, monkeypatch, capsys):
     with pytest.raises(SystemExit) as info:
         main(["check", str(path), "--package-root", "~/ws"])
     assert info.value.code == 0, capsys.readouterr()
+
+
+def test_cli_arg_that_is_not_utf8(tmp_path, capsys):
+    from kinetree.cli import main
+
+    path = tmp_path / "r.urdf.xacro"
+    path.write_text('<?xml version="1.0"?>\n<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+                    '<xacro:arg name="prefix" default=""/><link name="$(arg prefix)base"/></robot>\n')
+    with pytest.raises(SystemExit) as info:
+        main(["check", str(path), "--arg", "prefix=\udcff"])  # what Python makes of the byte 0xff in argv
+    out = capsys.readouterr()
+    assert info.value.code == 2 and "not valid UTF-8" in out.err and "Traceback" not in out.err

@@ -15,6 +15,12 @@ def pairs(option: str, items: tuple[str, ...], number: bool) -> dict[str, Any]:
     """``NAME=VALUE`` items of a repeatable option as a dict (values as floats when ``number``)."""
     out: dict[str, Any] = {}
     for item in items:
+        try:
+            item.encode("utf-8")
+        except UnicodeEncodeError as e:  # bytes the locale could not decode reach Python as lone surrogates
+            bad = item[e.start].encode("utf-8", "surrogateescape")
+            raise KinetreeError(f"{option} {item.encode('utf-8', 'surrogateescape')!r}: byte {bad!r} is not valid "
+                                "UTF-8 text; give the value as UTF-8") from None
         name, sep, value = item.partition("=")
         if not sep or not name:
             raise KinetreeError(f"{option} {item!r}: expected NAME=VALUE")

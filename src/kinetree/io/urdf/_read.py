@@ -61,8 +61,8 @@ def parse_urdf_string(text: str | bytes, *, filename: str = "<string>", strict: 
                       max_bytes: int = DEFAULT_MAX_BYTES) -> UrdfRobot:
     """Read URDF text (``str``, or ``bytes`` honouring the XML encoding declaration); see ``read_urdf``."""
     report = Report(filename, strict)
-    data, encoding = _as_bytes(text)
-    if not _size_ok(len(data), max_bytes, report):
+    data, encoding = _as_bytes(text, report)
+    if data is None or not _size_ok(len(data), max_bytes, report):
         raise URDFError(report.sorted())
     return _result(_parse(data, report, encoding), report)
 
@@ -89,8 +89,8 @@ def check_urdf_string(text: str | bytes, *, filename: str = "<string>", strict: 
                       max_bytes: int = DEFAULT_MAX_BYTES) -> tuple[Diagnostic, ...]:
     """Every diagnostic for URDF text, errors first, without raising."""
     report = Report(filename, strict)
-    data, encoding = _as_bytes(text)
-    if _size_ok(len(data), max_bytes, report):
+    data, encoding = _as_bytes(text, report)
+    if data is not None and _size_ok(len(data), max_bytes, report):
         _parse(data, report, encoding)
     return report.sorted()
 
@@ -108,9 +108,19 @@ def _result(robot: UrdfRobot | None, report: Report) -> UrdfRobot:
     return robot
 
 
-def _as_bytes(text: str | bytes) -> tuple[bytes, str | None]:
+def _as_bytes(text: str | bytes, report: Report) -> tuple[bytes | None, str | None]:
+    """UTF-8 bytes of ``text`` (a str: the parser then ignores any encoding declaration); None, with the
+    error at its line in ``report``, for a str holding a lone surrogate (not a character: no encoding has it)."""
     if isinstance(text, str):
-        return text.encode("utf-8"), "utf-8"  # the parser then ignores any encoding declaration
+        try:
+            return text.encode("utf-8"), "utf-8"
+        except UnicodeEncodeError as e:
+            line = text.count("\n", 0, e.start) + 1
+            column = e.start - (text.rfind("\n", 0, e.start) + 1) + 1
+            report.error(line, f"the text holds a lone surrogate U+{ord(text[e.start]):04X} at column {column}: not a "
+                               "Unicode character (a str decoded with errors='surrogateescape'?); give bytes, or "
+                               "valid text")
+            return None, None
     return bytes(text), None
 
 
