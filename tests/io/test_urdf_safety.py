@@ -104,3 +104,20 @@ def test_oversized_string_is_refused():
     with pytest.raises(URDFError, match="max_bytes=10"):
         parse_urdf_string(text, max_bytes=10)
     assert parse_urdf_string(text, max_bytes=len(text)).name == "r"
+
+
+def test_entity_text_in_a_comment_is_not_a_declaration():
+    """``<!ENTITY`` inside a comment (with or without a DOCTYPE) is text, not a declaration (issue
+    "Reliability", item 3); a real one, also after a comment inside the DTD, is still refused at its line."""
+    from kinetree.io.urdf import check_urdf_string
+
+    with_doctype = ('<?xml version="1.0"?>\n<!DOCTYPE robot>\n<!-- see <!ENTITY x "y"> -->\n'
+                    '<robot name="a"><link name="b"/></robot>')
+    assert check_urdf_string(with_doctype) == ()
+    broken = '<?xml version="1.0"?>\n<!-- <!ENTITY -->\n<robot name="a"><link name="b"></robot>'
+    (d,) = check_urdf_string(broken)
+    assert "XML syntax error" in d.message
+    for text in ('<?xml version="1.0"?>\n<!DOCTYPE robot [\n<!ENTITY x "y">\n]>\n<robot name="a"><link name="&x;"/></robot>',
+                 '<?xml version="1.0"?>\n<!DOCTYPE robot [\n<!-- c --><!ENTITY x "y">\n]>\n<robot name="a"/>'):
+        (d,) = [x for x in check_urdf_string(text) if "entity" in x.message]
+        assert d.line == 3

@@ -143,8 +143,20 @@ def _read_bytes(file: str, max_bytes: int, report: Report) -> bytes | None:
     return data if _size_ok(len(data), max_bytes, report) else None
 
 
+_COMMENT = re.compile(rb"<!--.*?(?:-->|\Z)", re.S)
+_ELEMENT = re.compile(rb"<[A-Za-z_:]")
+
+
+def _entity_index(data: bytes) -> int:
+    """Where the prolog (before the root element, comments blanked out) declares an entity; −1: nowhere.
+    The text ``<!ENTITY`` in a comment, an attribute or the body is not a declaration."""
+    cleaned = _COMMENT.sub(lambda m: b" " * len(m.group()), data)
+    start = _ELEMENT.search(cleaned)
+    return cleaned.find(b"<!ENTITY", 0, start.start() if start else len(cleaned))
+
+
 def _entity_line(data: bytes) -> int:
-    index = data.find(b"<!ENTITY")
+    index = _entity_index(data)
     return data.count(b"\n", 0, index) + 1 if index >= 0 else 1
 
 
@@ -156,7 +168,7 @@ def _load(data: bytes, report: Report, encoding: str | None):
     try:
         root = etree.fromstring(data, parser)
     except etree.XMLSyntaxError as exc:
-        if b"<!ENTITY" in data:
+        if _entity_index(data) >= 0:
             report.error(_entity_line(data), entity_message)
         report.error(exc.lineno, f"XML syntax error: {exc.msg}")
         return None
@@ -164,7 +176,7 @@ def _load(data: bytes, report: Report, encoding: str | None):
         report.error(1, "XML syntax error: the document is empty")
         return None
     dtd = root.getroottree().docinfo.internalDTD
-    if dtd is not None and (b"<!ENTITY" in data or any(True for _ in dtd.iterentities())):
+    if dtd is not None and (_entity_index(data) >= 0 or any(True for _ in dtd.iterentities())):
         report.error(_entity_line(data), entity_message)
         return None
     return root
