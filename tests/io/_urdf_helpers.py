@@ -8,6 +8,7 @@ from kinetree import Diagnostic
 from kinetree.io.urdf import check_urdf_string
 
 ROBOT = '<robot name="r">'
+ROBOT11 = '<robot name="r" version="1.1">'  # <origin quat_xyzw> exists from 1.1
 END = "</robot>"
 
 

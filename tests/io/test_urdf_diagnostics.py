@@ -7,7 +7,7 @@ import pytest
 from kinetree import URDFError
 from kinetree.io.urdf import JOINT_TYPES, check_urdf, check_urdf_string, parse_urdf_string, read_urdf
 
-from tests.io._urdf_helpers import END, ROBOT, doc, errors, fixed, one_error, revolute
+from tests.io._urdf_helpers import END, ROBOT, ROBOT11, doc, errors, fixed, one_error, revolute
 
 # -- names and duplicates ------------------------------------------------------------------------------
 
@@ -298,13 +298,13 @@ def test_robot_level_material_without_name():
 
 
 def test_origin_with_rpy_and_quaternion():
-    d = one_error(doc(ROBOT, '<link name="x"><visual>', '<origin rpy="0 0 0" quat_xyzw="0 0 0 1"/>',
+    d = one_error(doc(ROBOT11, '<link name="x"><visual>', '<origin rpy="0 0 0" quat_xyzw="0 0 0 1"/>',
                       '<geometry><sphere radius="1"/></geometry></visual></link>', END))
     assert d.line == 3 and "rpy" in d.message and "quat_xyzw" in d.message
 
 
 def test_zero_quaternion():
-    d = one_error(doc(ROBOT, '<link name="x"><visual>', '<origin quat_xyzw="0 0 0 0"/>',
+    d = one_error(doc(ROBOT11, '<link name="x"><visual>', '<origin quat_xyzw="0 0 0 0"/>',
                       '<geometry><sphere radius="1"/></geometry></visual></link>', END))
     assert d.line == 3 and "non-zero quaternion" in d.message
 
@@ -392,7 +392,7 @@ def test_quat_xyzw_origin_is_exact_near_gimbal_lock():
     for eps in (1e-5, 1e-7, 1e-9, 0.0):
         half = (np.pi / 2 - eps) / 2
         quat = (0.0, float(np.sin(half)), 0.0, float(np.cos(half)))  # pitch just below π/2
-        text = doc(ROBOT, '<link name="a"/>', '<link name="b"/>',
+        text = doc(ROBOT11, '<link name="a"/>', '<link name="b"/>',
                    fixed("j", "a", "b", f'<origin quat_xyzw="{" ".join(repr(v) for v in quat)}"/>'), END)
         rpy = parse_urdf_string(text).joints[0].origin.rpy
         assert np.max(np.abs(rpy_to_matrix(np.array(rpy)) - quat_xyzw_to_matrix(np.array(quat)))) < 1e-15
@@ -403,3 +403,17 @@ def test_line_numbers_past_the_parser_limit_say_so():
     diagnostics = check_urdf_string(text)
     assert any(d.line == 65535 and "duplicate" in d.message for d in diagnostics)
     assert any(d.severity == "warning" and "65535" in d.message for d in diagnostics)
+
+
+def test_quat_xyzw_needs_version_1_1_and_new_versions_warn():
+    """As urdfdom (its PR #235): quat_xyzw is read from version 1.1 on; in a 1.0 document it is ignored with a
+    warning saying why (so kinetree and Pinocchio agree); versions beyond the specification's warn."""
+    text = doc(ROBOT, '<link name="a"/>', '<link name="b"/>', fixed("j", "a", "b", '<origin quat_xyzw="0 0 1 0"/>'), END)
+    robot = parse_urdf_string(text, strict=True)
+    assert robot.joints[0].origin.rpy == (0.0, 0.0, 0.0)
+    (w,) = [d for d in robot.diagnostics if d.severity == "warning"]
+    assert w.line == 4 and "version 1.1" in w.message and "ignored" in w.message
+    text11 = text.replace(ROBOT, ROBOT11)
+    assert abs(abs(parse_urdf_string(text11).joints[0].origin.rpy[2]) - 3.141592653589793) < 1e-15
+    newer = parse_urdf_string(text.replace(ROBOT, '<robot name="r" version="1.5">'))
+    assert any("1.5" in d.message and d.severity == "warning" for d in newer.diagnostics)

@@ -6,7 +6,7 @@ import pytest
 
 from kinetree.io.urdf import check_urdf_string
 
-from tests.io._urdf_helpers import END, ROBOT, doc, one_error, revolute
+from tests.io._urdf_helpers import END, ROBOT, ROBOT11, doc, one_error, revolute
 
 
 JOINT_HEAD = '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
@@ -65,7 +65,7 @@ NUMERIC_LINK = [
 
 def _joint_doc(element: str, value: str) -> str:
     """Joint "j" (a -> b) holding ``element`` on line 5, and joint "k" (b -> c) that "j" may mimic."""
-    return doc(ROBOT, '<link name="a"/>', '<link name="b"/>', element.format(value), "</joint>",
+    return doc(ROBOT11, '<link name="a"/>', '<link name="b"/>', element.format(value), "</joint>",
                '<link name="c"/>', revolute("k", "b", "c"), END)
 
 

@@ -265,7 +265,7 @@ def test_names_are_escaped():
 
 
 def test_quat_xyzw_is_written_as_rpy():
-    _, _, root, again = rewrite(doc(ROBOT, '<link name="a"/>', '<link name="b"/>',
+    _, _, root, again = rewrite(doc('<robot name="r" version="1.1">', '<link name="a"/>', '<link name="b"/>',
                                     fixed("f", "a", "b", '<origin quat_xyzw="0 0 1 0"/>'), END))
     assert set(attrs(root, "joint/origin")) == {"xyz", "rpy"} and again.joints[0].origin.rpy[2] != 0.0
 

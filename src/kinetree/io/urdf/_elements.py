@@ -97,7 +97,10 @@ def read_origin(elem, report: Report) -> Origin:
         return IDENTITY
     xyz = report.floats(elem, "xyz", 3, _ZERO3)
     rpy = report.floats(elem, "rpy", 3, _ZERO3)
-    if elem.get("quat_xyzw") is not None:
+    if elem.get("quat_xyzw") is not None and report.version < (1, 1):  # as urdfdom (its PR #235)
+        report.warn(elem.sourceline, 'origin quat_xyzw ignored: it exists from URDF version 1.1 and this document '
+                                     'is version 1.0 (give <robot version="1.1"> to use it); rpy used')
+    elif elem.get("quat_xyzw") is not None:
         if elem.get("rpy") is not None:
             report.error(elem.sourceline, "origin has both rpy and quat_xyzw; give one of them")
         quat = report.floats(elem, "quat_xyzw", 4, None)

@@ -24,6 +24,8 @@ __all__ = ["check_urdf", "check_urdf_string", "parse_urdf_string", "read_urdf", 
 PathLike = Union[str, "os.PathLike[str]"]
 DEFAULT_MAX_BYTES = 64 * 2**20
 _VERSION = re.compile(r"(\d+)\.(\d+)\Z")
+#: the newest minor version of URDF 1.x that urdfdom defines (1.1 added <origin quat_xyzw>, 1.2 nothing kinetree reads)
+SPEC_MINOR = 2
 
 
 
@@ -209,6 +211,11 @@ def _read_robot(root, report: Report) -> UrdfRobot | None:
         report.error(root.sourceline, f'robot version="{version}": expected "major.minor", e.g. "1.0"')
     elif match.group(1) != "1":
         report.error(root.sourceline, f'robot version="{version}": unsupported; versions 1.x are supported')
+    else:
+        report.version = (1, int(match.group(2)))
+        if report.version[1] > SPEC_MINOR:
+            report.warn(root.sourceline, f'robot version="{version}": newer than the versions the URDF '
+                                         f'specification defines (1.0 to 1.{SPEC_MINOR}); read as 1.{SPEC_MINOR}')
     links: list[UrdfLink] = []
     reads = []
     materials: list[Material] = []

@@ -50,6 +50,7 @@ class Report:
         self.file = file
         self.strict = strict
         self.items: list[Diagnostic] = []
+        self.version = (1, 0)  # the document's <robot version>, once read (what quat_xyzw needs)
         self._parsed: dict[str, tuple[float, ...] | None] = {}  # attribute text -> _finite_floats(text)
 
     def error(self, line: int | None, message: str) -> None:
