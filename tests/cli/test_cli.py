@@ -166,3 +166,22 @@ def test_non_utf8_dh_table(capsys, tmp_path):
     bad.write_bytes(b"\xff\xfe\x00garbage")
     code, _, err = run(capsys, "info", str(bad))
     assert code == 2 and "UTF-8" in err
+
+
+def test_values_outside_the_limits_and_degrees_warn(capsys):
+    """A value outside its joint's limits, or an angle of more than a turn, is a warning naming the joint
+    (issue "Reliability", item 11); --deg reads the angles in degrees."""
+    import numpy as np
+
+    from tests.cli._helpers import run
+
+    code, out, err = run(capsys, "fk", "scara", "--q", "0 0 0 1.5")
+    assert code == 0 and "warning: joint 'theta4' = 1.5 m is outside its limits [0, 0.3] m" in err
+    code, out, err = run(capsys, "fk", "planar_3r", "--q", "90 0 0")
+    assert code == 0 and "'theta1' = 90" in err and "--deg" in err
+    code, deg_out, err = run(capsys, "fk", "planar_3r", "--q", "90 0 -45", "--deg", "--json")
+    assert code == 0 and err == ""
+    _, rad_out, _ = run(capsys, "fk", "planar_3r", "--q", f"{np.pi / 2} 0 {-np.pi / 4}", "--json")
+    assert deg_out == rad_out
+    code, out, err = run(capsys, "jacobian", "planar_3r", "--q", "theta1=45", "--deg")
+    assert code == 0 and err == ""

@@ -32,12 +32,13 @@ def _column_labels(robot: Any) -> list[str]:
 @click.option("--link", help="The link (default: the robot's end link, as `kinetree workspace`).")
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help="Configuration: nq numbers or name=value pairs "
               "(default: the neutral configuration).")
+@click.option("--deg", is_flag=True, help="Angles of --q in degrees.")
 @click.option("--frame", type=click.Choice(_FRAMES), default="local_world_aligned", show_default=True,
               help="local_world_aligned: velocity of the link origin and ω, base axes; local: the body twist; "
                    "world: the twist at the base origin.")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"robot", "link", "frame", "q", "rows", "columns", '
               '"jacobian", "metrics"}.')
-def jacobian(link: str | None, q_text: str | None, frame: str, as_json: bool, **source: Any) -> None:
+def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_json: bool, **source: Any) -> None:
     """A link's Jacobian (6 × dof, linear rows first) with row and column labels, and its metrics:
     manipulability, condition number, smallest singular value."""
     import numpy as np
@@ -47,7 +48,7 @@ def jacobian(link: str | None, q_text: str | None, frame: str, as_json: bool, **
 
     robot = robot_from_options(**source)
     link = default_link(robot) if link is None else robot.link_names[robot.link_index(link)]
-    q = _parse_q(robot, q_text)
+    q = _parse_q(robot, q_text, deg)
     # one answer: the reference (numba's import would cost more than the computation)
     J = robot.jacobian(q, link, frame=frame, method="reference")
     m = robot.jacobian_metrics(q, link, method="reference")

@@ -20,8 +20,52 @@ def _fail(message: str, code: int = 2) -> NoReturn:
     sys.exit(code)
 
 
-def _parse_q(robot, text: str | None):  # noqa: ANN001, ANN202
-    """``"v1 v2 …"`` (all nq values) or ``"name=value …"`` (the rest neutral)."""
+def _angle_coordinates(robot) -> dict[int, str]:  # noqa: ANN001
+    """q index → joint name of every angle (revolute/continuous joints, a planar joint's θ)."""
+    from kinetree.joints import JointType
+
+    out = {}
+    for j, c in zip(robot.joints, robot.coordinates):
+        if j.nq and j.type in (JointType.REVOLUTE, JointType.CONTINUOUS):
+            out[c.start] = j.name
+        elif j.nq and j.type is JointType.PLANAR:
+            out[c.start + 2] = j.name
+    return out
+
+
+def _check_q(robot, q, deg: bool):  # noqa: ANN001, ANN202
+    """``q`` with its angles in radians (``deg``: they were given in degrees); a warning on stderr for each
+    value outside its joint's limits, and for angles that look like degrees."""
+    import math
+
+    import numpy as np
+
+    angles = _angle_coordinates(robot)
+    q = np.array(q, dtype=float)
+    if deg:
+        for k in angles:
+            q[k] = math.radians(q[k])
+    lo, hi = robot.lower_limits, robot.upper_limits
+    names = {c.start + i: j.name for j, c in zip(robot.joints, robot.coordinates) if j.nq for i in range(j.nq)}
+    for k, name in names.items():
+        unit = "rad" if k in angles else "m"
+        if not deg and k in angles and abs(q[k]) > 2 * math.pi:
+            click.echo(f"warning: joint {name!r} = {q[k]:g}: more than a turn; angles are radians (--deg reads "
+                       "them as degrees)", err=True)
+        elif q[k] < lo[k] - 1e-12 or q[k] > hi[k] + 1e-12:
+            click.echo(f"warning: joint {name!r} = {q[k]:g} {unit} is outside its limits [{lo[k]:g}, {hi[k]:g}] "
+                       f"{unit}", err=True)
+    return q
+
+
+def _parse_q(robot, text: str | None, deg: bool = False):  # noqa: ANN001, ANN202
+    """``"v1 v2 …"`` (all nq values) or ``"name=value …"`` (the rest neutral); angles in radians, or degrees
+    with ``deg``; values outside the limits (or angles that look like degrees) warned about on stderr."""
+    q = _read_q(robot, text)
+    return q if text is None else _check_q(robot, q, deg)
+
+
+def _read_q(robot, text: str | None):  # noqa: ANN001, ANN202
     import numpy as np
 
     from kinetree._errors import ConfigurationError
@@ -125,14 +169,15 @@ def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...
 @source_options
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help="Configuration: nq numbers, or name=value pairs "
               "(planar/floating values joined by ':'). Default: the neutral configuration.")
+@click.option("--deg", is_flag=True, help="Angles of --q in degrees (printed results stay in radians).")
 @click.option("--link", help="Only this link.")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"robot", "q": {joint: value}, "poses": {link: 4×4}}.')
-def fk(q_text: str | None, link: str | None, as_json: bool, **source: Any) -> None:
+def fk(q_text: str | None, deg: bool, link: str | None, as_json: bool, **source: Any) -> None:
     """Base-frame pose of every link (or one) for a configuration."""
     from kinetree.cli._format import pose_table, summary
 
     robot = robot_from_options(**source)
-    q = _parse_q(robot, q_text)
+    q = _parse_q(robot, q_text, deg)
     names = list(robot.link_names) if link is None else [robot.link_names[robot.link_index(link)]]
     # one configuration, printed: the exact reference (the compiled path would cost numba's import)
     poses = robot.fk(q, method="reference") if link is None else robot.fk(q, link, method="reference")[None]
