@@ -272,15 +272,20 @@ def test_analytic_jacobians_match_central_differences(robot, seed):
             _assert_close(auto, ref, COMPILED_TOL * size, f"default (compiled) vs reference, {what}")
 
 
-@SETTINGS
-@given(trees(), st.integers(0, 2**32 - 1))
-def test_jacobian_times_velocity_is_the_derivative_of_fk_along_the_motion(robot, seed):
+def _motion(robot: Robot, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+    """(q, a velocity v, a point in the link frame, the speed v gives the farthest point, the curve step h)."""
     rng = np.random.default_rng(seed)
     q = _configuration(robot, rng)
     v = rng.uniform(-1.0, 1.0, robot.dof)
     point = rng.uniform(-1.0, 1.0, 3)
     speed = _speed(robot, v)
-    h = 2e-3 / speed
+    return q, v, point, speed, 2e-3 / speed
+
+
+@SETTINGS
+@given(trees(), st.integers(0, 2**32 - 1))
+def test_jacobian_times_velocity_is_the_derivative_of_fk_along_the_motion(robot, seed):
+    q, v, point, speed, h = _motion(robot, seed)
     T = robot.fk(q, method="reference")
     dT = _curve_derivative(lambda t: robot.fk(_along(robot, q, v, t), method="reference"), h)
     size = _size(robot, q, point) * speed
@@ -304,12 +309,7 @@ def test_jacobian_times_velocity_is_the_derivative_of_fk_along_the_motion(robot,
 @SETTINGS
 @given(trees(), st.integers(0, 2**32 - 1))
 def test_jacobian_derivative_is_the_derivative_of_the_jacobian_along_the_motion(robot, seed):
-    rng = np.random.default_rng(seed)
-    q = _configuration(robot, rng)
-    v = rng.uniform(-1.0, 1.0, robot.dof)
-    point = rng.uniform(-1.0, 1.0, 3)
-    speed = _speed(robot, v)
-    h = 2e-3 / speed
+    q, v, point, speed, h = _motion(robot, seed)
     curve = np.stack([_along(robot, q, v, k * h) for k, _ in STENCIL])
     size = _size(robot, q, point) * speed
     for link in robot.link_names:

@@ -38,9 +38,9 @@ def check_configuration(arrays: KinematicArrays, q: Any) -> np.ndarray:
             if np.any(raw.imag != 0):
                 raise ConfigurationError(f"{arrays.name}: q is complex with a nonzero imaginary part "
                                          f"(e.g. {raw.flat[int(np.argmax(raw.imag.ravel() != 0))]}); give real numbers")
-            q = raw.real
+            raw = raw.real
     try:
-        arr = np.asarray(q, dtype=float)
+        arr = np.asarray(q if raw is None else raw, dtype=float)  # (a list converted once)
     except (TypeError, ValueError) as e:
         raise ConfigurationError(f"{arrays.name}: q must be an array of numbers of shape (*batch, nq) with "
                                  f"nq = {arrays.nq}: {e}") from None

@@ -161,17 +161,20 @@ def _step(q, qn, dq, alpha, qidx, rot_axis, lo, hi, wrap):  # noqa: ANN001, ANN2
 
 
 @_inline
-def _lm(q, steps, nv, tgt, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, origin):  # noqa: ANN001, ANN202, C901, PLR0913
-    """Levenberg–Marquardt from ``q`` (updated in place); ``(converged, cost, position error, rotation
-    error, iterations)``; cost −1: the walk could not take a configuration."""
+def _scratch(nq, nv, m):  # noqa: ANN001, ANN202
+    """The work arrays of :func:`_lm`, allocated once per chunk of targets (every value is written before
+    it is read): poses, Jacobians, errors of the current and the tried q; normal equations; the tried q."""
+    return (np.empty((1, 4, 4)), np.empty((1, 4, 4)), np.empty((6, nv)), np.empty((6, nv)), np.empty(6),
+            np.empty(6), np.empty((m, m)), np.empty((m, m)), np.empty(m), np.empty(m), np.empty(m),
+            np.zeros(m, dtype=np.bool_), np.empty(nq), np.zeros(3))
+
+
+@_inline
+def _lm(q, steps, tgt, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, work):  # noqa: ANN001, ANN202, C901, PLR0913
+    """Levenberg–Marquardt from ``q`` (updated in place) with the arrays of :func:`_scratch`; ``(converged,
+    cost, position error, rotation error, iterations)``; cost −1: the walk could not take a configuration."""
     nq, m = q.shape[0], cols.shape[0]
-    T, Tn = np.empty((1, 4, 4)), np.empty((1, 4, 4))
-    J, Jn = np.empty((6, nv)), np.empty((6, nv))
-    e, en = np.empty(6), np.empty(6)
-    A, L = np.empty((m, m)), np.empty((m, m))
-    g, dq, rhs = np.empty(m), np.empty(m), np.empty(m)
-    held = np.zeros(m, dtype=np.bool_)
-    qn = np.empty(nq)
+    T, Tn, J, Jn, e, en, A, L, g, dq, rhs, held, qn, origin = work
     rotation = w[3] > 0.0 or w[4] > 0.0 or w[5] > 0.0
     F = _evaluate(q, steps, tgt, w, T, J, e, origin)
     if F < 0.0:
@@ -312,16 +315,15 @@ def _draw(q, b, s, tbits, seeding):  # noqa: ANN001, ANN202
 
 
 @_inline
-def _target(b, q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p,
-            tol_r, max_it, info, origin):  # noqa: ANN001, ANN202, PLR0913
-    """Target b: its seeds in order until one converges, else the one of least cost. ``info[b]`` =
-    (converged, position error, rotation error, iterations, seed)."""
+def _target(b, q_out, n_seeds, tbits, seeding, steps, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p,
+            tol_r, max_it, info, work, q):  # noqa: ANN001, ANN202, PLR0913
+    """Target b: its seeds in order (each into ``q``) until one converges, else the one of least cost.
+    ``info[b]`` = (converged, position error, rotation error, iterations, seed)."""
     best, total = np.inf, 0
-    q = np.empty(q_out.shape[1])
     for s in range(n_seeds):
         _draw(q, b, s, tbits, seeding)
-        ok, F, pe, re, it = _lm(q, steps, nv, tgts[b], w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
-                                origin)
+        ok, F, pe, re, it = _lm(q, steps, tgts[b], w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it,
+                                work)
         total += it
         if ok or (F >= 0.0 and F < best) or s == 0:
             best = F if F >= 0.0 else np.inf
@@ -337,11 +339,11 @@ def _target(b, q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap,
 def ik_range(q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
              c0, c1):  # noqa: ANN001, ANN201, PLR0913
     """Targets of chunks ``c0 … c1 − 1`` (``CHUNK`` each)."""
-    origin = np.zeros(3)
+    work, q = _scratch(q_out.shape[1], nv, cols.shape[0]), np.empty(q_out.shape[1])
     B = tgts.shape[0]
     for b in range(min(c0 * CHUNK, B), min(c1 * CHUNK, B)):
-        _target(b, q_out, n_seeds, tbits, seeding, steps, nv, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r, max_it, info,
-                origin)
+        _target(b, q_out, n_seeds, tbits, seeding, steps, tgts, w, lo, hi, wrap, cols, qidx, rot_axis, tol_p, tol_r,
+                max_it, info, work, q)
     return 0
 
 

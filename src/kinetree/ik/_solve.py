@@ -47,7 +47,7 @@ class IKResult:
                 f"{float(np.max(self.rotation_error, initial=0.0)):.3g} rad)")
 
 
-def _columns(robot: Any, steps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _columns(steps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The velocity columns that move the link (its path's joints, mimic joints as their leaders),
     each one's q coordinate and, for a floating joint's rotation, its axis (else −1)."""
     found: dict[int, tuple[int, int]] = {}
@@ -202,7 +202,7 @@ class Solver:
         arrays = robot.arrays
         arrays.link_index(link)  # (the error listing the links)
         steps = default_engine(robot, link)._steps  # the link's FK plan, as robot.fk(q, link) runs it
-        cols, qidx, rot = _columns(robot, steps)
+        cols, qidx, rot = _columns(steps)
         if not len(cols):
             raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
                                      f"{robot.root_link!r}: no configuration moves it")
