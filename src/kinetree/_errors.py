@@ -22,7 +22,21 @@ __all__ = [
     "NameNotFoundError",
     "URDFError",
     "require",
+    "shorten",
 ]
+
+#: the most characters of an input value a message echoes (a 2-million-number attribute is not echoed whole)
+ECHO_LIMIT = 120
+#: the longest message a diagnostic keeps
+MESSAGE_LIMIT = 2000
+
+
+def shorten(text: str, limit: int = ECHO_LIMIT) -> str:
+    """``text`` as a message echoes it: whole when short, else its start and end around how much was left out."""
+    if len(text) <= limit:
+        return text
+    keep = max((limit - 24) // 2, 8)  # the marker takes at most 24 characters
+    return f"{text[:keep]}…[{len(text) - 2 * keep} characters]…{text[-keep:]}"
 
 
 class KinetreeError(Exception):
@@ -40,6 +54,10 @@ class Diagnostic:
     line: int
     severity: Literal["error", "warning"]
     message: str
+
+    def __post_init__(self) -> None:  # a message never grows with the input (ECHO_LIMIT bounds each value)
+        if len(self.message) > MESSAGE_LIMIT:
+            object.__setattr__(self, "message", shorten(self.message, MESSAGE_LIMIT))
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line else self.file

@@ -55,6 +55,11 @@ numbers = st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from(SPE
 nonneg = st.floats(min_value=0.0, allow_infinity=False) | st.sampled_from([-0.0, 0.0, 5e-324, 1e308])
 unit = st.floats(min_value=0.0, max_value=1.0) | st.sampled_from([-0.0, 5e-324, 1.0])
 vec3 = st.tuples(numbers, numbers, numbers)
+# what moves links (joint origins, position limits, mimics) must be representable (model/_reach.py): up to 8
+# joints of such numbers, mimic chains composed, stay well within 1e150
+KINEMATIC_SPECIAL = [0.0, -0.0, 5e-324, -5e-324, 2.2250738585072014e-308, 1e15, -1e15, 1e-300, 0.1, 1 / 3,
+                     123456789.123456789, 1.0, -1.0]
+kinematic = st.floats(-1e15, 1e15) | st.sampled_from(KINEMATIC_SPECIAL)
 
 
 xml_chars = st.one_of(  # the characters XML 1.0 allows, the special ones often
@@ -75,6 +80,8 @@ def unique(prefix: str, n: int) -> st.SearchStrategy[list[str]]:
 
 origins = (st.builds(Origin, vec3, vec3) | st.just(Origin())
            | st.builds(Origin, st.just((-0.0, 0.0, 0.0)), st.just((0.0, -0.0, 0.0))))
+joint_origins = (st.builds(Origin, st.tuples(kinematic, kinematic, kinematic), vec3) | st.just(Origin())
+                 | st.builds(Origin, st.just((-0.0, 0.0, 0.0)), st.just((0.0, -0.0, 0.0))))
 geometries = st.one_of(
     st.builds(Box, st.tuples(nonneg, nonneg, nonneg)),
     st.builds(Cylinder, nonneg, nonneg),
@@ -155,15 +162,16 @@ def joints(draw, name: str, parent: str, child: str, earlier: list[UrdfJoint]) -
     else:
         axis = draw(vec3 | st.just((1.0, 0.0, 0.0)))
     if kind in NEEDS_LIMIT:
-        lower, upper = sorted(draw(st.tuples(numbers, numbers)))
+        lower, upper = sorted(draw(st.tuples(kinematic, kinematic)))
         limit = UrdfLimit(lower, upper, draw(numbers), draw(numbers))
     else:
         limit = draw(st.none() | st.builds(UrdfLimit, numbers, numbers, numbers, numbers))
     leaders = [j.name for j in earlier if j.type in CAN_MIMIC]  # earlier joints only: no mimic loops
-    mimic = draw(st.none() | st.builds(UrdfMimic, st.sampled_from(leaders), numbers, numbers)) if leaders else None
+    mimic = (draw(st.none() | st.builds(UrdfMimic, st.sampled_from(leaders), kinematic, kinematic))
+             if leaders else None)
     maybe = st.none() | numbers
     return UrdfJoint(
-        name, kind, parent, child, draw(origins), axis,
+        name, kind, parent, child, draw(joint_origins), axis,
         draw(st.none() | st.builds(Calibration, maybe, maybe, maybe)),
         draw(st.none() | st.builds(Dynamics, numbers, numbers)),
         limit, mimic,

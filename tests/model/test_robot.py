@@ -155,7 +155,7 @@ def test_random_configuration_one_sided_and_huge_limits():
     robot = Robot.from_joints("r", ["a", "b", "c", "d"], [
         Joint("up", R, "a", "b", limits=Limits(upper=-5.0)),
         Joint("low", R, "b", "c", limits=Limits(lower=2.0)),
-        Joint("huge", P, "c", "d", limits=Limits(-1e308, 1e308)),
+        Joint("huge", R, "c", "d", limits=Limits(-1e308, 1e308)),  # (a prismatic one is out of reach)
     ])
     q = robot.random_configuration(np.random.default_rng(0), (10_000,))
     assert np.all(np.isfinite(q))
@@ -179,3 +179,5 @@ def test_long_chain_is_fast_and_drawn(capsys):
     text = tree_text(robot)
     assert time.perf_counter() - start < 10.0  # was minutes: O(n²)/O(n³) look-ups (generous bound)
     assert text.count("\n") == n
+    # indentation stops growing at TREE_DEPTH_DRAWN levels (it was O(n²) characters); each deeper line says its depth
+    assert max(map(len, text.splitlines())) < 200 and f"(depth {n}) l{n}" in text

@@ -1,13 +1,15 @@
 """Tree checks: each problem once, with its kind and the element to blame."""
 
+import numpy as np
 import pytest
 
-from kinetree.joints import Joint, JointType, Mimic
+from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import TreeProblem, TreeProblemKind, structure_problems
 from kinetree.model._topology import mimic_problems, tree_topology
 
-F, R = JointType.FIXED, JointType.REVOLUTE
+F, R, P = JointType.FIXED, JointType.REVOLUTE, JointType.PRISMATIC
 K = TreeProblemKind
+FAR = np.array([[1.0, 0, 0, 1e200], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])  # beyond what float64 can reach
 
 #: For each kind, the smallest input that has that problem and no other: (links, joints, joint, link).
 ONE_PROBLEM = {
@@ -25,6 +27,10 @@ ONE_PROBLEM = {
                                      Joint("k", R, "b", "c", mimic=Mimic("j"))], "j", None),
     K.UNMIMICKABLE_LEADER: (["a", "b", "c"], [Joint("j", F, "a", "b"),
                                               Joint("k", R, "b", "c", mimic=Mimic("j"))], "k", None),
+    K.MIMIC_NOT_REPRESENTABLE: (["a", "b", "c"], [Joint("j", R, "a", "b", limits=Limits(-1, 1)),
+                                                  Joint("k", R, "b", "c", mimic=Mimic("j", 1e200))], "k", None),
+    K.OUT_OF_REACH: (["a", "b"], [Joint("j", F, "a", "b", FAR)], "j", None),
+    K.MOTION_OUT_OF_REACH: (["a", "b"], [Joint("j", P, "a", "b", limits=Limits(0, 1e200))], "j", None),
 }
 
 

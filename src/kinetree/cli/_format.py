@@ -64,21 +64,30 @@ def joint_table(robot: Robot) -> str:
     return _table(["joint", "type", "parent -> child", "axis", "limits", "mimic", "in q"], rows)
 
 
+#: deeper links are drawn at this depth's indentation, with their depth written out (a chain of 8000 joints
+#: would otherwise print 128 MB of indentation)
+TREE_DEPTH_DRAWN = 24
+
+
 def tree_text(robot: Robot) -> str:
-    """The tree drawn with box characters, one link per line, each under its parent (any depth)."""
+    """The tree drawn with box characters, one link per line, each under its parent (any depth: below
+    ``TREE_DEPTH_DRAWN`` levels the indentation stops growing and each line says its depth)."""
     lines = [robot.root_link]
-    stack: list[tuple[Joint, str, bool]] = []
+    stack: list[tuple[Joint, str, bool, int]] = []
 
-    def push(link: str, prefix: str) -> None:
+    def push(link: str, prefix: str, depth: int) -> None:
         kids = robot.children(link)
-        stack.extend((joint, prefix, k == len(kids) - 1) for k, joint in reversed(list(enumerate(kids))))
+        stack.extend((joint, prefix, k == len(kids) - 1, depth) for k, joint in reversed(list(enumerate(kids))))
 
-    push(robot.root_link, "")
+    push(robot.root_link, "", 1)
     while stack:
-        joint, prefix, last = stack.pop()
-        lines.append(f"{prefix}{'└── ' if last else '├── '}{joint.child}  "
+        joint, prefix, last, depth = stack.pop()
+        deep = f"(depth {depth}) " if depth > TREE_DEPTH_DRAWN else ""
+        lines.append(f"{prefix}{'└── ' if last else '├── '}{deep}{joint.child}  "
                      f"[{joint.name}: {joint.type.value} {format_axis(joint)}]".replace(" -]", "]"))
-        push(joint.child, prefix + ("    " if last else "│   "))
+        if depth < TREE_DEPTH_DRAWN:
+            prefix += "    " if last else "│   "
+        push(joint.child, prefix, depth + 1)
     return "\n".join(lines)
 
 

@@ -16,7 +16,9 @@ __all__ = ["cli", "main"]
 
 
 def _fail(message: str, code: int = 2) -> NoReturn:
-    click.echo(f"kinetree: error: {message}", err=True)
+    from kinetree._errors import MESSAGE_LIMIT, shorten
+
+    click.echo(f"kinetree: error: {shorten(message, MESSAGE_LIMIT)}", err=True)
     sys.exit(code)
 
 

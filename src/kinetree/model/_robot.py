@@ -15,6 +15,7 @@ from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jaco
                              singular)
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
+from kinetree.model._reach import reach_problems, resolve_mimics, spans
 from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
 from kinetree.spatial import inverse_transform
 
@@ -52,9 +53,13 @@ def _batch_shape(batch_shape: Any) -> tuple[int, ...]:
 
 
 def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> list[TreeProblem]:
-    """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed mimics."""
-    _, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
-    return problems + _mimic_problems(joints)
+    """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed, representable mimics
+    and reach (``kinetree.model._reach``; checked once the tree and the mimics are sound)."""
+    topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
+    problems += _mimic_problems(joints)
+    if topology is None or problems:
+        return problems
+    return reach_problems(spans(joints), topology.root)
 
 
 def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
@@ -111,7 +116,7 @@ class Robot:
                              "link_names[i + 1]; use Robot.from_joints to order an arbitrary tree")
         if len({j.name for j in self.joints}) != len(self.joints):
             raise ModelError("; ".join(p.message for p in structure_problems(self.link_names, self.joints)))
-        problems = _mimic_problems(self.joints)
+        problems = _mimic_problems(self.joints) or reach_problems(spans(self.joints), self.link_names[0])
         if problems:
             raise ModelError("; ".join(p.message for p in problems))
 
@@ -261,15 +266,13 @@ class Robot:
             if j.nq:
                 start[j.name] = nq
                 nq += j.nq
+        composed = resolve_mimics({j.name: (j.mimic.joint, j.mimic.multiplier, j.mimic.offset)
+                                   for j in self.joints if j.mimic is not None})
         out = []
         for j in self.joints:
-            multiplier, offset, leader = 1.0, 0.0, j
-            while leader.mimic is not None:  # q_j = m·q_l + o, q_l = m'·q_l' + o' ...
-                m = leader.mimic
-                multiplier, offset = multiplier * m.multiplier, offset + multiplier * m.offset
-                leader = self.joint(m.joint)
-            out.append(JointCoordinates(j.name, start.get(leader.name, 0), leader.type.nq, multiplier, offset,
-                                        leader.name))
+            multiplier, offset, leader = composed.get(j.name, (1.0, 0.0, j.name))
+            out.append(JointCoordinates(j.name, start.get(leader, 0), self._joint_by_name[leader].type.nq,
+                                        multiplier, offset, leader))
         return tuple(out)
 
     @cached_property

@@ -27,6 +27,9 @@ class TreeProblemKind(enum.Enum):
     MISSING_MIMIC_LEADER = "missing_mimic_leader"  # ``joint`` mimics a joint that does not exist
     MIMIC_LOOP = "mimic_loop"  # mimic relations form a loop; ``joint`` is the one the message starts from
     UNMIMICKABLE_LEADER = "unmimickable_leader"  # ``joint`` mimics a joint of a type without one coordinate
+    MIMIC_NOT_REPRESENTABLE = "mimic_not_representable"  # ``joint``'s composed mimic overflows (model/_reach.py)
+    OUT_OF_REACH = "out_of_reach"  # ``joint``'s origin takes its child beyond what float64 can represent
+    MOTION_OUT_OF_REACH = "motion_out_of_reach"  # the same, by the motion over its limits (more than its origin)
 
 
 @dataclass(frozen=True)

@@ -6,17 +6,19 @@ for duplicates, the ``<parent>``/``<child>`` element for a missing link).
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 from dataclasses import replace
 from typing import Sequence
 
+from kinetree.model._reach import Span, reach_problems
 from kinetree.model._topology import TreeProblemKind, mimic_problems, tree_topology
 
 from ._joint import CAN_MIMIC, JointRead
 from ._report import Report
 from ._types import JOINT_TYPES, Material, UrdfJoint, UrdfLink, Visual
 
-__all__ = ["check_mimics", "check_tree", "resolve_materials"]
+__all__ = ["check_mimics", "check_reach", "check_tree", "resolve_materials"]
 
 
 _LINK_OF = {  # a missing link is reported at the <parent>/<child> element that names it
@@ -98,6 +100,32 @@ def check_mimics(joints: list[UrdfJoint], report: Report) -> list[UrdfJoint]:
     if not remove:
         return joints
     return [replace(j, mimic=None) if j.name in remove else j for j in joints]
+
+
+def check_reach(joints: Sequence[UrdfJoint], root: str, report: Report) -> None:
+    """Report what float64 kinematics cannot represent (``kinetree.model._reach``): an overflowing composed
+    mimic at its ``<mimic>``, a link beyond reach at the ``<origin>``, or the ``<limit>`` / ``<mimic>`` that
+    sets the motion, of the joint that takes it there (whichever moves it further). ``joints`` must form a valid tree with valid mimics."""
+    spans = []
+    for j in joints:
+        x, y, z = j.origin.xyz
+        limit = j.limit if j.type in ("revolute", "prismatic") else None  # as the model reads them
+        lower, upper = (limit.lower, limit.upper) if limit is not None else (-math.inf, math.inf)
+        mimic = j.mimic if j.type in CAN_MIMIC else None
+        spans.append(Span(j.name, j.parent, j.child, j.type, abs(x) + abs(y) + abs(z), lower, upper,
+                          None if mimic is None else (mimic.joint, mimic.multiplier, mimic.offset)))
+    by_name = {j.name: j for j in joints}
+    for problem in reach_problems(spans, root):
+        joint = by_name[problem.joint]
+        line = joint.line
+        if problem.kind is TreeProblemKind.MIMIC_NOT_REPRESENTABLE and joint.mimic is not None:
+            line = joint.mimic.line or line
+        elif problem.kind is TreeProblemKind.OUT_OF_REACH:
+            line = joint.origin.line or line
+        elif problem.kind is TreeProblemKind.MOTION_OUT_OF_REACH:  # its mimic, or its own limits, move it
+            element = joint.mimic if joint.mimic is not None else joint.limit
+            line = getattr(element, "line", 0) or line
+        report.error(line, problem.message)
 
 
 def resolve_materials(top_level: Sequence[Material], links: list[UrdfLink],

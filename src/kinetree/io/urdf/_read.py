@@ -12,7 +12,7 @@ from lxml import etree
 
 from kinetree._errors import Diagnostic, URDFError
 
-from ._checks import check_mimics, check_tree, resolve_materials
+from ._checks import check_mimics, check_reach, check_tree, resolve_materials
 from ._elements import extra, read_material
 from ._joint import read_joint
 from ._link import read_link
@@ -203,6 +203,12 @@ def _parse(data: bytes, report: Report, encoding: str | None) -> UrdfRobot | Non
     return robot
 
 
+def _root(links, joints) -> str:  # noqa: ANN001
+    """The root link of a valid tree: the one link that is no joint's child."""
+    children = {j.child for j in joints}
+    return next(link.name for link in links if link.name not in children)
+
+
 def _read_robot(root, report: Report) -> UrdfRobot | None:
     name = report.name(root, "name", "<robot>")
     version = root.get("version", "1.0")
@@ -239,6 +245,8 @@ def _read_robot(root, report: Report) -> UrdfRobot | None:
             extras.append(extra(child))
     check_tree(links, reads, root.sourceline or 0, report, unnamed_links=unnamed_links)
     joints = check_mimics([read.joint for read in reads], report)
+    if not report.has_errors:  # a valid tree with valid mimics: is it representable?
+        check_reach(joints, _root(links, joints), report)
     resolved, links = resolve_materials(materials, links, report)
     if report.has_errors or name is None:
         return None

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from kinetree._errors import Diagnostic
+from kinetree._errors import Diagnostic, shorten
 
 __all__ = ["Report"]
 
@@ -144,12 +144,12 @@ class Report:
         if values is not None and len(values) == n:
             if sign == "any" or min(values) >= 0.0:
                 return values
-            self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)} '
+            self.error(elem.sourceline, f'{elem.tag} {attr}="{shorten(text)}": expected {_what(n, sign)} '
                        "(negative value)")
             return default
         count = len(text.split())
         got = f", got {count}" if count != n else ""
-        self.error(elem.sourceline, f'{elem.tag} {attr}="{text}": expected {_what(n, sign)}{got}')
+        self.error(elem.sourceline, f'{elem.tag} {attr}="{shorten(text)}": expected {_what(n, sign)}{got}')
         return default
 
     def optional_number(self, elem, attr: str) -> float | None:
