@@ -47,6 +47,13 @@ def test_builder_matches_the_bundled_urdf():
         assert links[name].visuals[0].geometry == ref[name].visuals[0].geometry
         assert links[name].visuals[0].material.color == ref[name].visuals[0].material.color
         assert links[name].collisions[0].geometry == ref[name].collisions[0].geometry
+    for name in ("base", "carriage", "column", "ball", "arm"):  # the file's inertias: uniform solids, 5 digits
+        built_inertial, shipped_inertial = links[name].inertial, ref[name].inertial
+        assert built_inertial.mass == shipped_inertial.mass
+        assert built_inertial.origin.xyz == shipped_inertial.origin.xyz
+        for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+            assert getattr(shipped_inertial.inertia, key) == pytest.approx(getattr(built_inertial.inertia, key),
+                                                                            rel=1e-4), (name, key)
 
 
 def test_inertia_of_solid_primitives():

@@ -8,24 +8,25 @@
   <material name="green"><color rgba="0.2 0.7 0.3 1"/></material>
   <link name="base">
     <inertial><origin xyz="0 0 0.05"/><mass value="5.0"/>
-      <inertia ixx="0.07" ixy="0" ixz="0" iyy="1.67" iyz="0" izz="1.71"/></inertial>
+      <inertia ixx="1.6708" ixy="0" ixz="0" iyy="0.070833" iyz="0" izz="1.7333"/></inertial>
     <visual><origin xyz="0 0 0.05"/><geometry><box size="0.4 2.0 0.1"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.05"/><geometry><box size="0.4 2.0 0.1"/></geometry></collision>
   </link>
   <link name="carriage">
-    <inertial><mass value="1.0"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.003"/></inertial>
+    <inertial><origin xyz="0 0 0.025"/><mass value="1.0"/>
+      <inertia ixx="0.0035417" ixy="0" ixz="0" iyy="0.0035417" iyz="0" izz="0.0066667"/></inertial>
     <visual><origin xyz="0 0 0.025"/><geometry><box size="0.2 0.2 0.05"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.025"/><geometry><box size="0.2 0.2 0.05"/></geometry></collision>
   </link>
   <link name="column">
     <inertial><origin xyz="0 0 0.5"/><mass value="2.0"/>
-      <inertia ixx="0.168" ixy="0" ixz="0" iyy="0.168" iyz="0" izz="0.0025"/></inertial>
+      <inertia ixx="0.16792" ixy="0" ixz="0" iyy="0.16792" iyz="0" izz="0.0025"/></inertial>
     <visual><origin xyz="0 0 0.5"/><geometry><cylinder radius="0.05" length="1.0"/></geometry>
       <material name="red"/></visual>
     <collision><origin xyz="0 0 0.5"/><geometry><cylinder radius="0.05" length="1.0"/></geometry></collision>
   </link>
   <link name="ball">
-    <inertial><mass value="0.5"/><inertia ixx="0.0013" ixy="0" ixz="0" iyy="0.0013" iyz="0" izz="0.0013"/></inertial>
+    <inertial><mass value="0.5"/><inertia ixx="0.00128" ixy="0" ixz="0" iyy="0.00128" iyz="0" izz="0.00128"/></inertial>
     <visual><geometry><sphere radius="0.08"/></geometry><material name="green"/></visual>
     <collision><geometry><sphere radius="0.08"/></geometry></collision>
   </link>
