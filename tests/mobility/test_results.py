@@ -33,6 +33,13 @@ def test_negative_grubler_is_printed_with_a_minus_sign():
     assert count.formula(ascii=True) == "6(4 - 1 - 4) + 4 = -2"
 
 
+def test_one_joint_sum_is_one_number():
+    weld = Mechanism("spatial", "wall", (MechanismJoint("weld", "fixed", ("wall", "door")),))
+    assert str(grubler(weld)) == "6(2 − 1 − 1) + 0 = 0"
+    ball = Mechanism("spatial", "ground", (MechanismJoint("ball", "S", ("ground", "link")),))
+    assert str(grubler(ball)) == "6(2 − 1 − 1) + 3 = 3"
+
+
 def test_to_dict_keys_and_json():
     data = mobility(PLANAR_FOUR_BAR).to_dict()
     assert {"space", "links", "joints", "grubler", "mobility", "dependent_constraints", "idle",

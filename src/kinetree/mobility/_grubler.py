@@ -41,12 +41,13 @@ class Grubler(NamedTuple):
     def formula(self, ascii: bool = False) -> str:
         """The computation as the lecture writes it: ``3(5 − 1 − 6) + 6 = 0``.
 
-        Σf is one number when every joint has f = 1, else its terms: ``3(6 − 1 − 5) + (1 + 1 + 1 + 1 + 0) = 4``.
+        Σf is one number when every joint has f = 1 or there is one joint, else its terms:
+        ``3(6 − 1 − 5) + (1 + 1 + 1 + 1 + 0) = 4``.
         ``ascii=True`` writes '-' for the minus sign.
         """
         minus = "-" if ascii else "−"
         fs = [j.f for j in self.per_joint]
-        total = str(self.sum_f) if all(f == 1 for f in fs) else "(" + " + ".join(map(str, fs)) + ")"
+        total = str(self.sum_f) if all(f == 1 for f in fs) or len(fs) == 1 else "(" + " + ".join(map(str, fs)) + ")"
         n = f"{minus}{-self.n}" if self.n < 0 else str(self.n)
         return f"{self.m}({self.links} {minus} 1 {minus} {self.joints}) + {total} = {n}"
 
