@@ -8,6 +8,7 @@ raises it), naming the extra to install.
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from importlib import import_module
 from types import ModuleType
@@ -21,12 +22,46 @@ __all__ = [
     "ModelError",
     "NameNotFoundError",
     "URDFError",
+    "close_names",
+    "did_you_mean",
     "require",
 ]
 
 
 class KinetreeError(Exception):
     """Root of every error kinetree raises on purpose."""
+
+
+def close_names(name: str, valid: Iterable[str], n: int = 3) -> tuple[str, ...]:
+    """The names of ``valid`` that ``name`` is probably a misspelling of, best first (at most ``n``).
+
+    Names differing only in case; else those of ``difflib`` similarity ≥ 0.6 (as ``get_close_matches``)
+    within 0.1 of the best one (``'lnk2'``: ``'link2'``, not ``'link3'``), equally close ones in the order given.
+    """
+    names = [v for v in dict.fromkeys(valid) if isinstance(v, str) and v != name]
+    if not isinstance(name, str) or not names:
+        return ()
+    same_case = [v for v in names if v.casefold() == name.casefold()]
+    if same_case:
+        return tuple(same_case[:n])
+    matcher = difflib.SequenceMatcher(b=name)
+    scored = []
+    for index, candidate in enumerate(names):
+        matcher.set_seq1(candidate)
+        if matcher.real_quick_ratio() >= 0.6 and matcher.quick_ratio() >= 0.6 and matcher.ratio() >= 0.6:
+            scored.append((-matcher.ratio(), index, candidate))
+    scored.sort()  # the closest first; equally close ones in the order given (file order)
+    return tuple(c for r, _, c in scored[:n] if -r >= -scored[0][0] - 0.1)
+
+
+def did_you_mean(name: str, valid: Iterable[str]) -> str:
+    """``"; did you mean 'base'?"`` (or ``"…'a' or 'b'?"``) for a misspelled ``name``; ``""`` when no name
+    of ``valid`` is close. Appended at the end of a message, as Python's own ``NameError`` does."""
+    close = close_names(name, valid)
+    if not close:
+        return ""
+    quoted = [repr(c) for c in close]
+    return "; did you mean " + (quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]) + "?"
 
 
 @dataclass(frozen=True)
@@ -68,19 +103,25 @@ class ConfigurationError(KinetreeError, ValueError):
 
 
 class NameNotFoundError(KinetreeError, LookupError):
-    """A link or joint name that does not exist; the message lists those that do."""
+    """A link or joint name that does not exist; the message lists those that do and ends with the close
+    ones (``suggestions``, see :func:`close_names`): ``link 'hnd' not found; links are: …; did you mean 'hand'?``."""
 
     def __init__(self, kind: str, name: str, valid: Iterable[str]) -> None:
         self.kind = kind
         self.name = name
         self.valid: tuple[str, ...] = tuple(valid)
+        self.suggestions: tuple[str, ...] = close_names(name, self.valid)
         listed = ", ".join(repr(v) for v in self.valid[:40])
         if len(self.valid) > 40:
             listed += f", … ({len(self.valid) - 40} more)"
-        super().__init__(f"{kind} {name!r} not found; {kind}s are: {listed or '(none)'}")
+        super().__init__(f"{kind} {name!r} not found; {kind}s are: {listed or '(none)'}"
+                         + did_you_mean(name, self.valid))
 
     def __str__(self) -> str:  # LookupError would repr() the message
         return str(self.args[0])
+
+    def __reduce__(self):  # noqa: ANN204 - rebuilt from its arguments (a Dask worker sends it back pickled)
+        return type(self), (self.kind, self.name, self.valid)
 
 
 class MissingDependencyError(KinetreeError, ImportError):

@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from kinetree._errors import Diagnostic, KinetreeError
+from kinetree._errors import Diagnostic, KinetreeError, did_you_mean
 from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
 
@@ -26,7 +26,8 @@ def resolve_source(source: PathLike) -> Path:
     if path.exists():
         raise KinetreeError(f"{text}: not a file")
     names = ", ".join(BUNDLED)
-    raise KinetreeError(f"{text}: no such file, and not a bundled robot (bundled robots are: {names})")
+    raise KinetreeError(f"{text}: no such file, and not a bundled robot (bundled robots are: {names})"
+                        + did_you_mean(text, BUNDLED))
 
 
 def _is_xacro(path: Path) -> bool:

@@ -292,7 +292,8 @@ GOOD_JOINT = 'type = "R"\na = 0.1\nalpha = 0.0\nd = 0.2\n'
 
 @pytest.mark.parametrize("text, message", [
     ('convention = "standard"\n[[joint]]\n' + GOOD_JOINT + '[[joint]]\n' + GOOD_JOINT + "alfa = 1.0\n",
-     r"joint 2: unknown key 'alfa'; valid keys are: a, alpha, alpha_deg, d, lower, name, offset, theta"),
+     r"joint 2: unknown key 'alfa'; valid keys are: a, alpha, alpha_deg, d, lower, name, offset, theta"
+     r"(, \w+)*; did you mean 'alpha'\?"),
     ('convention = "standard"\n[[joint]]\n' + GOOD_JOINT + '[[joint]]\ntype = "R"\na = 0.0\nalpha = 0.0\n',
      r"joint 2: missing key 'd'"),
     ('convention = "standard"\n[[joint]]\ntype = "R"\na = 0.0\nd = 0.0\n',

@@ -417,3 +417,30 @@ def test_quat_xyzw_needs_version_1_1_and_new_versions_warn():
     assert abs(abs(parse_urdf_string(text11).joints[0].origin.rpy[2]) - 3.141592653589793) < 1e-15
     newer = parse_urdf_string(text.replace(ROBOT, '<robot name="r" version="1.5">'))
     assert any("1.5" in d.message and d.severity == "warning" for d in newer.diagnostics)
+
+
+def test_a_misspelt_parent_is_the_one_error_with_the_close_link():
+    # the joint's child 'l1' is left without a parent: "more than one root link" would only follow from it
+    text = doc(ROBOT, '<link name="base"/>', '<link name="l1"/>', '<joint name="j1" type="fixed">',
+               '<parent link="bsae"/>', '<child link="l1"/>', "</joint>", END)
+    (d,) = check_urdf_string(text, filename="r.urdf")
+    assert str(d) == "r.urdf:5: error: joint 'j1' names parent link 'bsae', which does not exist; did you mean 'base'?"
+    with pytest.raises(URDFError) as info:
+        parse_urdf_string(text)
+    assert str(info.value).startswith("<string>:5: error: joint 'j1' names parent link 'bsae'")
+
+
+def test_a_misspelt_child_and_joint_type_suggest_the_close_names():
+    text = doc(ROBOT, '<link name="base"/>', '<link name="arm"/>', '<joint name="j1" type="revolut">',
+               '<parent link="base"/>', '<child link="amr"/>', '<limit effort="1" velocity="1"/>', "</joint>", END)
+    found = [(d.line, d.message) for d in errors(text)]
+    assert found == [(4, 'joint \'j1\' type="revolut" is not a joint type; expected one of '
+                         + ", ".join(JOINT_TYPES) + "; did you mean 'revolute'?"),
+                     (6, "joint 'j1' names child link 'amr', which does not exist; did you mean 'arm'?")]
+
+
+def test_a_misspelt_mimic_leader_suggests_the_joint():
+    text = doc(ROBOT, '<link name="a"/>', '<link name="b"/>', '<link name="c"/>', revolute("j1", "a", "b"),
+               revolute("j2", "b", "c", '<mimic joint="j11"/>'), END)
+    d = one_error(text)
+    assert d.line == 6 and d.message.endswith("which does not exist; did you mean 'j1'?")

@@ -105,10 +105,13 @@ ERRORS = [
     (lambda d: d["joint"][1].update(type="P", axis=[1, 0, 0]), "'axis' (the P direction) must be [dx, dy]"),
     (lambda d: d["joint"][1].update(pitch=0.1), "'pitch' belongs to H (helical) joints only; this joint is 'R'"),
     (lambda d: d["joint"][1].update(axes=[0, 0, 1]), "[[joint]] 2 ('B'): unknown key 'axes'; valid keys are: "
-                                                     "'type', 'between', 'at', 'axis', 'name', 'pitch'"),
+                                                     "'type', 'between', 'at', 'axis', 'name', 'pitch'; "
+                                                     "did you mean 'axis'?"),
     (lambda d: d.update(joints=[]), "unknown key 'joints'; valid keys are: 'space', 'ground', 'joint'"),
     (lambda d: d.update(ground="base"), "ground link 'base' is not a link of the mechanism; links are: "
                                         "'ground', 'crank', 'coupler', 'rocker'"),
+    (lambda d: d.update(ground="grund"), "ground link 'grund' is not a link of the mechanism; links are: "
+                                         "'ground', 'crank', 'coupler', 'rocker'; did you mean 'ground'?"),
     (lambda d: d.update(ground=[]), "'ground' must be a link name or a non-empty list"),
     (lambda d: d.update(ground=["ground", "ground"]), "'ground' lists a link twice"),
     (lambda d: d.update(ground=["ground", "rocker"]), "ground link 'rocker' is not joined to ground link "

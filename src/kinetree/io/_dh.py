@@ -31,7 +31,7 @@ from typing import Any, Literal, Mapping, Sequence
 
 import numpy as np
 
-from kinetree._errors import KinetreeError, MissingDependencyError
+from kinetree._errors import KinetreeError, MissingDependencyError, did_you_mean
 from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.model import Robot
 from kinetree.spatial import matrix_to_rpy
@@ -190,7 +190,7 @@ def _number(value: Any, where: str) -> float:
 def _unknown(keys: Any, valid: Sequence[str], where: str) -> None:
     for key in keys:
         if key not in valid:
-            raise DHError(f"{where}: unknown key {key!r}; valid keys are: {', '.join(valid)}")
+            raise DHError(f"{where}: unknown key {key!r}; valid keys are: {', '.join(valid)}" + did_you_mean(key, valid))
 
 
 def _angle(table: Mapping[str, Any], key: str, where: str, required: bool) -> float:

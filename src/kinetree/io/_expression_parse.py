@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass
 from typing import Mapping, NamedTuple, Sequence
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import KinetreeError, did_you_mean
 from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.model import Robot
 
@@ -249,7 +249,8 @@ class _Parser:
             return _Linear(0.0, 1.0, _normalise(text), token)
         function = "functions are not supported; " if self.peek().op == "(" else ""
         known = ", ".join(self.params) or "(none)"
-        raise self.fail(f"unknown name {text!r}; {function}parameters are: {known}; {_VARIABLE_HINT}", token)
+        raise self.fail(f"unknown name {text!r}; {function}parameters are: {known}; {_VARIABLE_HINT}"
+                        + did_you_mean(text, self.params), token)
 
 
 def checked_param_names(params: Mapping[str, float] | None) -> dict[str, float]:

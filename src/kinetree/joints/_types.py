@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from kinetree._errors import ConfigurationError, ModelError
+from kinetree._errors import ConfigurationError, ModelError, did_you_mean
 from kinetree.spatial import axis_angle_to_matrix, quat_xyzw_to_matrix
 
 __all__ = ["Joint", "JointType", "Limits", "Mimic", "MotionKind", "aligned_axis", "motion_matrix",
@@ -72,7 +72,8 @@ class JointType(enum.Enum):
             return cls(text)
         except ValueError:
             valid = ", ".join(repr(t.value) for t in cls)
-            raise ModelError(f"unknown joint type {text!r}; valid types are: {valid}") from None
+            raise ModelError(f"unknown joint type {text!r}; valid types are: {valid}"
+                             + did_you_mean(text, [t.value for t in cls])) from None
 
 
 # keyed by value: hashing a str is cheaper than hashing an enum member (Enum.__hash__ is Python code)

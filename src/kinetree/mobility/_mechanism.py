@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from kinetree._errors import MissingDependencyError
+from kinetree._errors import MissingDependencyError, did_you_mean
 from kinetree.joints import PairType, Space
 
 from ._errors import MechanismError
@@ -87,7 +87,7 @@ class Mechanism:
             for link in joint.between:
                 if link not in links:
                     raise MechanismError(f"joint names link {link!r}, which is not in 'links'; links are: "
-                                         f"{_listed(links)}", where=_where(k, joint.name))
+                                         f"{_listed(links)}" + did_you_mean(link, links), where=_where(k, joint.name))
         ground = _ground(self.ground, links)
         _check_connected(ground, links, joints)
         object.__setattr__(self, "space", space)
@@ -180,7 +180,8 @@ def _joint_of_table(k: int, table: Any, space: Space) -> MechanismJoint:
 def _no_unknown_keys(table: Mapping[str, Any], valid: Sequence[str], where: str) -> None:
     for key in table:
         if key not in valid:
-            raise MechanismError(f"unknown key {key!r}; valid keys are: {_listed(valid)}", where=where or None)
+            raise MechanismError(f"unknown key {key!r}; valid keys are: {_listed(valid)}" + did_you_mean(key, valid),
+                                 where=where or None)
 
 
 def _ground(value: Any, links: Sequence[str]) -> tuple[str, ...]:
@@ -191,7 +192,8 @@ def _ground(value: Any, links: Sequence[str]) -> tuple[str, ...]:
         raise MechanismError(f"'ground' lists a link twice: {list(names)!r}")
     for name in names:
         if name not in links:
-            raise MechanismError(f"ground link {name!r} is not a link of the mechanism; links are: {_listed(links)}")
+            raise MechanismError(f"ground link {name!r} is not a link of the mechanism; links are: {_listed(links)}"
+                                 + did_you_mean(name, links))
     return tuple(names)
 
 

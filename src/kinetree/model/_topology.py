@@ -9,6 +9,8 @@ import enum
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
+from kinetree._errors import did_you_mean
+
 __all__ = ["TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
 
 
@@ -76,6 +78,10 @@ def tree_topology(
         unique = list(dict.fromkeys(link_names))
     joint_seen: set[str] = set()
     parent_of: dict[str, int] = {}
+    # a joint whose parent is misspelt still names its child: that link is no root of its own; and a joint
+    # whose child is misspelt (or is its parent) leaves some link without the parent it was meant to have
+    claimed: set[str] = set()
+    unclaimed = 0
     child_links: dict[str, list[str]] = {}  # parent link -> its children, in joint order
     for i, (name, parent, child) in enumerate(joints):
         if name in joint_seen:
@@ -87,11 +93,17 @@ def tree_topology(
                                      (TreeProblemKind.MISSING_CHILD_LINK, "child", child)):
                 if link not in links:
                     problems.append(TreeProblem(
-                        kind, f"joint {name!r} names {role} link {link!r}, which does not exist", joint=name))
+                        kind, f"joint {name!r} names {role} link {link!r}, which does not exist"
+                        + did_you_mean(link, unique), joint=name))
+            if child in links:
+                claimed.add(child)
+            else:
+                unclaimed += 1
             continue
         if parent == child:
             problems.append(TreeProblem(TreeProblemKind.SAME_PARENT_AND_CHILD,
                                         f"joint {name!r} joins link {parent!r} to itself", joint=name))
+            unclaimed += 1
             continue
         if child in parent_of:
             first = joints[parent_of[child]][0]
@@ -134,10 +146,13 @@ def tree_topology(
         names = [joints[parent_of[x]][0] for x in reversed(loop)]
         problems.append(TreeProblem(
             TreeProblemKind.CYCLE, "joints form a cycle: " + " -> ".join(repr(j) for j in names), joint=names[0]))
-    if len(roots) > 1:
+    # Only the roots no broken joint explains: with a parent typo ('bsae') the root cause is reported, not
+    # "more than one root link" as well; extra roots as many as joints without a valid child may be theirs.
+    true_roots = [link for link in roots if link not in claimed]
+    if len(true_roots) - 1 > unclaimed:
         problems.append(TreeProblem(
-            TreeProblemKind.MULTIPLE_ROOTS, f"more than one root link: {', '.join(repr(r) for r in roots)}; "
-            "every link but one must be the child of a joint", link=roots[1]))
+            TreeProblemKind.MULTIPLE_ROOTS, f"more than one root link: {', '.join(repr(r) for r in true_roots)}; "
+            "every link but one must be the child of a joint", link=true_roots[1]))
     if not link_names:
         problems.append(TreeProblem(TreeProblemKind.NO_LINKS, "the robot has no links"))
     # links but no root: every link has a parent, so walking up from any comes back round, a cycle (reported)
@@ -155,7 +170,8 @@ def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> 
         if leader not in known:
             problems.append(TreeProblem(
                 TreeProblemKind.MISSING_MIMIC_LEADER,
-                f"joint {follower!r} mimics joint {leader!r}, which does not exist", joint=follower))
+                f"joint {follower!r} mimics joint {leader!r}, which does not exist" + did_you_mean(leader, joint_names),
+                joint=follower))
     done: set[str] = set()
     for start in leader_of:
         path: list[str] = []

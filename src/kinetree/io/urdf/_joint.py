@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from kinetree._errors import did_you_mean
+
 from ._elements import read_origin, singletons
 from ._report import Report
 from ._types import (
@@ -59,7 +61,7 @@ def read_joint(elem, report: Report) -> JointRead:
             report.error(line, f"{what} has no 'type' attribute; expected one of {', '.join(JOINT_TYPES)}")
         else:
             report.error(line, f'{what} type="{kind}" is not a joint type; expected one of '
-                         + ", ".join(JOINT_TYPES))
+                         + ", ".join(JOINT_TYPES) + did_you_mean(kind, JOINT_TYPES))
 
     parent_elem = part("parent")
     child_elem = part("child")
