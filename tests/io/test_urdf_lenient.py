@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from kinetree import URDFError
-from kinetree.io.urdf import UrdfLimit, Material, parse_urdf_string, read_urdf
+from kinetree.io.urdf import UrdfLimit, Material, parse_urdf_string, read_urdf, urdf_to_string
+from kinetree.model import Robot
 
 from tests.io._urdf_helpers import END, ROBOT, doc, fixed, revolute
 
@@ -122,6 +123,51 @@ def test_repeated_part_of_a_link_uses_the_first(owner, inner, first, second):
         assert (link.visuals or link.collisions)[0].origin.xyz == (1.0, 0.0, 0.0)
     (w,) = warnings_of(robot)
     assert w.line == 3 and "second <" in w.message and "line 2" in w.message and "the second is ignored" in w.message
+
+
+_INERTIA = '<inertia ixx="1" ixy="0" ixz="0" iyy="2" iyz="0" izz="3"/>'
+
+
+@pytest.mark.parametrize("inertial, line, words, mass, inertia", [
+    # as in sdformat's own test files: a mass and no <inertia>
+    ('<inertial>\n<mass value="2"/></inertial>', 2, ["no <inertia>", "the inertia is taken as zero"], 2.0,
+     (0.0,) * 6),
+    (f'<inertial>\n{_INERTIA}</inertial>', 2, ["no <mass>", "the mass is taken as 0"], 0.0, (1.0, 0.0, 0.0, 2.0, 0.0, 3.0)),
+    (f'<inertial><mass\n/>{_INERTIA}</inertial>', 3, ["<mass>", "no 'value'", "taken as 0"], 0.0,
+     (1.0, 0.0, 0.0, 2.0, 0.0, 3.0)),
+    ('<inertial><mass value="2"/>\n<inertia ixx="1" iyy="2" izz="3"/></inertial>', 3,
+     ["<inertia>", "no 'ixy', 'ixz', 'iyz'", "taken as 0"], 2.0, (1.0, 0.0, 0.0, 2.0, 0.0, 3.0)),
+])
+def test_what_an_inertial_lacks_is_zero(inertial, line, words, mass, inertia):
+    text = doc(ROBOT, f'<link name="a">{inertial}</link>', '<link name="b"/>', revolute("j", "a", "b"), END)
+    (error,) = [d for d in parse_error(text).diagnostics]  # strict: an error at the same line
+    assert error.severity == "error" and error.line == line
+    robot = lenient(text)
+    (w,) = warnings_of(robot)
+    assert w.line == line and all(word in w.message for word in words) and "link 'a'" in w.message
+    got = robot.links[0].inertial
+    assert got.mass == mass
+    i = got.inertia
+    assert (i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz) == inertia
+    # the repaired robot has the kinematics of the same file without <inertial>, and writes a valid URDF
+    bare = parse_urdf_string(doc(ROBOT, '<link name="a"/>', '<link name="b"/>', revolute("j", "a", "b"), END))
+    assert Robot.from_urdf(robot).fk([0.4]).tolist() == Robot.from_urdf(bare).fk([0.4]).tolist()
+    again = parse_urdf_string(urdf_to_string(robot))  # strict
+    assert again.links[0].inertial.mass == mass and again.links[0].inertial.inertia.izz == inertia[5]
+
+
+def test_a_bad_inertia_value_is_still_an_error_in_lenient_mode():
+    text = doc(ROBOT, '<link name="a"><inertial><mass value="1"/>',
+               '<inertia ixx="1" iyy="x" izz="1"/></inertial></link>', END)
+    info = parse_error(text, strict=False)
+    assert [d.severity for d in info.diagnostics] == ["error", "warning"]
+    assert "iyy" in info.diagnostics[0].message and "'ixy', 'ixz', 'iyz'" in info.diagnostics[1].message
+
+
+def parse_error(text: str, *, strict: bool = True) -> URDFError:
+    with pytest.raises(URDFError) as info:
+        parse_urdf_string(text, strict=strict)
+    return info.value
 
 
 def test_repeated_robot_level_material_uses_the_first():

@@ -49,25 +49,35 @@ def read_link(elem, report: Report) -> UrdfLink | None:
 
 
 def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Inertial | None:
+    """``<inertial>``. What is missing has no kinematic effect and other readers (sdformat's test files
+    have ``<inertial>`` without ``<inertia>``) take it as zero: repairable, 0 in lenient mode. A value
+    that is given but bad stays an error."""
     origin_elem, mass_elem, inertia_elem = parts(elem, _INERTIAL_PARTS, f"<inertial> of {what}", report,
                                                  extras)
     origin = read_origin(origin_elem, report)
-    mass = None
+    mass: float | None = 0.0
     if mass_elem is None:
-        report.error(elem.sourceline, f"<inertial> of {what} has no <mass>")
+        report.repair(elem.sourceline, f"<inertial> of {what} has no <mass>", "the mass is taken as 0")
+    elif mass_elem.get("value") is None:
+        report.repair(mass_elem.sourceline, f"<mass> of {what} has no 'value' attribute", "the mass is taken as 0")
     else:
         mass = report.number(mass_elem, "value", None, "nonneg")
-    values = None
+    values: list[float | None] | None
     if inertia_elem is None:
-        report.error(elem.sourceline, f"<inertial> of {what} has no <inertia>")
+        report.repair(elem.sourceline, f"<inertial> of {what} has no <inertia>", "the inertia is taken as zero")
+        values = [0.0] * len(_INERTIA)
     else:
         values = report.numbers(inertia_elem, _INERTIA)
         if values is None:  # one by one, for the diagnostics
-            values = [report.number(inertia_elem, key, None) for key in _INERTIA]
-    if mass is None or values is None or None in values:
+            absent = [key for key in _INERTIA if inertia_elem.get(key) is None]
+            if absent:
+                report.repair(inertia_elem.sourceline, f"<inertia> of {what} has no "
+                              + ", ".join(repr(key) for key in absent), "taken as 0")
+            values = [0.0 if key in absent else report.number(inertia_elem, key, None) for key in _INERTIA]
+    if mass is None or None in values:
         return None
-    inertia = Inertia(*values, inertia_elem.sourceline or 0)  # type: ignore[arg-type, union-attr]
-    return Inertial(origin, mass, inertia, elem.sourceline or 0)
+    line = 0 if inertia_elem is None else inertia_elem.sourceline or 0
+    return Inertial(origin, mass, Inertia(*values, line), elem.sourceline or 0)  # type: ignore[arg-type]
 
 
 def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual | None:

@@ -41,6 +41,8 @@ def read_urdf(source: PathLike, *, strict: bool = True, max_bytes: int = DEFAULT
 
     * revolute/prismatic joint without ``<limit>`` -> ``UrdfLimit(0, 0, 0, 0)`` (as urdfdom);
     * ``<limit>`` without ``effort`` or ``velocity``, ``<safety_controller>`` without ``k_velocity`` -> 0;
+    * ``<inertial>`` without ``<mass>`` (or its ``value``) or ``<inertia>``, an ``<inertia>`` without some of
+      ``ixx … izz`` -> 0 (no kinematic effect; other readers load such files, sdformat's own tests have them);
     * ``<mimic>`` naming an unknown joint or following a fixed/planar/floating joint -> the mimic is
       removed; the joint stays an independent joint (no joint is ever dropped);
     * a repeated ``<origin>``/``<limit>``/``<inertial>``/... inside one element -> the first is used;
