@@ -68,13 +68,15 @@ def did_you_mean(name: str, valid: Iterable[str]) -> str:
 class Diagnostic:
     """One finding about an input file: ``file:line: severity: message``.
 
-    ``line`` is 1-based; 0 means the finding is about the whole file.
+    ``line`` is 1-based; 0 means the finding is about the whole file. ``column`` is 1-based where the
+    finding has one (XML syntax errors), else 0 (the XML parser gives elements a line only).
     """
 
     file: str
     line: int
     severity: Literal["error", "warning"]
     message: str
+    column: int = 0
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line else self.file

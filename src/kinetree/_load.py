@@ -53,10 +53,17 @@ def read_description(source: PathLike, *, strict: bool = True, args: Mapping[str
 
 
 def check_description(source: PathLike, *, strict: bool = True, args: Mapping[str, object] | None = None,
-                      package_roots: Sequence[PathLike] = ()) -> tuple[Diagnostic, ...]:
-    """Every diagnostic of a URDF or xacro file, errors first, without raising on bad content."""
-    from kinetree.io import check_urdf, check_urdf_string, expand_xacro
+                      package_roots: Sequence[PathLike] = (), meshes: str = "warning") -> tuple[Diagnostic, ...]:
+    """Every diagnostic of a URDF or xacro file, errors first, without raising on bad content.
 
+    ``package_roots`` serve ``$(find pkg)`` and ``package://`` meshes alike; each mesh file that cannot be
+    found is a ``meshes`` diagnostic (``"warning"``, ``"error"`` or ``"ignore"``: see ``check_urdf``),
+    relative paths from the folder of the URDF or xacro file.
+    """
+    from kinetree.io import check_urdf, check_urdf_string, expand_xacro
+    from kinetree.io.urdf._checks import MeshCheck
+
+    MeshCheck.of(package_roots, None, meshes)  # a bad value is an error before any work
     path = resolve_source(source)
     if path.suffix == ".toml":
         from kinetree.io import DHError
@@ -68,9 +75,12 @@ def check_description(source: PathLike, *, strict: bool = True, args: Mapping[st
             return (Diagnostic(str(path), 0, "error", str(e)),)
         return ()
     if not _is_xacro(path):
-        return check_urdf(path, strict=strict)
+        return check_urdf(path, strict=strict, package_roots=package_roots, meshes=meshes)  # type: ignore[arg-type]
     text, warnings = expand_xacro(path, args=args, package_roots=package_roots)
-    return check_urdf_string(text, filename=f"{path} (as expanded by xacro)", strict=strict) + warnings
+    found = check_urdf_string(text, filename=f"{path} (as expanded by xacro)", strict=strict,
+                              package_roots=package_roots, base_dir=path.resolve().parent,
+                              meshes=meshes)  # type: ignore[arg-type]
+    return found + warnings
 
 
 def load(source: PathLike | Robot, *, strict: bool = True, args: Mapping[str, object] | None = None,

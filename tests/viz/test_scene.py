@@ -94,6 +94,17 @@ def test_missing_and_unreadable_meshes_become_labelled_placeholders(tmp_path):
     assert len(scene.warnings) == 2 and "link 'base' visual 0" in scene.warnings[0]
 
 
+def test_a_missing_mesh_is_described_as_kinetree_check_describes_it(tmp_path, monkeypatch):
+    from kinetree.io.urdf import check_urdf
+
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text(mesh_robot("package://nonexistent_pkg/x.stl"))
+    scene = build_scene(kinetree.load(urdf), kinds=("visual",), package_roots=[tmp_path / "ws"])
+    (checked,) = check_urdf(urdf, package_roots=[tmp_path / "ws"])
+    assert scene.geometries[0].warning == checked.message and "--package-root" in checked.message
+
+
 def test_huge_mesh_is_decimated(tmp_path):
     dense = sphere_mesh(0.5, segments=300)
     write_binary_stl(tmp_path / "dense.stl", dense.vertices, dense.faces)

@@ -1,7 +1,8 @@
 """Loading ``<mesh filename>`` files (STL, DAE, OBJ, … through trimesh) for drawing, never failing.
 
 A file that cannot be found or read becomes a placeholder with a warning; a huge one is decimated.
-Files are found with :func:`kinetree.io.urdf.resolve_mesh_path`, as the reader finds them.
+Files are found with :func:`kinetree.io.urdf.resolve_mesh_path`, as ``kinetree check`` looks for them, and
+a missing one is described in the same words.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from kinetree.io.urdf._resolve import resolve_mesh_path
+from kinetree.io.urdf._resolve import missing_mesh_message, resolve_mesh_path
 from kinetree.viz._shapes import TriangleMesh, decimate, merge_vertices, placeholder_mesh
 
 __all__ = ["LoadedMesh", "MeshLoader"]
@@ -54,10 +55,9 @@ class MeshLoader:
     def load(self, uri: str) -> LoadedMesh:
         """The mesh ``uri`` names; a placeholder with a warning when it is missing or unreadable."""
         path = self.resolve(uri)
-        if path is None:
-            roots = ", ".join(str(r) for r in self.package_roots) or "none given"
-            hint = f"package roots: {roots}" if uri.startswith("package://") else f"base folder: {self.base_dir}"
-            return LoadedMesh(placeholder_mesh(), None, None, f"mesh {uri!r} not found ({hint})")
+        if path is None:  # the words of `kinetree check`
+            return LoadedMesh(placeholder_mesh(), None, None, missing_mesh_message(
+                uri, package_roots=self.package_roots, base_dir=self.base_dir))
         try:
             key = (path, path.stat().st_mtime)
         except OSError as e:

@@ -14,6 +14,7 @@ from typing import Literal, Sequence
 
 import numpy as np
 
+from kinetree.io.urdf._resolve import base_dir_of_file
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
@@ -72,12 +73,7 @@ class Scene:
 
 def base_dir_of(robot) -> Path | None:  # noqa: ANN001 - a Robot
     """The folder of the URDF file a robot was read from (relative mesh paths start there), or None."""
-    file = getattr(getattr(robot, "source", None), "file", None)
-    if not file or file.startswith("<"):
-        return None
-    file = file.removesuffix(" (as expanded by xacro)")
-    path = Path(file)
-    return path.resolve().parent if path.is_file() else None
+    return base_dir_of_file(getattr(getattr(robot, "source", None), "file", None))
 
 
 def _origin_matrix(origin) -> np.ndarray:  # noqa: ANN001 - an Origin

@@ -1,4 +1,5 @@
-"""Checks across elements: the tree (via ``kinetree.model._topology``), mimic relations, material names.
+"""Checks across elements: the tree (via ``kinetree.model._topology``), mimic relations, material names;
+and, for ``check_urdf`` only, the mesh files (reading never touches them).
 
 Each structural problem names a joint or a link; it is reported at the line of that element (the second one
 for duplicates, the ``<parent>``/``<child>`` element for a missing link).
@@ -6,17 +7,67 @@ for duplicates, the ``<parent>``/``<child>`` element for a missing link).
 
 from __future__ import annotations
 
+import os
 from collections import defaultdict
 from dataclasses import replace
-from typing import Sequence
+from typing import Literal, NamedTuple, Sequence, Union
 
+from kinetree._errors import ConfigurationError
 from kinetree.model._topology import TreeProblemKind, mimic_problems, tree_topology
 
 from ._joint import CAN_MIMIC, JointRead
 from ._report import Report
-from ._types import JOINT_TYPES, Material, UrdfJoint, UrdfLink, Visual
+from ._resolve import missing_mesh_message, resolve_mesh_path
+from ._types import JOINT_TYPES, Material, Mesh, UrdfJoint, UrdfLink, Visual
 
-__all__ = ["check_mimics", "check_tree", "resolve_materials"]
+__all__ = ["MESH_SEVERITIES", "MeshCheck", "check_meshes", "check_mimics", "check_tree", "resolve_materials"]
+
+MeshSeverity = Literal["warning", "error", "ignore"]
+#: what a mesh file that cannot be found is, for ``check_urdf(meshes=…)`` and ``kinetree check --meshes``
+MESH_SEVERITIES: tuple[str, ...] = ("warning", "error", "ignore")
+
+
+class MeshCheck(NamedTuple):
+    """Where ``check_meshes`` looks (as :func:`resolve_mesh_path`) and what a missing file is."""
+
+    package_roots: Sequence[Union[str, "os.PathLike[str]"]]
+    base_dir: Union[str, "os.PathLike[str]", None]
+    severity: MeshSeverity
+
+    @classmethod
+    def of(cls, package_roots: Sequence[Union[str, "os.PathLike[str]"]], base_dir, severity: str) -> "MeshCheck":  # noqa: ANN001
+        """Checked arguments: ``severity`` one of :data:`MESH_SEVERITIES`; ``package_roots`` a sequence of paths."""
+        if severity not in MESH_SEVERITIES:
+            raise ConfigurationError(f"meshes={severity!r} is not valid; valid values are: "
+                                     + ", ".join(repr(m) for m in MESH_SEVERITIES))
+        if isinstance(package_roots, (str, os.PathLike)):  # one root given bare: not its characters
+            package_roots = (package_roots,)
+        return cls(tuple(package_roots), base_dir, severity)
+
+
+def check_meshes(links: Sequence[UrdfLink], check: MeshCheck, report: Report) -> None:
+    """Report each ``<mesh filename>`` that names no file ``view``/``render`` would find, at its line.
+
+    A relative path without ``base_dir`` (text read from a string) cannot be checked: it is left out.
+    """
+    if check.severity == "ignore":
+        return
+    say = report.error if check.severity == "error" else report.warn
+    found: dict[str, bool] = {}  # each file name is looked for once
+    for link in links:
+        for element in (*link.visuals, *link.collisions):
+            mesh = element.geometry
+            if not isinstance(mesh, Mesh):
+                continue
+            uri = mesh.filename
+            if check.base_dir is None and "://" not in uri and not os.path.isabs(uri):
+                continue
+            if uri not in found:
+                found[uri] = resolve_mesh_path(uri, package_roots=check.package_roots,
+                                               base_dir=check.base_dir) is not None
+            if not found[uri]:
+                say(mesh.line or element.line, missing_mesh_message(uri, package_roots=check.package_roots,
+                                                                     base_dir=check.base_dir))
 
 
 _LINK_OF = {  # a missing link is reported at the <parent>/<child> element that names it

@@ -6,17 +6,18 @@ from dataclasses import replace
 
 import os
 import re
-from typing import Union
+from typing import Sequence, Union
 
 from lxml import etree
 
 from kinetree._errors import Diagnostic, URDFError
 
-from ._checks import check_mimics, check_tree, resolve_materials
+from ._checks import MeshCheck, MeshSeverity, check_meshes, check_mimics, check_tree, resolve_materials
 from ._elements import extra, read_material
 from ._joint import read_joint
 from ._link import read_link
 from ._report import Report
+from ._resolve import base_dir_of_file
 from ._types import Extra, Material, UrdfLink, UrdfRobot
 
 __all__ = ["check_urdf", "check_urdf_string", "parse_urdf_string", "read_urdf", "read_urdf_element"]
@@ -71,13 +72,17 @@ def parse_urdf_string(text: str | bytes, *, filename: str = "<string>", strict: 
     return _result(_parse(data, report, encoding), report)
 
 
-def check_urdf(source: PathLike, *, strict: bool = True,
-               max_bytes: int = DEFAULT_MAX_BYTES) -> tuple[Diagnostic, ...]:
+def check_urdf(source: PathLike, *, strict: bool = True, max_bytes: int = DEFAULT_MAX_BYTES,
+               package_roots: Sequence[PathLike] = (), meshes: MeshSeverity = "warning") -> tuple[Diagnostic, ...]:
     """Every diagnostic for the file at ``source``, errors first, without raising (for ``kinetree check``).
 
-    XML syntax errors and an unreadable file are reported as diagnostics too.
+    XML syntax errors and an unreadable file are reported as diagnostics too. So is each ``<mesh
+    filename>`` naming no file that ``view``/``render`` would find (:func:`resolve_mesh_path` with
+    ``package_roots``, then ``$ROS_PACKAGE_PATH``; relative paths from the file's folder), at its line:
+    ``meshes`` is ``"warning"`` (the default), ``"error"`` or ``"ignore"``. Mesh files are never opened.
     """
     file = os.fspath(source)
+    mesh_check = MeshCheck.of(package_roots, None, meshes)
     report = Report(file, strict)
     try:
         data = _read_bytes(file, max_bytes, report)
@@ -85,17 +90,20 @@ def check_urdf(source: PathLike, *, strict: bool = True,
         report.error(0, f"cannot read the file: {exc.strerror or exc}")
         return report.sorted()
     if data is not None:
-        _parse(data, report, None)
+        _parse(data, report, None, mesh_check._replace(base_dir=base_dir_of_file(file)))
     return report.sorted()
 
 
 def check_urdf_string(text: str | bytes, *, filename: str = "<string>", strict: bool = True,
-                      max_bytes: int = DEFAULT_MAX_BYTES) -> tuple[Diagnostic, ...]:
-    """Every diagnostic for URDF text, errors first, without raising."""
+                      max_bytes: int = DEFAULT_MAX_BYTES, package_roots: Sequence[PathLike] = (),
+                      base_dir: PathLike | None = None, meshes: MeshSeverity = "warning") -> tuple[Diagnostic, ...]:
+    """Every diagnostic for URDF text, errors first, without raising; meshes as ``check_urdf``, relative
+    paths from ``base_dir`` (without one they cannot be checked and are not reported)."""
+    mesh_check = MeshCheck.of(package_roots, base_dir, meshes)
     report = Report(filename, strict)
     data, encoding = _as_bytes(text, report)
     if data is not None and _size_ok(len(data), max_bytes, report):
-        _parse(data, report, encoding)
+        _parse(data, report, encoding, mesh_check)
     return report.sorted()
 
 
@@ -123,7 +131,7 @@ def _as_bytes(text: str | bytes, report: Report) -> tuple[bytes | None, str | No
             column = e.start - (text.rfind("\n", 0, e.start) + 1) + 1
             report.error(line, f"the text holds a lone surrogate U+{ord(text[e.start]):04X} at column {column}: not a "
                                "Unicode character (a str decoded with errors='surrogateescape'?); give bytes, or "
-                               "valid text")
+                               "valid text", column)
             return None, None
     return bytes(text), None
 
@@ -174,7 +182,8 @@ def _load(data: bytes, report: Report, encoding: str | None):
     except etree.XMLSyntaxError as exc:
         if _entity_index(data) >= 0:
             report.error(_entity_line(data), entity_message)
-        report.error(exc.lineno, f"XML syntax error: {exc.msg}")
+        position = getattr(exc, "position", None) or (exc.lineno, 0)
+        report.error(exc.lineno, f"XML syntax error: {exc.msg}", position[1] or 0)
         return None
     if root is None:
         report.error(1, "XML syntax error: the document is empty")
@@ -190,14 +199,14 @@ def _load(data: bytes, report: Report, encoding: str | None):
 MAX_LINE = 65535
 
 
-def _parse(data: bytes, report: Report, encoding: str | None) -> UrdfRobot | None:
+def _parse(data: bytes, report: Report, encoding: str | None, meshes: MeshCheck | None = None) -> UrdfRobot | None:
     root = _load(data, report, encoding)
     if root is None:
         return None
     if root.tag != "robot":
         report.error(root.sourceline, f"the root element is <{root.tag}>; expected <robot>")
         return None
-    robot = _read_robot(root, report)
+    robot = _read_robot(root, report, meshes)
     if any(d.line >= MAX_LINE for d in report.items):
         report.warn(0, f"lines past {MAX_LINE} are all reported as line {MAX_LINE} (a limit of the XML parser)")
         if robot is not None:
@@ -205,7 +214,7 @@ def _parse(data: bytes, report: Report, encoding: str | None) -> UrdfRobot | Non
     return robot
 
 
-def _read_robot(root, report: Report) -> UrdfRobot | None:
+def _read_robot(root, report: Report, meshes: MeshCheck | None = None) -> UrdfRobot | None:
     name = report.name(root, "name", "<robot>")
     version = root.get("version", "1.0")
     match = _VERSION.match(version.strip())
@@ -242,6 +251,8 @@ def _read_robot(root, report: Report) -> UrdfRobot | None:
     check_tree(links, reads, root.sourceline or 0, report, unnamed_links=unnamed_links)
     joints = check_mimics([read.joint for read in reads], report)
     resolved, links = resolve_materials(materials, links, report)
+    if meshes is not None:  # check_urdf only: reading never looks at mesh files
+        check_meshes(links, meshes, report)
     if report.has_errors or name is None:
         return None
     return UrdfRobot(name, tuple(links), tuple(joints), resolved, tuple(extras), version, report.file,

@@ -53,8 +53,8 @@ class Report:
         self.version = (1, 0)  # the document's <robot version>, once read (what quat_xyzw needs)
         self._parsed: dict[str, tuple[float, ...] | None] = {}  # attribute text -> _finite_floats(text)
 
-    def error(self, line: int | None, message: str) -> None:
-        self.items.append(Diagnostic(self.file, line or 0, "error", message))
+    def error(self, line: int | None, message: str, column: int = 0) -> None:
+        self.items.append(Diagnostic(self.file, line or 0, "error", message, column))
 
     def warn(self, line: int | None, message: str) -> None:
         """A finding that does not change the kinematics: a warning in both modes."""

@@ -1,4 +1,5 @@
-"""Finding the file a ``<mesh filename>`` or ``<texture filename>`` names, without ever using the network."""
+"""Finding the file a ``<mesh filename>`` or ``<texture filename>`` names, without ever using the network;
+saying where it was looked for when it is not found (``kinetree check``, ``view`` and ``render`` alike)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,10 @@ from pathlib import Path
 from typing import Sequence, Union
 from urllib.parse import unquote, urlsplit
 
-__all__ = ["find_package", "resolve_mesh_path"]
+__all__ = ["base_dir_of_file", "find_package", "missing_mesh_message", "resolve_mesh_path"]
+
+#: how diagnostics name xacro output (``kinetree._load``): the file named before it is the xacro file
+XACRO_SUFFIX = " (as expanded by xacro)"
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -92,3 +96,50 @@ def _in_any(path: Path, roots: Sequence[Path]) -> Path | None:
         if found is not None:
             return found
     return None
+
+
+def base_dir_of_file(file: str | None) -> Path | None:
+    """The folder relative mesh paths start from for a description read from ``file`` (a diagnostics file
+    name: a path, a xacro file's ``"… (as expanded by xacro)"``, or ``"<string>"``); None when it is no file."""
+    if not file or file.startswith("<"):
+        return None
+    path = Path(file.removesuffix(XACRO_SUFFIX))
+    return path.resolve().parent if path.is_file() else None
+
+
+def _listed(paths: Sequence[Path]) -> str:
+    return ", ".join(str(p) for p in paths)
+
+
+def missing_mesh_message(uri: str, *, package_roots: Sequence[PathLike] = (),
+                         base_dir: PathLike | None = None) -> str:
+    """Why ``resolve_mesh_path(uri, …)`` found nothing, for a warning: ``mesh 'uri' not found (searched:
+    …)``, with the roots or the folder searched and, for a package no root holds, how to give one."""
+    roots = _search_roots(package_roots)
+    what = f"mesh {uri!r}"
+    if uri.startswith("package://"):
+        package, _, rest = uri[len("package://"):].lstrip("/").partition("/")
+        if not package or not rest:
+            return f"{what} names no file: expected package://PACKAGE/PATH"
+        homes = [d for root in roots for d in (root / package, root) if d.name == package and d.is_dir()]
+        if homes:
+            return f"{what} not found: package {package!r} has no {unquote(rest)!r} (searched: {_listed(homes)})"
+        searched = _listed(roots) if roots else "no package roots given, $ROS_PACKAGE_PATH not set"
+        return (f"{what} not found (searched: {searched}); hint: --package-root DIR (Python: "
+                f"package_roots=[DIR]) with DIR the folder holding package {package!r}")
+    allowed = roots + ([Path(base_dir)] if base_dir is not None else [])
+    if uri.startswith("file://") or ("://" not in uri and Path(uri).is_absolute()):
+        parts = urlsplit(uri)
+        if uri.startswith("file://") and parts.netloc not in ("", "localhost"):
+            return f"{what} is on host {parts.netloc!r}: only local files are read"
+        path = Path(unquote(parts.path)) if uri.startswith("file://") else Path(uri)
+        if path.is_file():
+            inside = _listed(allowed) if allowed else "none given"
+            return (f"{what} lies outside the package roots and the description's folder ({inside}); "
+                    "files are read inside those only: give its folder with --package-root DIR")
+        return f"{what} not found (searched: {path})"
+    if "://" in uri:
+        return f"{what} is not read: only package://, file:// and file paths are (kinetree never uses the network)"
+    if base_dir is None:
+        return f"{what} is relative, and the description was not read from a file (no folder to start from)"
+    return f"{what} not found (searched: {Path(base_dir) / uri})"
