@@ -3,29 +3,13 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import is_mechanism, robot_from_options, source_options
 
 __all__ = ["dof"]
-
-
-def _is_mechanism(model: str | None) -> bool:
-    """A TOML mechanism (``space``/``[[joint]] between``), not a DH table (``convention``)."""
-    if model is None or not model.endswith(".toml") or not Path(model).is_file():
-        return False
-    try:
-        import tomllib
-    except ImportError:  # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
-    text = Path(model).read_text(encoding="utf-8", errors="replace")
-    try:
-        return "convention" not in tomllib.loads(text)
-    except tomllib.TOMLDecodeError:
-        return "convention" not in text  # the reader that takes it says what is wrong
 
 
 @click.command()
@@ -43,7 +27,7 @@ def dof(link: str | None, q_text: str | None, tol: float, as_json: bool, **sourc
     """
     if not 0.0 < tol < 1.0:  # also refuses nan, which click's range lets through
         raise click.BadParameter(f"{tol!r} is not in the open range (0, 1)", param_hint="'--tol'")
-    if _is_mechanism(source["model"]):
+    if is_mechanism(source["model"]):
         from kinetree.mobility import Mechanism, mobility
 
         result: Any = mobility(Mechanism.from_toml(source["model"]), tol=tol)

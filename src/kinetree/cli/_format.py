@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import math
+from typing import Any, Sequence
 
 import numpy as np
 
+from kinetree._errors import Diagnostic
 from kinetree.joints import Joint, JointType
 from kinetree.model import Robot
 
-__all__ = ["format_axis", "format_limits", "joint_table", "pose_table", "tree_text", "summary"]
+__all__ = ["diagnostics_json", "format_axis", "format_limits", "joint_table", "pose_table", "robot_json", "summary",
+           "tree_text"]
 
 
 def _num(x: float) -> str:
@@ -97,3 +100,50 @@ def pose_table(names: list[str], poses: np.ndarray) -> str:
         r, p, y = rpy_of(T[:3, :3])
         rows.append([name] + [f"{round(v, 6) + 0.0: .6f}" for v in (*T[:3, 3], r, p, y)])  # no "-0.000000"
     return _table(["link", "x [m]", "y [m]", "z [m]", "roll [rad]", "pitch [rad]", "yaw [rad]"], rows)
+
+
+def diagnostics_json(diagnostics: "Sequence[Diagnostic]") -> list[dict[str, Any]]:
+    """``kinetree check --json``: each diagnostic as ``{"file", "line", "column", "severity", "message"}``;
+    ``line`` and ``column`` are 1-based, null when unknown (a finding about the whole file; elements have
+    no column)."""
+    return [{"file": d.file, "line": d.line or None, "column": d.column or None, "severity": d.severity,
+             "message": d.message} for d in diagnostics]
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None  # JSON has no infinity
+
+
+def _joint_json(robot: Robot, joint: Joint, coordinates) -> dict[str, Any]:  # noqa: ANN001 - JointCoordinates
+    limits = None
+    if joint.limits is not None and joint.type in (JointType.REVOLUTE, JointType.PRISMATIC):
+        limits = {"lower": _finite(joint.limits.lower), "upper": _finite(joint.limits.upper),
+                  "effort": float(joint.limits.effort), "velocity": float(joint.limits.velocity),
+                  "unit": "rad" if joint.type is JointType.REVOLUTE else "m"}
+    mimic = None
+    if joint.mimic is not None:
+        mimic = {"joint": joint.mimic.joint, "multiplier": float(joint.mimic.multiplier),
+                 "offset": float(joint.mimic.offset)}
+    T = joint.T_parent_joint
+    owns = joint.name in robot.joint_names
+    return {"name": joint.name, "type": joint.type.value, "parent": joint.parent, "child": joint.child,
+            "axis": None if joint.type in (JointType.FIXED, JointType.FLOATING) else [float(a) for a in joint.axis],
+            "origin": {"xyz": [float(v) for v in T[:3, 3]], "rpy": list(rpy_of(T[:3, :3]))},
+            "limits": limits, "mimic": mimic,
+            "q": {"start": coordinates.start, "count": coordinates.nq} if owns else None}
+
+
+def robot_json(robot: Robot, expression: str | None) -> dict[str, Any]:
+    """``kinetree info --json``: ``{"name", "root", "nq", "dof", "links", "q", "joints", "expression"}``.
+
+    ``links`` in topological order (the root first); ``q`` the joints owning coordinates, in q order;
+    each joint ``{"name", "type", "parent", "child", "axis" (unit, joint frame; null for fixed/floating),
+    "origin" {"xyz", "rpy"}, "limits" ({"lower", "upper", "effort", "velocity", "unit"} for revolute and
+    prismatic joints, else null; an infinite bound is null), "mimic" ({"joint", "multiplier", "offset"} or
+    null), "q" ({"start", "count"} in q, null for fixed and mimic joints)}``; ``expression`` the product of
+    elementary transforms, null when the robot has none.
+    """
+    return {"name": robot.name, "root": robot.root_link, "nq": robot.nq, "dof": robot.dof,
+            "links": list(robot.link_names), "q": list(robot.joint_names),
+            "joints": [_joint_json(robot, j, c) for j, c in zip(robot.joints, robot.coordinates)],
+            "expression": expression}

@@ -108,10 +108,15 @@ def cli() -> None:
 
 
 @cli.command("list")
-def list_cmd() -> None:
+@click.option("--json", "as_json", is_flag=True, help='JSON {"robots": [{"name", "description"}]}.')
+def list_cmd(as_json: bool) -> None:
     """List the bundled robots."""
     from kinetree.robots import BUNDLED
 
+    if as_json:
+        doc = {"robots": [{"name": name, "description": text} for name, text in BUNDLED.items()]}
+        click.echo(json.dumps(doc, indent=2, ensure_ascii=False))
+        return
     width = max(map(len, BUNDLED))
     for name, text in BUNDLED.items():
         click.echo(f"{name.ljust(width)}  {text}")
@@ -119,11 +124,17 @@ def list_cmd() -> None:
 
 @cli.command()
 @source_options
-def info(**source: Any) -> None:
+@click.option("--json", "as_json", is_flag=True, help='JSON {"name", "root", "nq", "dof", "links", "q", '
+              '"joints": [{"name", "type", "parent", "child", "axis", "origin", "limits", "mimic", "q"}], '
+              '"expression"}.')
+def info(as_json: bool, **source: Any) -> None:
     """Links, joints (type, axis, limits), nq, the tree drawn as text, and the lecture's transform product."""
-    from kinetree.cli._format import joint_table, summary, tree_text
+    from kinetree.cli._format import joint_table, robot_json, summary, tree_text
 
     robot = robot_from_options(**source)
+    if as_json:
+        click.echo(json.dumps(robot_json(robot, _product(robot)), indent=2, ensure_ascii=False))
+        return
     click.echo(summary(robot))
     click.echo(f"q = ({', '.join(robot.joint_names)})\n")
     click.echo(joint_table(robot) + "\n")
@@ -148,21 +159,47 @@ def _product(robot) -> str | None:  # noqa: ANN001
 @click.argument("model")
 @click.option("--arg", "xacro_args", multiple=True, metavar="NAME=VALUE", help="A xacro argument.")
 @click.option("--package-root", "package_roots", multiple=True, metavar="DIR",
-              help="A folder holding ROS packages, for $(find pkg) in xacro (repeatable).")
+              help="A folder holding ROS packages, for $(find pkg) in xacro and package:// meshes (repeatable).")
 @click.option("--lenient", is_flag=True, help="Report repairable problems as warnings, as --lenient loads do.")
-def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...], lenient: bool) -> None:
-    """Print every diagnostic as file:line: error: …; exit 1 if there is any error."""
+@click.option("--meshes", type=click.Choice(["warning", "error", "ignore"]), default="warning", show_default=True,
+              help="What a mesh file that view/render would not find is (searched in --package-root, "
+              "$ROS_PACKAGE_PATH, the file's folder).")
+@click.option("--json", "as_json", is_flag=True, help='JSON {"model", "errors", "warnings", "diagnostics": '
+              '[{"file", "line", "column", "severity", "message"}]}.')
+def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...], lenient: bool, meshes: str,
+          as_json: bool) -> None:
+    """Print every diagnostic as file:line: error: …; exit 1 if there is any error (warnings: 0)."""
     from kinetree._load import check_description
-    from kinetree.cli._source import pairs
+    from kinetree.cli._format import diagnostics_json
+    from kinetree.cli._source import is_mechanism, pairs
 
-    diagnostics = check_description(model, args=pairs("--arg", xacro_args, False), package_roots=package_roots,
-                                    strict=not lenient)
-    for d in diagnostics:
-        click.echo(str(d))
+    if is_mechanism(model):  # what `kinetree dof` reads: does it read?
+        diagnostics = _check_mechanism(model)
+    else:
+        diagnostics = check_description(model, args=pairs("--arg", xacro_args, False),
+                                        package_roots=package_roots, strict=not lenient, meshes=meshes)
     errors = sum(d.severity == "error" for d in diagnostics)
     warnings = len(diagnostics) - errors
-    click.echo(f"{model}: {errors} error(s), {warnings} warning(s)", err=True)
+    if as_json:
+        click.echo(json.dumps({"model": model, "errors": errors, "warnings": warnings,
+                               "diagnostics": diagnostics_json(diagnostics)}, indent=2))
+    else:
+        for d in diagnostics:
+            click.echo(str(d))
+        click.echo(f"{model}: {errors} error(s), {warnings} warning(s)", err=True)
     sys.exit(1 if errors else 0)
+
+
+def _check_mechanism(model: str) -> tuple:
+    """The mechanism file's one error as a diagnostic (the reader stops at the first), or none."""
+    from kinetree._errors import Diagnostic
+    from kinetree.mobility import Mechanism, MechanismError
+
+    try:
+        Mechanism.from_toml(model)
+    except MechanismError as e:
+        return (Diagnostic(model, 0, "error", ": ".join(p for p in (e.where, e.reason) if p)),)
+    return ()
 
 
 @cli.command()

@@ -2,13 +2,44 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
 from typing import Any, Callable
 
 import click
 
 from kinetree._errors import KinetreeError, MissingDependencyError
 
-__all__ = ["check_picture_path", "pairs", "robot_from_options", "source_options"]
+__all__ = ["check_picture_path", "is_mechanism", "pairs", "reject_mechanism", "robot_from_options", "source_options"]
+
+_MECHANISM_KEY = re.compile(r"^\s*(space|ground|between)\s*=", re.M)
+_DH_KEY = re.compile(r"^\s*convention\s*=", re.M)
+
+
+def is_mechanism(model: str | None) -> bool:
+    """A TOML mechanism (``space``, ``ground``, ``[[joint]] between``: :mod:`kinetree.mobility`), not a DH
+    table (``convention``)."""
+    if model is None or not model.endswith(".toml") or not Path(model).is_file():
+        return False
+    try:
+        import tomllib
+    except ImportError:  # Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+    text = Path(model).read_text(encoding="utf-8", errors="replace")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError:  # the reader that takes it says what is wrong
+        return _DH_KEY.search(text) is None and _MECHANISM_KEY.search(text) is not None
+    joints = data.get("joint")
+    between = isinstance(joints, list) and any(isinstance(j, dict) and "between" in j for j in joints)
+    return "convention" not in data and ("space" in data or "ground" in data or between)
+
+
+def reject_mechanism(model: str | None, command: str) -> None:
+    """The error for a mechanism given to a command that takes robots: ``kinetree dof`` reads it."""
+    if is_mechanism(model):
+        raise KinetreeError(f"{model} is a mechanism description, not a robot (`kinetree {command}` takes a "
+                            f"URDF, xacro or DH-table file or a bundled robot); use `kinetree dof {model}`")
 
 
 def pairs(option: str, items: tuple[str, ...], number: bool) -> dict[str, Any]:
@@ -90,6 +121,8 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
         return chain.robot()
     from kinetree._load import load
 
+    context = click.get_current_context(silent=True)
+    reject_mechanism(model, context.info_name if context is not None and context.info_name else "this command")
     robot = load(model, strict=not lenient, args=pairs("--arg", xacro_args, False),  # type: ignore[arg-type]
                  package_roots=package_roots)
     for d in getattr(robot.source, "diagnostics", ()):  # lenient repairs and other warnings
@@ -99,8 +132,6 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
 
 def check_picture_path(path: str) -> None:
     """Fail before any work when matplotlib cannot write a picture with ``path``'s suffix."""
-    from pathlib import Path
-
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:

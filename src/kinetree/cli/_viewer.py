@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from kinetree._errors import KinetreeError
-from kinetree.cli._source import check_picture_path, pairs, robot_from_options, source_options
+from kinetree.cli._source import check_picture_path, pairs, reject_mechanism, robot_from_options, source_options
 
 __all__ = ["render", "view"]
 
@@ -33,6 +33,7 @@ def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_
     if source["model"] is not None and source["expr"] is None and source["planar"] is None:
         from kinetree._load import resolve_source
 
+        reject_mechanism(source["model"], "view")
         target: Any = ModelSource(resolve_source(source["model"]), strict=not source["lenient"],
                                   args=pairs("--arg", source["xacro_args"], False),
                                   package_roots=tuple(source["package_roots"]))
