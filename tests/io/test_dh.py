@@ -350,3 +350,17 @@ def test_toml_needs_tomllib_or_tomli(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "tomli", None)  # import tomli raises ImportError
     with pytest.raises(MissingDependencyError, match=r"t\.toml: reading TOML on Python 3\.10 needs tomli: pip install tomli$"):
         load_dh(path)
+
+
+def test_a_mechanism_toml_is_named_as_such(tmp_path):
+    path = tmp_path / "four_bar.toml"
+    path.write_text('space = "planar"\nground = "g"\n[[joint]]\ntype = "R"\nbetween = ["g", "a"]\n')
+    message = (f"{path}: a mechanism description (space, ground, [[joint]] between), not a DH table; read it with "
+               "kinetree.mobility.Mechanism.from_toml (on the command line: kinetree dof FILE)")
+    for read in (load_dh, kinetree.load, kinetree.Robot.from_dh):
+        with pytest.raises(DHError) as info:
+            read(path)
+        assert str(info.value) == message
+    path.write_text('[[joint]]\ntype = "R"\na = 0.1\nalpha = 0.0\nd = 0.2\n')  # a DH table without its convention
+    with pytest.raises(DHError, match="missing key 'convention'"):
+        load_dh(path)

@@ -25,14 +25,14 @@ def is_mechanism(model: str | None) -> bool:
         import tomllib
     except ImportError:  # Python 3.10
         import tomli as tomllib  # type: ignore[no-redef]
+    from kinetree.io._dh import is_mechanism_table
+
     text = Path(model).read_text(encoding="utf-8", errors="replace")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError:  # the reader that takes it says what is wrong
         return _DH_KEY.search(text) is None and _MECHANISM_KEY.search(text) is not None
-    joints = data.get("joint")
-    between = isinstance(joints, list) and any(isinstance(j, dict) and "between" in j for j in joints)
-    return "convention" not in data and ("space" in data or "ground" in data or between)
+    return is_mechanism_table(data)
 
 
 def reject_mechanism(model: str | None, command: str) -> None:

@@ -36,7 +36,7 @@ from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.model import Robot
 from kinetree.spatial import matrix_to_rpy
 
-__all__ = ["DHError", "DHRow", "load_dh", "robot_from_dh"]
+__all__ = ["DHError", "DHRow", "is_mechanism_table", "load_dh", "robot_from_dh"]
 
 _KINDS = ("R", "P")
 _CONVENTIONS = ("standard", "modified")
@@ -187,6 +187,13 @@ def _number(value: Any, where: str) -> float:
     return float(value)
 
 
+def is_mechanism_table(data: Any) -> bool:
+    """A TOML table of kinetree.mobility's mechanism format (which ``kinetree dof`` reads), not a DH table."""
+    joints = data.get("joint")
+    between = isinstance(joints, list) and any(isinstance(j, dict) and "between" in j for j in joints)
+    return "convention" not in data and ("space" in data or "ground" in data or between)
+
+
 def _unknown(keys: Any, valid: Sequence[str], where: str) -> None:
     for key in keys:
         if key not in valid:
@@ -260,6 +267,9 @@ def load_dh(path: str | os.PathLike[str]) -> Robot:
     except OSError as exc:
         raise DHError(f"{where}: cannot read the DH table: {exc.strerror or exc}") from None
     data = _toml_loads(text, where)
+    if is_mechanism_table(data):
+        raise DHError(f"{where}: a mechanism description (space, ground, [[joint]] between), not a DH table; "
+                      "read it with kinetree.mobility.Mechanism.from_toml (on the command line: kinetree dof FILE)")
     _unknown(data, _TOP_KEYS, where)
     if "convention" not in data:
         raise DHError(f"{where}: missing key 'convention'; valid conventions are: 'standard', 'modified'")
