@@ -84,6 +84,12 @@ def test_a_child_typo_is_the_only_problem():
     assert problems[0].message.endswith("did you mean 'l1'?")
 
 
+def test_a_child_named_twice_is_the_only_problem():
+    # 'k' meant 'c' but names 'b' again: 'c' without a parent follows from it
+    problems = structure_problems(["a", "b", "c"], [Joint("j", F, "a", "b"), Joint("k", F, "a", "b")])
+    assert [(p.kind, p.joint) for p in problems] == [(TreeProblemKind.TWO_PARENTS, "k")]
+
+
 def test_roots_that_no_broken_joint_explains_are_still_reported():
     # one joint lost its child ('x'): it may explain one parentless link, not two
     problems = structure_problems(["a", "b", "c"], [Joint("j", F, "a", "x")])

@@ -79,7 +79,8 @@ def tree_topology(
     joint_seen: set[str] = set()
     parent_of: dict[str, int] = {}
     # a joint whose parent is misspelt still names its child: that link is no root of its own; and a joint
-    # whose child is misspelt (or is its parent) leaves some link without the parent it was meant to have
+    # whose child is misspelt (or is its parent, or has a parent already) leaves some link without the
+    # parent it was meant to have
     claimed: set[str] = set()
     unclaimed = 0
     child_links: dict[str, list[str]] = {}  # parent link -> its children, in joint order
@@ -110,6 +111,7 @@ def tree_topology(
             problems.append(TreeProblem(
                 TreeProblemKind.TWO_PARENTS, f"link {child!r} has two parents: joint {first!r} and joint {name!r}",
                 joint=name))
+            unclaimed += 1  # the child it was meant to have may be a root now
             continue
         parent_of[child] = i
         if parent in child_links:
