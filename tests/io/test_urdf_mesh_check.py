@@ -6,7 +6,6 @@ import pytest
 
 from kinetree import ConfigurationError
 from kinetree.io.urdf import check_urdf, check_urdf_string, read_urdf, resolve_mesh_path
-
 from tests.io._urdf_helpers import END, ROBOT, doc
 
 

@@ -1,8 +1,8 @@
 """Reading URDF robot descriptions into plain, immutable, line-numbered data (``kinetree.io.urdf``).
 
 ``read_urdf(path)`` / ``parse_urdf_string(text)`` return a ``UrdfRobot`` or raise ``URDFError`` with every
-diagnostic found; ``check_urdf`` returns the diagnostics without raising; ``resolve_mesh_path`` finds mesh
-files (reading a URDF never touches them). The XML is parsed safely: no entity expansion, no network.
+diagnostic found; ``check_urdf`` returns the diagnostics without raising, each mesh file that cannot be found
+among them; ``resolve_mesh_path`` finds mesh files (reading a URDF never touches them). The XML is parsed safely: no entity expansion, no network.
 """
 
 from ._read import check_urdf, check_urdf_string, parse_urdf_string, read_urdf

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from collections import defaultdict
 from dataclasses import replace
-from typing import Literal, NamedTuple, Sequence, Union
+from typing import Literal, NamedTuple, Sequence
 
 from kinetree._errors import ConfigurationError
 from kinetree.model._topology import TreeProblemKind, mimic_problems, tree_topology
@@ -30,12 +30,13 @@ MESH_SEVERITIES: tuple[str, ...] = ("warning", "error", "ignore")
 class MeshCheck(NamedTuple):
     """Where ``check_meshes`` looks (as :func:`resolve_mesh_path`) and what a missing file is."""
 
-    package_roots: Sequence[Union[str, "os.PathLike[str]"]]
-    base_dir: Union[str, "os.PathLike[str]", None]
+    package_roots: Sequence[str | os.PathLike[str]]
+    base_dir: str | os.PathLike[str] | None
     severity: MeshSeverity
 
     @classmethod
-    def of(cls, package_roots: Sequence[Union[str, "os.PathLike[str]"]], base_dir, severity: str) -> "MeshCheck":  # noqa: ANN001
+    def of(cls, package_roots: Sequence[str | os.PathLike[str]], base_dir: str | os.PathLike[str] | None,
+           severity: str) -> MeshCheck:
         """Checked arguments: ``severity`` one of :data:`MESH_SEVERITIES`; ``package_roots`` a sequence of paths."""
         if severity not in MESH_SEVERITIES:
             raise ConfigurationError(f"meshes={severity!r} is not valid; valid values are: "

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import os
 import re
+from dataclasses import replace
 from typing import Sequence, Union
 
 from lxml import etree
