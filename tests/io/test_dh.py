@@ -292,7 +292,8 @@ GOOD_JOINT = 'type = "R"\na = 0.1\nalpha = 0.0\nd = 0.2\n'
 
 @pytest.mark.parametrize("text, message", [
     ('convention = "standard"\n[[joint]]\n' + GOOD_JOINT + '[[joint]]\n' + GOOD_JOINT + "alfa = 1.0\n",
-     r"joint 2: unknown key 'alfa'; valid keys are: a, alpha, alpha_deg, d, lower, name, offset, theta"),
+     r"joint 2: unknown key 'alfa'; valid keys are: a, alpha, alpha_deg, d, lower, name, offset, theta"
+     r"(, \w+)*; did you mean 'alpha'\?"),
     ('convention = "standard"\n[[joint]]\n' + GOOD_JOINT + '[[joint]]\ntype = "R"\na = 0.0\nalpha = 0.0\n',
      r"joint 2: missing key 'd'"),
     ('convention = "standard"\n[[joint]]\ntype = "R"\na = 0.0\nd = 0.0\n',
@@ -348,4 +349,18 @@ def test_toml_needs_tomllib_or_tomli(tmp_path, monkeypatch):
     monkeypatch.setattr(sys, "version_info", (3, 10, 0, "final", 0))
     monkeypatch.setitem(sys.modules, "tomli", None)  # import tomli raises ImportError
     with pytest.raises(MissingDependencyError, match=r"t\.toml: reading TOML on Python 3\.10 needs tomli: pip install tomli$"):
+        load_dh(path)
+
+
+def test_a_mechanism_toml_is_named_as_such(tmp_path):
+    path = tmp_path / "four_bar.toml"
+    path.write_text('space = "planar"\nground = "g"\n[[joint]]\ntype = "R"\nbetween = ["g", "a"]\n')
+    message = (f"{path}: a mechanism description (space, ground, [[joint]] between), not a DH table; read it with "
+               "kinetree.mobility.Mechanism.from_toml (on the command line: kinetree dof FILE)")
+    for read in (load_dh, kinetree.load, kinetree.Robot.from_dh):
+        with pytest.raises(DHError) as info:
+            read(path)
+        assert str(info.value) == message
+    path.write_text('[[joint]]\ntype = "R"\na = 0.1\nalpha = 0.0\nd = 0.2\n')  # a DH table without its convention
+    with pytest.raises(DHError, match="missing key 'convention'"):
         load_dh(path)
