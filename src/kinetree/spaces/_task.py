@@ -19,7 +19,7 @@ from typing import Any, Iterator, NamedTuple
 import numpy as np
 
 from kinetree.joints import JointType, planar_basis
-from kinetree.model import Robot
+from kinetree.model import Robot, default_end_link
 from kinetree.spaces._metric import WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler
 
@@ -63,20 +63,15 @@ class TaskSamples(NamedTuple):
     metric: np.ndarray | None = None
 
 
-def default_link(robot: Robot) -> str:
-    """The end of the trunk: from the root, follow the only child link until the tree branches or ends.
-
-    ``planar_3r`` → ``gripper``; a Panda → ``panda_hand`` (where the fingers branch off).
-    """
-    link = robot.root_link
-    while len(children := robot.children(link)) == 1:
-        link = children[0].child
-    return link
+#: The default link of every function here: :func:`kinetree.model.default_end_link` itself (the end of the
+#: longest actuated chain, or the hand it stops at, then its tool frame; docs/conventions.md).
+default_link = default_end_link
 
 
 def motion_plane(robot: Robot, link: str | None = None) -> Plane | None:
-    """The plane ``link`` (default :func:`default_link`) moves in, or None when its motion is spatial."""
-    link = default_link(robot) if link is None else link
+    """The plane ``link`` (default :func:`~kinetree.model.default_end_link`) moves in, or None when its
+    motion is spatial."""
+    link = default_end_link(robot) if link is None else link
     path = robot.path_to(link)
     Ts_root_link = robot.fk(robot.neutral_configuration())
     normals, directions = [], []
@@ -124,7 +119,7 @@ def _normal_of_directions(directions: list[np.ndarray]) -> np.ndarray | None:
 def reach_bound(robot: Robot, link: str | None = None) -> float:
     """An upper bound (m) of the link's distance from the root: Σ of the joint origins' offsets on its path
     plus the largest |limit| of each prismatic joint (1 m per translation of a planar/floating joint)."""
-    link = default_link(robot) if link is None else link
+    link = default_end_link(robot) if link is None else link
     total = 0.0
     for i in robot.path_to(link):
         joint = robot.joints[i]
@@ -147,7 +142,7 @@ def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool 
     compiled generic kernel when numba is installed, else the numpy reference), so that a sample stream gives bit-identical
     poses under any chunking or number of workers; the Jacobian follows the same rule (``robot.jacobian``).
     """
-    link = default_link(robot) if link is None else link
+    link = default_end_link(robot) if link is None else link
     Ts_root_link = _fk_same_for_any_batch(robot, q, link)
     R = np.ascontiguousarray(Ts_root_link[..., :3, :3]) if orientation else None
     values = None if metric is None else sample_metric(robot, np.asarray(q).reshape(-1, robot.nq), link, metric
@@ -162,7 +157,7 @@ def sample_task_space(robot: Robot, samples: int, link: str | None = None, *, me
     ``metric``, each configuration's Jacobian metric too), in chunks of at most ``chunk_size``: memory stays
     flat whatever ``samples`` is."""
     sampler = ConfigurationSampler(robot, method, seed, grid_points)
-    link = default_link(robot) if link is None else link
+    link = default_end_link(robot) if link is None else link
     robot.link_index(link)
     metric = None if metric is None else WorkspaceMetric.parse(metric)
     for _, q in sampler.chunks(samples, chunk_size):

@@ -21,11 +21,11 @@ from typing import Any, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.model import Robot
+from kinetree.model import Robot, default_end_link
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, check_metric, sample_metric
 from kinetree.spaces._occupancy import ChunkStats, boundary_cells, cell_indices
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
-from kinetree.spaces._task import Plane, default_link, motion_plane, reach_bound, task_space
+from kinetree.spaces._task import Plane, motion_plane, reach_bound, task_space
 
 __all__ = ["OrientationConstraint", "Workspace", "WorkspaceSpec", "default_resolution", "workspace"]
 
@@ -193,8 +193,8 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
               method: str = "uniform", seed: int = 0, orientation: OrientationConstraint | None = None,
               metric: WorkspaceMetric | str | None = None, chunk_size: int | None = None, client: Any = None,
               progress: bool = False) -> Workspace:
-    """Sample ``samples`` configurations and measure the workspace of ``link`` (default: the trunk's end,
-    :func:`~kinetree.spaces.default_link`) at ``resolution`` (m; default: about 20 samples per cell over the
+    """Sample ``samples`` configurations and measure the workspace of ``link`` (default:
+    :func:`~kinetree.model.default_end_link`) at ``resolution`` (m; default: about 20 samples per cell over the
     reach's bounding box, rounded down to 1, 2 or 5 × 10^k; the result's ``resolution`` says which).
 
     ``method``/``seed``: the sample stream (``grid`` uses ``floor(samples^(1/nq))`` points per coordinate).
@@ -205,7 +205,7 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
     progress bar on stderr for jobs longer than about a second. The result does not depend on
     ``chunk_size`` (default 65536 samples in process, up to 262144 on Dask) nor on the workers.
     """
-    link = default_link(robot) if link is None else robot.link_names[robot.link_index(link)]
+    link = default_end_link(robot) if link is None else robot.link_names[robot.link_index(link)]
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
         raise ConfigurationError(f"samples must be a positive integer, got {samples!r}")
     grid_points = None

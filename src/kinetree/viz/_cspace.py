@@ -14,8 +14,8 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError
 from kinetree.joints import JointType
-from kinetree.model import Robot
-from kinetree.spaces import default_link, motion_plane
+from kinetree.model import Robot, default_end_link
+from kinetree.spaces import motion_plane
 from kinetree.spaces._sampling import sampling_ranges
 from kinetree.viz._robot import new_figure
 
@@ -39,7 +39,8 @@ class ConfigurationGrid(NamedTuple):
 
 def configuration_grid(robot: Robot, link: str | None = None, quantity: str = "reach",
                        points: int = 200) -> ConfigurationGrid:
-    """``quantity`` of ``link`` (default the trunk's end) over the 2-D configuration space of ``robot``."""
+    """``quantity`` of ``link`` (default: :func:`~kinetree.model.default_end_link`) over the 2-D
+    configuration space of ``robot``."""
     if robot.nq != 2:
         raise ModelError(f"a configuration-space picture needs a robot with nq = 2; {robot.name} has "
                          f"nq = {robot.nq} ({', '.join(robot.joint_names) or 'no actuated joints'})")
@@ -48,7 +49,7 @@ def configuration_grid(robot: Robot, link: str | None = None, quantity: str = "r
                                  + ", ".join(repr(k) for k in QUANTITIES))
     if points < 2:
         raise ConfigurationError(f"a configuration grid needs at least 2 points per axis, got {points}")
-    link = default_link(robot) if link is None else link
+    link = default_end_link(robot) if link is None else link
     lo, hi = sampling_ranges(robot)
     t = (np.arange(points) + 0.5) / points
     q1, q2 = lo[0] * (1 - t) + hi[0] * t, lo[1] * (1 - t) + hi[1] * t
@@ -77,7 +78,7 @@ def _unit(robot: Robot, k: int) -> str:
 def plot_cspace(robot: Robot, link: str | None = None, quantity: str = "reach", points: int = 200) -> Any:
     """The image of :func:`configuration_grid`, axes the two joint coordinates; returns the Figure."""
     grid = configuration_grid(robot, link, quantity, points)
-    link = default_link(robot) if link is None else link
+    link = default_end_link(robot) if link is None else link
     fig, ax = new_figure((6.4, 5.2))
     dq1, dq2 = grid.q1[1] - grid.q1[0], grid.q2[1] - grid.q2[0]
     extent = [grid.q1[0] - dq1 / 2, grid.q1[-1] + dq1 / 2, grid.q2[0] - dq2 / 2, grid.q2[-1] + dq2 / 2]

@@ -17,8 +17,8 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, require
 from kinetree.joints import JointType
-from kinetree.model import Robot
-from kinetree.spaces import Plane, default_link, motion_plane
+from kinetree.model import Robot, default_end_link
+from kinetree.spaces import Plane, motion_plane
 from kinetree.spaces._task import reach_bound
 
 __all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "equal_3d_axes",
@@ -147,9 +147,9 @@ def equal_3d_axes(ax: Any, lo: np.ndarray, hi: np.ndarray) -> None:
 
 
 def draw_robot(robot: Robot, q: Any = None, **options: Any) -> Any:
-    """:func:`draw_planar_robot` when the robot's trunk moves in a plane (``motion_plane``), else
+    """:func:`draw_planar_robot` when the robot's default end link moves in a plane (``motion_plane``), else
     :func:`draw_spatial_robot`; returns the Figure."""
-    if motion_plane(robot, default_link(robot)) is not None:
+    if motion_plane(robot, default_end_link(robot)) is not None:
         return draw_planar_robot(robot, q, **options)
     return draw_spatial_robot(robot, q, **options)
 
@@ -174,7 +174,7 @@ def animate_robot(robot: Robot, qs: Sequence[Any], path: str | Path, *, fps: int
         writer = animation.FFMpegWriter(fps=fps)
     else:
         raise ConfigurationError(f"cannot write an animation as {path.name!r}; valid suffixes are: '.gif', '.mp4'")
-    planar = motion_plane(robot, default_link(robot)) is not None
+    planar = motion_plane(robot, default_end_link(robot)) is not None
     fig, ax = new_figure(projection=None if planar else "3d")
     limits = _trajectory_limits(robot, qs, planar)
     with writer.saving(fig, str(path), dpi=100):
