@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import end_link, robot_from_options, source_options
 
 __all__ = ["dof"]
 
@@ -30,7 +30,7 @@ def _is_mechanism(model: str | None) -> bool:
 
 @click.command()
 @source_options
-@click.option("--link", help="The end effector of a robot (default: its last link).")
+@click.option("--link", help="The end effector of a robot (default: its end link, as every command picks it).")
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help="A robot configuration for the task-space rank "
               "(default: the generic rank over random configurations).")
 @click.option("--tol", type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True), default=1e-9, show_default=True, help="Relative rank tolerance.")
@@ -52,6 +52,7 @@ def dof(link: str | None, q_text: str | None, tol: float, as_json: bool, **sourc
         from kinetree.mobility import robot_dof
 
         robot = robot_from_options(**source)
+        link = end_link(robot, link)
         result = robot_dof(robot, link=link, q=None if q_text is None else _parse_q(robot, q_text), tol=tol,
                            method="reference")  # one answer: numba's import would cost more than the FK
     click.echo(json.dumps(result.to_dict(), indent=2) if as_json else str(result))

@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import end_link, robot_from_options, source_options
 
 __all__ = ["ik"]
 
@@ -24,7 +24,7 @@ def _numbers(text: str, n: int, option: str) -> list[float]:
 
 @click.command()
 @source_options
-@click.option("--link", help="The link to place (default: the robot's end link, as `kinetree jacobian`).")
+@click.option("--link", help="The link to place (default: the robot's end link, as every command picks it).")
 @click.option("--xyz", required=True, metavar="'x y z'", help="Target position of the link origin, base frame, m.")
 @click.option("--rpy", metavar="'r p y'", help="Target orientation as roll, pitch, yaw (rad, URDF convention).")
 @click.option("--quat-xyzw", "quat", metavar="'x y z w'", help="Target orientation as a quaternion (x y z w).")
@@ -42,7 +42,6 @@ def ik(link: str | None, xyz: str, rpy: str | None, quat: str | None, position_o
 
     from kinetree import ik as ik_
     from kinetree.cli._main import _parse_q
-    from kinetree.spaces import default_link
     from kinetree.spatial import quat_xyzw_to_matrix, rpy_to_matrix
 
     if rpy is not None and quat is not None:
@@ -50,7 +49,7 @@ def ik(link: str | None, xyz: str, rpy: str | None, quat: str | None, position_o
     if position_only and (rpy is not None or quat is not None):
         raise click.UsageError("--position-only ignores the orientation: drop --rpy/--quat-xyzw")
     robot = robot_from_options(**source)
-    link = default_link(robot) if link is None else robot.link_names[robot.link_index(link)]
+    link = end_link(robot, link)
     p = np.array(_numbers(xyz, 3, "--xyz"))
     if position_only:
         target: Any = p

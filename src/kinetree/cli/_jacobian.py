@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import end_link, robot_from_options, source_options
 
 __all__ = ["jacobian"]
 
@@ -29,7 +29,7 @@ def _column_labels(robot: Any) -> list[str]:
 
 @click.command()
 @source_options
-@click.option("--link", help="The link (default: the robot's end link, as `kinetree workspace`).")
+@click.option("--link", help="The link (default: the robot's end link, as every command picks it).")
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help="Configuration: nq numbers or name=value pairs "
               "(default: the neutral configuration).")
 @click.option("--deg", is_flag=True, help="Angles of --q in degrees.")
@@ -44,10 +44,9 @@ def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_jso
     import numpy as np
 
     from kinetree.cli._main import _parse_q
-    from kinetree.spaces import default_link
 
     robot = robot_from_options(**source)
-    link = default_link(robot) if link is None else robot.link_names[robot.link_index(link)]
+    link = end_link(robot, link)
     q = _parse_q(robot, q_text, deg)
     # one answer: the reference (numba's import would cost more than the computation)
     J = robot.jacobian(q, link, frame=frame, method="reference")

@@ -8,7 +8,7 @@ import click
 
 from kinetree._errors import KinetreeError, MissingDependencyError
 
-__all__ = ["check_picture_path", "pairs", "robot_from_options", "source_options"]
+__all__ = ["check_picture_path", "end_link", "pairs", "robot_from_options", "source_options"]
 
 
 def pairs(option: str, items: tuple[str, ...], number: bool) -> dict[str, Any]:
@@ -95,6 +95,18 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
     for d in getattr(robot.source, "diagnostics", ()):  # lenient repairs and other warnings
         click.echo(str(d), err=True)
     return robot
+
+
+def end_link(robot: Any, link: str | None) -> str:
+    """``link`` when given (an unknown name is the error listing the links), else the robot's default end link
+    (``kinetree.model.default_end_link``), said on stderr: every command that needs one picks it the same way."""
+    if link is not None:
+        return robot.link_names[robot.link_index(link)]
+    from kinetree.model import end_link_choice
+
+    choice = end_link_choice(robot)
+    click.echo(f"link: {choice.link} (default: {choice.reason()}; --link to choose)", err=True)
+    return choice.link
 
 
 def check_picture_path(path: str) -> None:

@@ -16,7 +16,7 @@ from typing import Any
 import click
 
 from kinetree._errors import ConfigurationError, KinetreeError
-from kinetree.cli._source import check_picture_path, robot_from_options, source_options
+from kinetree.cli._source import check_picture_path, end_link, robot_from_options, source_options
 
 __all__ = ["SPACES_COMMANDS", "animate", "cspace", "plot", "workspace"]
 
@@ -102,7 +102,8 @@ def _zero_metric_note(ws: Any, robot: Any) -> str | None:
 
 @click.command("workspace")
 @source_options
-@click.option("--link", help="The link whose workspace is measured (default: the end of the trunk).")
+@click.option("--link", help="The link whose workspace is measured (default: the robot's end link, as every "
+              "command picks it).")
 @click.option("--samples", type=click.IntRange(min=1), default=100_000, show_default=True,
               help="Configurations sampled.")
 @click.option("--resolution", type=float, help="Pixel/voxel size in metres (default: ~20 samples per cell).")
@@ -135,13 +136,12 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
               scheduler: str | None, workers: int | None, chunk_size: int | None, quiet: bool, **source: Any) -> None:
     """Bounds, reach and reachable area (planar robots) or volume (spatial) of a link's workspace; with
     --color, a Jacobian metric of the samples too (min, median, max; the picture coloured by its largest)."""
-    from kinetree.spaces import OrientationConstraint, default_link, motion_plane
+    from kinetree.spaces import OrientationConstraint, motion_plane
     from kinetree.spaces._metric import check_metric
     from kinetree.spaces._progress import progress_enabled
 
     robot = robot_from_options(**source)
-    if link is not None:
-        link = robot.link_names[robot.link_index(link)]
+    link = end_link(robot, link)
     constraint = None
     if pointing is not None:
         planar = motion_plane(robot, link) is not None
@@ -151,7 +151,7 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
         raise KinetreeError("--tool-axis is the axis --pointing constrains; give --pointing too")
     metric = None
     if color != "none":  # planar for a spatial link fails now, not after starting a cluster
-        metric, _ = check_metric(robot, default_link(robot) if link is None else link, color)
+        metric, _ = check_metric(robot, link, color)
     options = {"link": link, "samples": samples, "resolution": resolution, "method": method, "seed": seed,
                "orientation": constraint, "metric": metric, "chunk_size": chunk_size}
     q_plot = None
@@ -207,7 +207,8 @@ def animate(q_from: str, q_to: str, frames: int, fps: int, output: str, **source
 
 @click.command("cspace")
 @source_options
-@click.option("--link", help="The link the colour is computed for (default: the end of the trunk).")
+@click.option("--link", help="The link the colour is computed for (default: the robot's end link, as every "
+              "command picks it).")
 @click.option("--quantity", type=click.Choice(["reach", "x", "y", "z", "phi"]), default="reach", show_default=True,
               help="Colour: distance from the base, a coordinate (m), or the angle in the plane (rad).")
 @click.option("--points", type=click.IntRange(min=2, max=4000), default=300, show_default=True,
@@ -219,9 +220,7 @@ def cspace(link: str | None, quantity: str, points: int, output: str, dpi: int, 
     from kinetree.viz import plot_cspace
 
     robot = robot_from_options(**source)
-    if link is not None:
-        robot.link_index(link)
-    _save(plot_cspace(robot, link, quantity, points), output, dpi)
+    _save(plot_cspace(robot, end_link(robot, link), quantity, points), output, dpi)
 
 
 #: The commands, for ``for command in SPACES_COMMANDS: cli.add_command(command)``.

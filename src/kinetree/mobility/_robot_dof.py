@@ -15,7 +15,7 @@ import numpy as np
 
 from kinetree.fk import spatial_jacobian
 from kinetree.joints import JointType, Space, pair_freedom, pair_of_joint_type
-from kinetree.model import Robot
+from kinetree.model import Robot, default_end_link
 
 __all__ = ["RobotDof", "robot_dof"]
 
@@ -71,14 +71,15 @@ class RobotDof:
 
 def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: float = 1e-9,
               method: str = "auto") -> RobotDof:
-    """DoF of ``robot`` and the task-space rank of ``link`` (default: the last link) at ``q``; ``method``
-    the FK path (``Robot.fk``; the CLI, for one answer, takes the reference and so never imports numba).
+    """DoF of ``robot`` and the task-space rank of ``link`` (default: :func:`~kinetree.model.default_end_link`)
+    at ``q``; ``method`` the FK path (``Robot.fk``; the CLI, for one answer, takes the reference and so never
+    imports numba).
 
     Without ``q`` the rank is the generic one: the largest over 8 seeded random configurations (a
     particular configuration may be singular, e.g. a stretched arm). Rank: singular values above
     ``tol · σ_max`` of J with lengths scaled by the robot's size (so metres and radians compare).
     """
-    link = robot.link_names[-1] if link is None else robot.link_names[robot.link_index(link)]
+    link = default_end_link(robot) if link is None else robot.link_names[robot.link_index(link)]
     sum_f = sum(pair_freedom(pair_of_joint_type(j.type), Space.SPATIAL).dof for j in robot.joints)
     n_joints, n_links = len(robot.joints), len(robot.link_names)
     grubler = 6 * (n_links - 1 - n_joints) + sum_f

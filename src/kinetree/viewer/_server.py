@@ -18,6 +18,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from kinetree._errors import KinetreeError, MissingDependencyError
+from kinetree.model import default_end_link
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._ik_handle import IKHandle
@@ -217,7 +218,7 @@ class Viewer:
             self._title.content = (f"**kinetree** · `{robot.name}` · {len(robot.link_names)} links, "
                                    f"nq = {robot.nq}")
             links = tuple(robot.link_names)
-            selected = self._selected if self._selected in links else links[-1]
+            selected = self._selected if self._selected in links else default_end_link(robot)
             self._link_dropdown.options = links
             self._link_dropdown.value = selected
             self._selected = selected
