@@ -16,7 +16,7 @@ LINE = "link: {} (default: {}; --link to choose)\n"
 
 
 @pytest.mark.parametrize(("model", "link", "reason"), [
-    (UR5, "ee_link", "fixed to wrist_3_link, the end of the longest actuated chain"),
+    (UR5, "tool0", "fixed to wrist_3_link, the end of the longest actuated chain"),
     (PANDA, "panda_hand_tcp", "fixed to panda_hand, the hand on the longest actuated chain"),
 ])
 def test_dof_and_jacobian_agree_and_say_which(capsys, model, link, reason):
@@ -32,9 +32,9 @@ def test_dof_and_jacobian_agree_and_say_which(capsys, model, link, reason):
 
 def test_workspace_says_which(capsys):
     code, out, err = run(capsys, "workspace", UR5, "--samples", "2000", "--resolution", "0.2", "--quiet", "--json")
-    assert code == 0 and err.startswith(LINE.format("ee_link", "fixed to wrist_3_link, the end of the longest "
+    assert code == 0 and err.startswith(LINE.format("tool0", "fixed to wrist_3_link, the end of the longest "
                                                                 "actuated chain"))
-    assert json.loads(out)["link"] == "ee_link"
+    assert json.loads(out)["link"] == "tool0"
     code, out, err = run(capsys, "workspace", "planar_3r", "--samples", "2000", "--quiet", "--link", "link2")
     assert code == 0 and "link:" not in err and "workspace of link2" in out
 

@@ -29,12 +29,18 @@ def chain(parent: str, names: list[str], kind: JointType = R) -> list[tuple]:
     return out
 
 
-def test_a_serial_arm_ends_at_its_tool_frame_the_first_of_equally_deep_ones():
-    """UR5's shape: wrist_3 carries ee_link then tool0, both fixed; a fixed frame on the base is not it."""
+def test_a_serial_arm_ends_at_its_tool_frame_the_best_named_of_equally_deep_ones():
+    """UR5's shape: wrist_3 carries ee_link then tool0, both fixed: 'tool' ranks before 'ee'; a fixed frame on
+    the base is not it; two frames of the same word: the first."""
     robot = tree(("world", "base_link", F), *chain("base_link", ["l1", "l2", "l3"]), ("l3", "ee_link", F),
                  ("base_link", "base", F), ("l3", "tool0", F))
-    assert end_link_choice(robot) == EndLinkChoice("ee_link", "l3", None, 3)
+    assert end_link_choice(robot) == EndLinkChoice("tool0", "l3", None, 3)
     assert end_link_choice(robot).reason() == "fixed to l3, the end of the longest actuated chain"
+    robot = tree(*chain("base", ["l1", "l2"]), ("l2", "ee_link", F), ("l2", "left_tool", F), ("l2", "right_tool", F),
+                 ("l2", "tcp_mount", F))
+    assert default_end_link(robot) == "tcp_mount"
+    robot = tree(*chain("base", ["l1", "l2"]), ("l2", "ee_link", F), ("l2", "left_tool", F), ("l2", "right_tool", F))
+    assert default_end_link(robot) == "left_tool"
 
 
 def test_the_deepest_tool_named_frame_wins_and_names_match_by_words():

@@ -12,6 +12,7 @@ import pytest
 
 from kinetree.joints import JointType
 from kinetree.model import default_end_link, end_link_choice
+from kinetree.model._end_link import TOOL_WORDS
 
 from tests.conftest import CORPUS, corpus_id
 from tests.fk.test_pinocchio_corpus import NOT_A_ROBOT, _load_kinetree
@@ -32,7 +33,7 @@ EXPECTED = {
     "talos_data/robots/talos_full_v2.urdf": {"gripper_left_base_link", "gripper_right_base_link"},
     "g1_description/urdf/g1_29dof_with_hand_rev_1_0.urdf": {"left_hand_palm_link", "right_hand_palm_link"},
 }
-EXPECTED.update({corpus_id(p): {"tool0", "ee_link"} for p in ROBOTS if "ur_description" in str(p)})
+EXPECTED.update({corpus_id(p): {"tool0"} for p in ROBOTS if "ur_description" in str(p)})
 #: Legged robots: a foot (or its contact frame), never the trunk, an IMU or a hip
 LEGGED = ("a1", "anymal.urdf", "b1.urdf", "bolt", "go1", "go2", "hyq", "laikago", "quadruped", "solo")
 
@@ -69,7 +70,7 @@ def test_the_default_end_link_is_an_end_of_the_robot(path):
         assert len(fingers) >= 2 and max(fingers) < actuated
     leaf = not robot.children(link)
     words = set(re.split(r"[^a-z]+", link.lower()))
-    tool = bool(words & {"tool", "tcp", "ee", "eef", "effector", "flange", "grasp", "grasping"})
+    tool = bool(words & set(TOOL_WORDS))
     several_frames = sum(j.type is JointType.FIXED for j in robot.children(link)) >= 2
     assert leaf or tool or choice.hand == link or several_frames or robot.dof == 0, link
     cid = corpus_id(path)

@@ -13,13 +13,15 @@ when they are not fixed, mimic joints included):
    fingers (1 and 0 actuated, one mimicking the other) below a path of 7; arms on a torso are not fingers,
    each carries at least as many joints as the path to the torso.
 3. *The tool frame.* Below that link, through fixed joints only: the deepest frame with a tool word in its
-   name (a word between non-letters: ``tool``, ``tcp``, ``ee``, ``eef``, ``effector``, ``flange``,
-   ``grasp``, ``grasping``), ties going to the first; when there is none, the fixed joints are followed
-   down while there is exactly one (a foot fixed to a shank); several untitled frames stop the descent.
+   name (a word between non-letters), equally deep ones ranked by their best word in the order of
+   :data:`TOOL_WORDS` — ``tcp``, ``tool``, ``flange``, ``grasp``, ``grasping``, ``eef``, ``effector``,
+   ``ee``: a tool centre point before a tool flange before an end-effector frame — then the first; when
+   there is none, the fixed joints are followed down while there is exactly one (a foot fixed to a shank);
+   several untitled frames stop the descent.
 
-UR5: ``wrist_3_link`` ends the chain, ``ee_link`` (first of ``ee_link``, ``tool0``); Panda: the hand
-``panda_hand``, then ``panda_hand_tcp``; a quadruped: the first leg's foot; a humanoid with hands: the
-first arm's palm.
+UR5: ``wrist_3_link`` ends the chain, then ``tool0`` (z out of the flange, beside the equally deep
+``ee_link``); Panda: the hand ``panda_hand``, then ``panda_hand_tcp``; a quadruped: the first leg's foot; a
+humanoid with hands: the first arm's palm.
 """
 
 from __future__ import annotations
@@ -32,8 +34,9 @@ from kinetree.model._robot import Robot
 
 __all__ = ["EndLinkChoice", "TOOL_WORDS", "default_end_link", "end_link_choice"]
 
-#: Words that name a tool frame (step 3 of the rule), matched against the words of a link's name.
-TOOL_WORDS = frozenset({"tool", "tcp", "ee", "eef", "effector", "flange", "grasp", "grasping"})
+#: Words that name a tool frame (step 3 of the rule), matched against the words of a link's name; between
+#: equally deep frames, an earlier word wins.
+TOOL_WORDS = ("tcp", "tool", "flange", "grasp", "grasping", "eef", "effector", "ee")
 
 
 class EndLinkChoice(NamedTuple):
@@ -58,8 +61,10 @@ class EndLinkChoice(NamedTuple):
         return what if self.link == start else f"fixed to {start}, {what}"
 
 
-def _is_tool_name(name: str) -> bool:
-    return any(word in TOOL_WORDS for word in re.split(r"[^a-z]+", name.lower()))
+def _tool_rank(name: str) -> int | None:
+    """The position in :data:`TOOL_WORDS` of the best tool word of ``name``, or None without one."""
+    ranks = [TOOL_WORDS.index(w) for w in re.split(r"[^a-z]+", name.lower()) if w in TOOL_WORDS]
+    return min(ranks) if ranks else None
 
 
 def end_link_choice(robot: Robot) -> EndLinkChoice:
@@ -94,12 +99,13 @@ def end_link_choice(robot: Robot) -> EndLinkChoice:
 
 def _tool_frame(robot: Robot, start: int) -> int:
     """Step 3 from link index ``start``: a tool-named fixed descendant, or the only fixed child, repeatedly."""
-    best, best_depth = None, -1
+    best, best_key = None, (-1, 0)
     stack = [(start, 0)]
-    while stack:  # depth first in link order: the first of equal depth is kept
+    while stack:  # depth first in link order: the first of equal rank is kept
         k, depth = stack.pop()
-        if depth > best_depth and _is_tool_name(robot.link_names[k]):
-            best, best_depth = k, depth
+        rank = _tool_rank(robot.link_names[k])
+        if rank is not None and (depth, -rank) > best_key:
+            best, best_key = k, (depth, -rank)
         fixed = [robot.link_index(j.child) for j in robot.children(robot.link_names[k]) if j.type is JointType.FIXED]
         stack.extend((c, depth + 1) for c in reversed(fixed))
     if best is not None:
@@ -114,6 +120,6 @@ def default_end_link(robot: Robot) -> str:
     """The link a command or function uses when none is given: the end of the longest actuated chain, or the
     hand it stops at, then its tool frame (module docstring; docs/conventions.md, "The default end link").
 
-    UR5 → ``ee_link``; Panda → ``panda_hand_tcp``; ``planar_3r`` → ``gripper``.
+    UR5 → ``tool0``; Panda → ``panda_hand_tcp``; ``planar_3r`` → ``gripper``.
     """
     return end_link_choice(robot).link
