@@ -109,7 +109,7 @@ def test_default_link_is_the_default_end_link():
     """The rule is kinetree.model.default_end_link's (tests/model/test_end_link.py): a Panda's hand tcp."""
     assert default_link(kinetree.load("planar_3r")) == "gripper"
     assert default_link(panda()) == "panda_hand_tcp"
-    assert workspace(panda(), samples=1_000, resolution=0.2).link == "panda_hand_tcp"
+    assert workspace(panda(), samples=1_000, resolution=0.5).link == "panda_hand_tcp"
 
 
 def test_spatial_robot_reports_a_volume():

@@ -3,7 +3,8 @@
 Module-level :class:`click.Command` objects; ``kinetree.cli._main`` registers them with ``cli.add_command``.
 Pictures need the ``plot`` extra, Sobol/Halton sampling and the progress bar the ``workspace`` extra, and
 ``--scheduler``/``--workers`` the ``dask`` extra; a missing extra is one error line naming it. ``workspace
---color METRIC`` adds a Jacobian metric of the samples (``kinetree.spaces.WorkspaceMetric``).
+--color METRIC`` adds a Jacobian metric of the samples (``kinetree.spaces.WorkspaceMetric``); a
+``WorkspaceWarning`` (no sample accepted, too few per cell) is one ``warning:`` line on stderr after the result.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import time
+import warnings
 from typing import Any
 
 import click
@@ -136,7 +138,7 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
               scheduler: str | None, workers: int | None, chunk_size: int | None, quiet: bool, **source: Any) -> None:
     """Bounds, reach and reachable area (planar robots) or volume (spatial) of a link's workspace; with
     --color, a Jacobian metric of the samples too (min, median, max; the picture coloured by its largest)."""
-    from kinetree.spaces import OrientationConstraint, motion_plane
+    from kinetree.spaces import OrientationConstraint, WorkspaceWarning, motion_plane
     from kinetree.spaces._metric import check_metric
     from kinetree.spaces._progress import progress_enabled
 
@@ -159,9 +161,16 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
         check_picture_path(plot_path)
         q_plot = _parse_q(robot, q_text)
     start = time.perf_counter()
-    ws = _run(robot, options, scheduler, workers, progress_enabled(quiet))
+    with warnings.catch_warnings(record=True) as caught:  # the sampling hint goes after the result
+        warnings.simplefilter("always", WorkspaceWarning)
+        ws = _run(robot, options, scheduler, workers, progress_enabled(quiet))
     seconds = time.perf_counter() - start
     click.echo(json.dumps(ws.as_dict(), indent=2) if as_json else _text(ws, seconds))
+    for w in caught:
+        if issubclass(w.category, WorkspaceWarning):
+            click.echo(f"warning: {w.message}", err=True)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     if (note := _zero_metric_note(ws, robot)) is not None:
         click.echo(note, err=True)
     if plot_path is not None:

@@ -5,6 +5,7 @@ depend on the chunking); ``sample_task_space`` maps them to a link's pose; ``wor
 reach and the reachable area (planar robots, ``motion_plane``) or volume (spatial) from an occupancy grid;
 ``workspace(..., metric="manipulability")`` (a :class:`WorkspaceMetric`) also gives the Jacobian metric of
 every sample (largest per cell, min/median/max overall; per sample from ``task_space(..., metric=)``);
+a :class:`WorkspaceWarning` says when too few samples were accepted for the resolution;
 ``dask_client`` runs the same computation on a Dask cluster with bit-identical results.
 Conventions: docs/conventions.md; lengths in metres, angles in radians, poses in the root link's frame.
 """
@@ -13,7 +14,7 @@ from kinetree.spaces._dask import DaskError, dask_client
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import METHODS, ConfigurationSampler
 from kinetree.spaces._task import Plane, TaskSamples, default_link, motion_plane, sample_task_space, task_space
-from kinetree.spaces._workspace import OrientationConstraint, Workspace, workspace
+from kinetree.spaces._workspace import OrientationConstraint, Workspace, WorkspaceWarning, workspace
 
 __all__ = [
     "METHODS",
@@ -25,6 +26,7 @@ __all__ = [
     "TaskSamples",
     "Workspace",
     "WorkspaceMetric",
+    "WorkspaceWarning",
     "dask_client",
     "default_link",
     "motion_plane",

@@ -10,11 +10,16 @@ With a ``metric`` (:class:`~kinetree.spaces.WorkspaceMetric`, ``_metric``) each 
 Jacobian metric of its own configuration; each cell keeps the largest, and the result summarises them
 (min, median, max). Every quantity is an exact merge over chunks (min, max, integer counts, set union), so
 the result is bit-identical for a given seed whatever the chunk size or number of Dask workers.
+
+**Too few samples.** A workspace whose orientation constraint accepts no sample, or whose accepted samples
+fall fewer than :data:`MIN_SAMPLES_PER_CELL` to an occupied cell on average (cells are then missed and the
+measure is underestimated), comes with a :class:`WorkspaceWarning` giving the counts and the remedies.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
@@ -27,7 +32,17 @@ from kinetree.spaces._occupancy import ChunkStats, boundary_cells, cell_indices
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
 from kinetree.spaces._task import Plane, motion_plane, reach_bound, task_space
 
-__all__ = ["OrientationConstraint", "Workspace", "WorkspaceSpec", "default_resolution", "workspace"]
+__all__ = ["MIN_SAMPLES_PER_CELL", "OrientationConstraint", "Workspace", "WorkspaceSpec", "WorkspaceWarning",
+           "default_resolution", "sampling_problem", "workspace"]
+
+#: Fewer accepted samples than this per occupied pixel/voxel, on average, undersample the area/volume: a cell
+#: expecting 4 hits is missed with probability e⁻⁴ ≈ 2 %.
+MIN_SAMPLES_PER_CELL = 4
+
+
+class WorkspaceWarning(UserWarning):
+    """A workspace its samples cannot support: the orientation constraint accepted none, or too few per
+    occupied cell for the resolution. The message gives the counts and the remedies."""
 
 
 def _unit(v: Sequence[float], what: str) -> tuple[float, float, float]:
@@ -179,6 +194,53 @@ def _nice(x: float) -> float:
     return 10.0 ** e
 
 
+def _coarser_resolution(ws: Workspace) -> float | None:
+    """The finest 1, 2 or 5 × 10^k m at which even the bounding box of the accepted positions (in the plane's
+    coordinates for a planar workspace) spans at most ``accepted / MIN_SAMPLES_PER_CELL`` cells: the mean per
+    occupied cell is then at least ``MIN_SAMPLES_PER_CELL``. None when fewer samples than that were accepted."""
+    if ws.accepted < MIN_SAMPLES_PER_CELL:
+        return None
+    extent = ws.bounds[1] - ws.bounds[0]
+    if ws.plane is not None:  # an upper bound of the extent along e1 and e2
+        extent = np.array([np.abs(ws.plane.e1) @ extent, np.abs(ws.plane.e2) @ extent])
+    e = math.floor(math.log10(ws.resolution))
+    while True:
+        for m in (1.0, 2.0, 5.0):
+            r = float(f"{m * 10.0 ** e:.12g}")
+            if r > ws.resolution and np.prod(np.floor(extent / r) + 1) * MIN_SAMPLES_PER_CELL <= ws.accepted:
+                return r
+        e += 1
+
+
+def sampling_problem(ws: Workspace) -> str | None:
+    """Why ``ws``'s samples cannot support its measure, with the remedies, or None: the orientation
+    constraint accepted none of them, or fewer than :data:`MIN_SAMPLES_PER_CELL` per occupied cell."""
+    what = f"{'dexterous ' if ws.constraint else ''}workspace of {ws.robot}:{ws.link}"
+    widen = "widen the tolerance (--within), " if ws.constraint is not None else ""
+    c = ws.constraint
+    if ws.accepted == 0 and c is not None:  # (without a constraint every sample is accepted)
+        return (f"{what}: the orientation constraint accepted none of the {ws.samples} samples (tool axis "
+                f"{_vector_text(c.tool_axis)} within {math.degrees(c.tolerance):.3g}° of "
+                f"{_vector_text(c.direction)}); "
+                f"{widen}take more samples (--samples) or check the direction and the tool axis (--pointing, "
+                "--tool-axis)")
+    per_cell = ws.accepted / max(len(ws.cells), 1)
+    if per_cell >= MIN_SAMPLES_PER_CELL or ws.accepted == 0:
+        return None
+    kind = "pixel" if ws.dimension == 2 else "voxel"
+    coarser = _coarser_resolution(ws)
+    accepted = (f"{ws.accepted} of {ws.samples} samples accepted by the orientation constraint"
+                if ws.constraint is not None else f"{ws.samples} samples")
+    return (f"{what}: {accepted}, {per_cell:.3g} per occupied {kind} at resolution {ws.resolution:g} m (fewer "
+            f"than {MIN_SAMPLES_PER_CELL}): {kind}s are missed and the {ws.measure} is underestimated; {widen}take "
+            "more samples (--samples)" + ("" if coarser is None else
+                                           f" or a coarser resolution (--resolution, {coarser:g} m is enough)"))
+
+
+def _vector_text(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{x:.3g}" for x in v) + ")"
+
+
 def default_resolution(robot: Robot, link: str | None = None, samples: int = 100_000,
                        dimension: int | None = None) -> float:
     """A resolution (m) giving about 20 samples per cell over the reach's bounding box, between 8 and 1000
@@ -203,7 +265,8 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
     median, max) and ``cell_metric_max`` (the largest per cell); per-sample values: :func:`task_space`.
     ``client``: a ``distributed.Client`` to run the chunks on (None: in this process). ``progress``: show a
     progress bar on stderr for jobs longer than about a second. The result does not depend on
-    ``chunk_size`` (default 65536 samples in process, up to 262144 on Dask) nor on the workers.
+    ``chunk_size`` (default 65536 samples in process, up to 262144 on Dask) nor on the workers. A
+    :class:`WorkspaceWarning` says when the samples cannot support the measure (:func:`sampling_problem`).
     """
     link = default_end_link(robot) if link is None else robot.link_names[robot.link_index(link)]
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
@@ -241,8 +304,11 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
         values = stats.values
         summary = (MetricSummary(metric, values.samples, values.lo, values.median(), values.hi)
                    if values is not None and values.samples else MetricSummary(metric, 0, math.nan, math.nan, math.nan))
-    return Workspace(robot.name, link, samples, stats.accepted, method, int(seed), float(resolution), plane,
-                     np.stack([stats.lo, stats.hi]), stats.reach_min, stats.reach_max,
-                     cell_indices(cells.codes, dimension), cells.counts, len(fine.codes) * (resolution / 2) ** dimension,
-                     boundary_cells(cells.codes, dimension), orientation, summary,
-                     None if metric is None else (cells.maxima if cells.maxima is not None else np.zeros(0)))
+    ws = Workspace(robot.name, link, samples, stats.accepted, method, int(seed), float(resolution), plane,
+                   np.stack([stats.lo, stats.hi]), stats.reach_min, stats.reach_max,
+                   cell_indices(cells.codes, dimension), cells.counts, len(fine.codes) * (resolution / 2) ** dimension,
+                   boundary_cells(cells.codes, dimension), orientation, summary,
+                   None if metric is None else (cells.maxima if cells.maxima is not None else np.zeros(0)))
+    if (problem := sampling_problem(ws)) is not None:
+        warnings.warn(problem, WorkspaceWarning, stacklevel=2)
+    return ws
