@@ -183,5 +183,5 @@ def test_values_outside_the_limits_and_degrees_warn(capsys):
     assert code == 0 and err == ""
     _, rad_out, _ = run(capsys, "fk", "planar_3r", "--q", f"{np.pi / 2} 0 {-np.pi / 4}", "--json")
     assert deg_out == rad_out
-    code, out, err = run(capsys, "jacobian", "planar_3r", "--q", "theta1=45", "--deg")
+    code, out, err = run(capsys, "jacobian", "planar_3r", "--q", "theta1=45", "--deg", "--link", "gripper")
     assert code == 0 and err == ""
