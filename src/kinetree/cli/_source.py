@@ -10,7 +10,8 @@ import click
 
 from kinetree._errors import KinetreeError, MissingDependencyError
 
-__all__ = ["check_picture_path", "is_mechanism", "pairs", "reject_mechanism", "robot_from_options", "source_options"]
+__all__ = ["check_picture_path", "end_link", "is_mechanism", "pairs", "reject_mechanism", "robot_from_options",
+           "source_options"]
 
 _MECHANISM_KEY = re.compile(r"^\s*(space|ground|between)\s*=", re.M)
 _DH_KEY = re.compile(r"^\s*convention\s*=", re.M)
@@ -128,6 +129,18 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
     for d in getattr(robot.source, "diagnostics", ()):  # lenient repairs and other warnings
         click.echo(str(d), err=True)
     return robot
+
+
+def end_link(robot: Any, link: str | None) -> str:
+    """``link`` when given (an unknown name is the error listing the links), else the robot's default end link
+    (``kinetree.model.default_end_link``), said on stderr: every command that needs one picks it the same way."""
+    if link is not None:
+        return robot.link_names[robot.link_index(link)]
+    from kinetree.model import end_link_choice
+
+    choice = end_link_choice(robot)
+    click.echo(f"link: {choice.link} (default: {choice.reason()}; --link to choose)", err=True)
+    return choice.link
 
 
 def check_picture_path(path: str) -> None:
