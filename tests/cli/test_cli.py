@@ -185,3 +185,33 @@ def test_values_outside_the_limits_and_degrees_warn(capsys):
     assert deg_out == rad_out
     code, out, err = run(capsys, "jacobian", "planar_3r", "--q", "theta1=45", "--deg")
     assert code == 0 and err == ""
+
+
+def _commands(group, prefix=()):
+    for name, command in group.commands.items():
+        if hasattr(command, "commands"):
+            yield from _commands(command, (*prefix, name))
+        else:
+            yield " ".join((*prefix, name)), command
+
+
+def test_no_short_alias_reads_as_another_options_name():
+    """``-q`` once meant ``--quiet`` in `workspace` while ``--q`` is the configuration: a short alias ``-x``
+    of one option may not spell another option's long name ``--x``."""
+    from kinetree.cli import cli
+
+    for name, command in _commands(cli):
+        for p in command.params:
+            for short in (o for o in p.opts + p.secondary_opts if not o.startswith("--")):
+                others = {o for other in command.params if other is not p for o in other.opts + other.secondary_opts}
+                assert f"-{short}" not in others, f"kinetree {name}: {short} ({p.name}) reads as -{short}"
+
+
+def test_dash_q_is_not_quiet_and_says_what_was_meant(capsys):
+    code, out, err = run(capsys, "workspace", "planar_3r", "--samples", "100", "-q")
+    assert code == 2 and out == ""
+    assert "No such option '-q'" in err and "'--q'" in err and "'--quiet'" in err
+    code, _, err = run(capsys, "fk", "planar_3r", "-q", "0.3 -0.5 0.8")
+    assert code == 2 and "No such option '-q'" in err and "Did you mean '--q'?" in err
+    code, _, err = run(capsys, "workspace", "planar_3r", "--samples", "100", "--quiet", "--json")
+    assert code == 0

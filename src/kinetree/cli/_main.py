@@ -231,11 +231,25 @@ def _register() -> None:
 _register()
 
 
+def _long_options_like(e: click.NoSuchOption) -> list[str]:
+    """For an unknown short option such as ``-q``, the command's long options it may have meant (``--q``,
+    ``--quiet``); click itself suggests only names close to it by spelling."""
+    name = e.option_name
+    if e.ctx is None or name.startswith("--") or not name.startswith("-"):
+        return []
+    longs = [o for p in e.ctx.command.params for o in p.opts + p.secondary_opts if o.startswith("--")]
+    return sorted(o for o in longs if o[2:].startswith(name[1:]))
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning every error into one line and a non-zero exit code."""
     try:
         cli.main(args=argv, prog_name="kinetree", standalone_mode=False)
     except click.exceptions.Exit as e:
+        sys.exit(e.exit_code)
+    except click.NoSuchOption as e:
+        e.possibilities = e.possibilities or _long_options_like(e)
+        e.show()
         sys.exit(e.exit_code)
     except click.ClickException as e:
         e.show()

@@ -128,7 +128,7 @@ def _zero_metric_note(ws: Any, robot: Any) -> str | None:
 @click.option("--workers", type=int, help="Run on a local Dask cluster of N workers (0: in this process). "
               "Default: in this process, a local cluster from 20,000,000 samples.")
 @click.option("--chunk-size", type=click.IntRange(min=1), help="Samples per task (the result does not depend on it).")
-@click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
 def workspace(link: str | None, samples: int, resolution: float | None, method: str, seed: int,
               pointing: str | None, within: float, tool_axis: str | None, plot_path: str | None, color: str,
               q_text: str | None, as_json: bool,
