@@ -35,11 +35,13 @@ print(f"one configuration: {(time.perf_counter() - t) / n * 1e6:.2f} µs a call,
 
 # a big batch in chunks, every link into one preallocated buffer (no fresh gigabytes to fault in)
 qs = robot.random_configuration(np.random.default_rng(1), (200_000,))
-buffer = np.empty((50_000, len(robot.link_names), 4, 4))
+size = 50_000
+buffer = np.empty((size, len(robot.link_names), 4, 4))
 i_tool = robot.link_index("tool")
 reach = 0.0
 t = time.perf_counter()
-for chunk in np.array_split(qs, 4):
+for start in range(0, len(qs), size):  # the last chunk may be shorter
+    chunk = qs[start : start + size]
     Ts_base_link = every_link.fk(chunk, buffer[: len(chunk)])
     reach = max(reach, float(np.hypot(Ts_base_link[:, i_tool, 0, 3], Ts_base_link[:, i_tool, 1, 3]).max()))
 print(f"{len(qs)} configurations, all links: {(time.perf_counter() - t) / len(qs) * 1e9:.0f} ns each; "
