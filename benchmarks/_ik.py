@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -167,7 +168,7 @@ def _pk(name, solver, path, robot, link, T, base, rows):
     import pytorch_kinematics as pk
     import torch
 
-    chain = pk.build_serial_chain_from_urdf(open(path, "rb").read(), link).to(dtype=torch.float64)
+    chain = pk.build_serial_chain_from_urdf(Path(path).read_bytes(), link).to(dtype=torch.float64)
     names = chain.get_joint_parameter_names()
     lim = torch.tensor(np.array(chain.get_joint_limits()).T, dtype=torch.float64)
     solver_ = pk.PseudoInverseIK(chain, max_iterations=100, num_retries=8, joint_limits=lim,

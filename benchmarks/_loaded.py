@@ -8,6 +8,7 @@ uses), the same engine on one thread, the numpy reference and a Pinocchio loop, 
 from __future__ import annotations
 
 import contextlib
+import logging
 import subprocess
 import sys
 import time
@@ -46,8 +47,9 @@ def _spin(seconds: float) -> int:
 def dask_workers(n: int) -> Iterator[None]:
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
+    # silence_logs: the workers killed while busy at the end log warnings about it, by design here
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         futures = [client.submit(_spin, 600, pure=False) for _ in range(n)]
         time.sleep(1.0)
         try:

@@ -3,9 +3,60 @@ with the reason it cannot run. All float64, CPU. Imported only by benchmarks/run
 
 from __future__ import annotations
 
+import contextlib
+import io
+import sys
+import warnings
+from collections import Counter
 from pathlib import Path
+from typing import Iterator
 
 import numpy as np
+
+#: the adapters that call the peers: a warning a peer raises with a stacklevel lands on their lines
+_ADAPTERS = {Path(__file__).resolve(), Path(__file__).resolve().with_name("_ik.py")}
+
+
+@contextlib.contextmanager
+def quiet(notes: list) -> Iterator[None]:
+    """Keep the peers' noise off the console: their ``warnings`` (ikpy's fixed-link warning), what they write
+    to ``sys.stderr`` (pytorch_kinematics' urdf_parser_py prints a line per unknown URDF attribute) and log
+    records without a handler; each kind counted in one note of the report. A warning counts as a peer's when
+    it is raised in an installed package or in the adapters that call them; the rest (kinetree runs from the
+    checkout's src/) are shown as usual."""
+    err = io.StringIO()
+    try:
+        with warnings.catch_warnings(record=True) as caught, contextlib.redirect_stderr(err):
+            warnings.simplefilter("always")
+            yield
+    except BaseException:
+        sys.stderr.write(err.getvalue())  # a run that fails shows everything
+        raise
+    theirs = Counter()
+    for w in caught:
+        if (package := _package_of(w.filename)) is None:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        else:
+            theirs[f"{w.category.__name__} from {package}"] += 1
+    lines = [line for line in err.getvalue().splitlines() if line.strip()]
+    if theirs:
+        notes.append("peers' warnings, not shown: " + ", ".join(f"{k} ×{n}" for k, n in theirs.most_common()))
+    if lines:
+        notes.append(f"peers wrote {len(lines)} line{'s' * (len(lines) != 1)} to stderr, not shown; the first: "
+                     f"`{lines[0][:100]}`")
+
+
+def _package_of(filename: str) -> str | None:
+    """The peer a warning raised in ``filename`` comes from: the installed package (the folder after
+    site-packages), "a peer" for the adapters' own lines; None for any other file."""
+    path = Path(filename).resolve()
+    if path in _ADAPTERS:
+        return "a peer, via " + path.name
+    parts = path.parts
+    for marker in ("site-packages", "dist-packages"):
+        if marker in parts[:-1]:
+            return parts[parts.index(marker) + 1].removesuffix(".py")
+    return None
 
 
 def pinocchio(path, robot, link):
@@ -82,7 +133,7 @@ def others(path, robot, link):
         import pytorch_kinematics as pk_
         import torch
 
-        chain = pk_.build_chain_from_urdf(open(path, "rb").read()).to(dtype=torch.float64)
+        chain = pk_.build_chain_from_urdf(Path(path).read_bytes()).to(dtype=torch.float64)
         order = chain.get_joint_parameter_names()
         values = _all_joint_values(robot)
         return (lambda q: chain.forward_kinematics(torch.as_tensor(values(q[None], order)[0])),
@@ -91,7 +142,7 @@ def others(path, robot, link):
     def kinpy():
         import kinpy as kp
 
-        chain = kp.build_chain_from_urdf(open(path, "rb").read())
+        chain = kp.build_chain_from_urdf(Path(path).read_bytes())
         return lambda q: chain.forward_kinematics(dict(zip(names, q))), None
 
     def ikpy():

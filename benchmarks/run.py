@@ -1,6 +1,10 @@
 """kinetree vs Pinocchio (and other peers where installed), side by side in ONE process.
 
-    python benchmarks/run.py [--quick] [--out benchmarks/results.md]
+    python benchmarks/run.py [--quick] [--out FILE]
+
+The full run writes benchmarks/results.md (or --out); --quick, a smoke run of small batches, only prints
+its table unless --out is given. The peers' warnings and stderr chatter are counted in the report's notes,
+not shown (--peer-noise shows them).
 
 Every figure is the median over repeats, kinetree and peer runs interleaved (k, p, k, p, …) so both
 see the same machine load; ratios are peer time / kinetree time (> 1: kinetree faster).
@@ -9,6 +13,7 @@ see the same machine load; ratios are peer time / kinetree time (> 1: kinetree f
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import platform
 import statistics
@@ -238,8 +243,9 @@ _WARM = 20
 
 
 def machine() -> str:
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    lines = Path("/proc/cpuinfo").read_text().splitlines() if os.path.exists("/proc/cpuinfo") else []
+    cpu = next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")),
+               platform.processor())
     import numba
 
     from kinetree.engine._threads import available_cores
@@ -258,7 +264,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small batches, few repeats (seconds)")
     ap.add_argument("--robots", default=",".join(ROBOTS), help="comma-separated subset of " + ", ".join(ROBOTS))
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results.md"))
+    ap.add_argument("--out", help="the report to write (default: benchmarks/results.md; with --quick, none)")
+    ap.add_argument("--peer-noise", action="store_true", help="show the peers' warnings and stderr output")
     ap.add_argument("--no-cold", action="store_true", help="skip the fresh-process timings")
     ap.add_argument("--no-loaded", action="store_true", help="skip the rows measured with every core busy")
     ap.add_argument("--only-loaded", action="store_true", help="only the Panda rows measured under load")
@@ -266,21 +273,27 @@ def main(argv=None) -> int:
     ap.add_argument("--only-ik", action="store_true", help="only the IK table")
     args = ap.parse_args(argv)
     rows, notes, ik = [], [], []
+    with contextlib.nullcontext() if args.peer_noise else _peers.quiet(notes):
+        _measure(args, rows, notes, ik)
+    colds = [] if args.no_cold or args.only_ik or args.only_loaded else cold(args.quick)
+    text = report(rows, notes, colds, args.quick, ik)
+    out = args.out if args.out is not None or args.quick else ROOT / "benchmarks" / "results.md"
+    if out is not None:
+        Path(out).write_text(text)
+    print(text)
+    return 0
+
+
+def _measure(args, rows, notes, ik) -> None:
     if args.only_loaded:
         robot = kinetree.load(corpus_path(ROBOTS["Panda"][0]))
         to_pin, _, _, pin_one = _peers.pinocchio(corpus_path(ROBOTS["Panda"][0]), robot, ROBOTS["Panda"][1])
         _loaded.loaded_rows("Panda", robot, ROBOTS["Panda"][1], pin_one, to_pin, args.quick, interleave, rows, notes)
-        args.no_cold = True
     for name in [] if args.only_loaded or args.only_ik else args.robots.split(","):
         cid, link = ROBOTS[name]
         bench_robot(name, cid, link, args.quick, rows, notes, loaded=name == "Panda" and not args.no_loaded)
     if not args.no_ik and not args.only_loaded:
         ik_cases(args.quick, ik, notes)
-    colds = [] if args.no_cold or args.only_ik else cold(args.quick)
-    text = report(rows, notes, colds, args.quick, ik)
-    Path(args.out).write_text(text)
-    print(text)
-    return 0
 
 
 def ik_cases(quick, ik, notes) -> None:
@@ -327,4 +340,10 @@ def report(rows, notes, colds, quick, ik=()) -> str:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    if "roboticstoolbox" in sys.modules and "--peer-noise" not in sys.argv:
+        # its nanobind extensions report "leaked instances" while the interpreter shuts down, after the report
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 2)
+    raise SystemExit(code)
