@@ -60,7 +60,8 @@ def _read_lines(stream, lines: queue.Queue) -> None:  # noqa: ANN001
 
 @pytest.fixture
 def server(tmp_path):
-    """A `kinetree view` subprocess watching a copy of urdf_exercise; yields (url, watched file)."""
+    """A `kinetree view` subprocess watching a copy of urdf_exercise; yields (url, watched file, a queue of
+    the lines it prints after the URL)."""
     watched = tmp_path / "robot.urdf"
     shutil.copy(bundled_path("urdf_exercise"), watched)
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")]))
@@ -83,7 +84,7 @@ def server(tmp_path):
             match = re.search(r"viewing \S+ at (http://\S+)", line)
             url = match.group(1) if match else None
         assert url, "the viewer printed no URL within 30 s:\n" + "".join(seen)
-        yield url, watched
+        yield url, watched, lines
     finally:
         proc.terminate()
         try:
@@ -100,7 +101,7 @@ def _pixels(path: Path) -> np.ndarray:
 
 def test_viewer_in_chromium(server, tmp_path):
     node = _require_browser()
-    url, watched = server
+    url, watched, lines = server
     broken = tmp_path / "broken.urdf"
     broken.write_text(watched.read_text().replace('type="prismatic"', 'type="prismatc"'))
     line = next(i for i, text in enumerate(broken.read_text().splitlines(), 1) if "prismatc" in text)
@@ -128,6 +129,11 @@ def test_viewer_in_chromium(server, tmp_path):
     assert any("(0.000, 0.530, 1.523) m" in text for text in result["readout_after"])  # tool at y=1, tilt 0.9
     assert expected in result["text"] and "does not load" in result["text"]
     assert "urdf_exercise" in result["text"], "the last good model is kept"
+    assert result["title"] == "kinetree — urdf_exercise"
+    printed = []
+    while not any("reload failed" in text for text in printed):  # the terminal says so too
+        printed.append(lines.get(timeout=10))
+    assert f"reload failed: {watched}:{line}: error" in printed[-1] and "keeping the previous model" in printed[-1]
 
     if not SCREENSHOT.exists() or os.environ.get("KINETREE_UPDATE_SCREENSHOT"):
         SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)

@@ -41,6 +41,8 @@ async function main() {
     lap('title');
     await page.waitForSelector('[role=slider]');
     result.page_ready_ms = Date.now() - t0;
+    await page.waitForFunction(() => document.title.startsWith('kinetree'));
+    result.title = await page.title();
     // viser's notice about software WebGL (SwiftShader) would cover the picture
     for (const button of await page.$$('.mantine-Notification-closeButton')) await button.click();
     await settle(page, 1500);

@@ -81,6 +81,53 @@ def test_reload_keeps_slider_values_and_survives_broken_edits(urdf):
         assert values["slide_y"] == pytest.approx(0.7) and values["turn"] == 0.0 and "turn_z" not in values
 
 
+def _page_titles(viewer) -> list[str]:  # noqa: ANN001
+    """The tab titles the server has queued for its pages, oldest first (what a page that connects runs)."""
+    from viser._messages import RunJavascriptMessage
+
+    buffer = viewer.server._websock_server.get_message_buffer()
+    return [m.source for _, m in sorted(buffer.message_from_id.items())
+            if isinstance(m, RunJavascriptMessage) and m.source.startswith("document.title")]
+
+
+def test_page_title_names_the_robot(urdf):
+    good = urdf.read_text()
+    with Viewer(ModelSource(urdf), port=_port(), watch=False) as viewer:
+        assert viewer.page_title == "kinetree — urdf_exercise"
+        assert _page_titles(viewer)[-1] == 'document.title = "kinetree \\u2014 urdf_exercise";'
+        urdf.write_text(good.replace('name="urdf_exercise"', 'name="edited"'))
+        viewer.reload()
+        assert viewer.page_title == "kinetree — edited"
+        assert _page_titles(viewer)[-1] == 'document.title = "kinetree \\u2014 edited";'
+    urdf.write_text(good.replace("</robot>", ""))
+    with Viewer(ModelSource(urdf), port=_port(), watch=False) as viewer:  # nothing loads: the file's name
+        assert viewer.page_title == "kinetree — robot.urdf"
+    with Viewer(kinetree.load("planar_3r"), port=_port(), watch=False) as viewer:
+        assert viewer.page_title == "kinetree — planar_3r"
+
+
+def test_reload_says_what_it_did_in_the_terminal(urdf, capsys):
+    good = urdf.read_text()
+    with Viewer(ModelSource(urdf), port=_port(), watch=False) as viewer:
+        capsys.readouterr()
+        urdf.write_text(good.replace('name="urdf_exercise"', 'name="edited"'))
+        assert viewer.reload() == "loaded"
+        assert capsys.readouterr().err == "kinetree view: reloaded robot.urdf: 'edited', 6 links, nq = 3\n"
+        urdf.write_text(good.replace('type="prismatic"', 'type="prismatc"'))
+        line = next(i for i, text in enumerate(urdf.read_text().splitlines(), 1) if "prismatc" in text)
+        assert viewer.reload() == "failed"
+        err = capsys.readouterr().err
+        assert err.startswith(f"kinetree view: reload failed: {urdf}:{line}: error: ")
+        assert err.endswith("; keeping the previous model\n") and "prismatc" in err and err.count("\n") == 1
+
+
+def test_reload_line_lists_every_diagnostic():
+    from kinetree.viewer._server import reload_line
+
+    text = reload_line("r.urdf", None, "r.urdf:3: error: one\nr.urdf:9: error: two", has_robot=False)
+    assert text == "kinetree view: reload failed: r.urdf:3: error: one; nothing to show yet\n  r.urdf:9: error: two"
+
+
 def test_missing_mesh_shows_a_warning(tmp_path):
     from tests.viewer._robots import mesh_robot
 

@@ -9,6 +9,7 @@ diagnostics of a broken edit. Needs the ``view`` extra.
 from __future__ import annotations
 
 import html
+import json
 import os
 import sys
 import threading
@@ -52,6 +53,23 @@ def status_html(diagnostics: str, warnings: Sequence[str], has_robot: bool) -> s
     return "".join(parts)
 
 
+def tab_title(robot_name: str | None, file_name: str | None = None) -> str:
+    """The browser tab's title: ``kinetree — NAME`` (the robot, or the file while nothing loads yet)."""
+    name = robot_name or file_name
+    return f"kinetree — {name}" if name else "kinetree"
+
+
+def reload_line(file_name: str, robot: Any, diagnostics: str, has_robot: bool) -> str:
+    """What the terminal says after a reload: ``reloaded FILE: …`` or ``reload failed: file:line: …;
+    keeping the previous model`` (a second and later diagnostic on lines of their own)."""
+    if robot is not None and not diagnostics:
+        return (f"kinetree view: reloaded {file_name}: {robot.name!r}, {len(robot.link_names)} links, "
+                f"nq = {robot.nq}")
+    first, *rest = diagnostics.splitlines() or ["(no message)"]
+    kept = "keeping the previous model" if has_robot else "nothing to show yet"
+    return "\n".join([f"kinetree view: reload failed: {first}; {kept}", *(f"  {line}" for line in rest)])
+
+
 def _rgb(rgba: Sequence[float]) -> tuple[int, int, int]:
     return tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])  # type: ignore[return-value]
 
@@ -62,7 +80,8 @@ class Viewer:
 
     With a ``ModelSource`` and ``watch=True`` a background thread polls the files every
     ``poll_interval`` seconds and reloads; a broken edit keeps the last good robot and shows its
-    diagnostics in the page (``diagnostics``).
+    diagnostics in the page (``diagnostics``); each reload says what it did on stderr. ``page_title`` is
+    the browser tab's title, ``kinetree — ROBOT``.
     """
 
     def __init__(self, robot: Any, *, host: str = "127.0.0.1", port: int = 8080,
@@ -147,6 +166,8 @@ class Viewer:
                 self._install(event.robot, self.slider_values(), event.warnings)
             else:
                 self._show_status(event.diagnostics, failed=True)
+            print(reload_line(self._source.path.name, event.robot if event.status == "loaded" else None,
+                              event.diagnostics, self.robot is not None), file=sys.stderr, flush=True)
         return event.status
 
     def close(self) -> None:
@@ -166,6 +187,7 @@ class Viewer:
     def _gui(self) -> None:
         gui = self.server.gui
         gui.configure_theme(control_width="large", show_share_button=False)
+        self._set_page_title(tab_title(None, self._source.path.name if self._source else None))
         self._title = gui.add_markdown("**kinetree**")
         self._status = gui.add_html("", visible=False)
         self._show_collision = gui.add_checkbox("collision geometry", False)
@@ -183,6 +205,19 @@ class Viewer:
         self._link_dropdown.on_update(lambda _: self._select(self._link_dropdown.value))
         self._ik_checkbox.on_update(lambda _: self._toggle_ik())
         self._rng = np.random.default_rng()
+
+    def _set_page_title(self, title: str) -> None:
+        """Name the browser tab (viser's page says "Viser"). viser 1.1 has no call for it, so this sends the
+        message viser itself uses to run its Plotly setup script; kept for pages that connect later. Without
+        that message (another viser) the tab keeps viser's title."""
+        self.page_title = title
+        try:
+            from viser._messages import RunJavascriptMessage
+
+            interface = self.server.gui._websock_interface
+        except (ImportError, AttributeError):
+            return
+        interface.queue_message(RunJavascriptMessage(source=f"document.title = {json.dumps(title)};"))
 
     def _show_status(self, text: str, *, failed: bool) -> None:
         self.diagnostics = text if failed else ""
@@ -216,6 +251,8 @@ class Viewer:
             self._make_scene(self.scene, Ts)
             self._title.content = (f"**kinetree** · `{robot.name}` · {len(robot.link_names)} links, "
                                    f"nq = {robot.nq}")
+            if self.page_title != tab_title(robot.name):
+                self._set_page_title(tab_title(robot.name))
             links = tuple(robot.link_names)
             selected = self._selected if self._selected in links else links[-1]
             self._link_dropdown.options = links
