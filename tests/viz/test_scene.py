@@ -94,6 +94,81 @@ def test_missing_and_unreadable_meshes_become_labelled_placeholders(tmp_path):
     assert len(scene.warnings) == 2 and "link 'base' visual 0" in scene.warnings[0]
 
 
+def _collada(nodes: str, bind: str = "") -> str:
+    """A COLLADA document: one triangle geometry ``tri``, instanced by ``nodes`` (``{bind}`` in them)."""
+    return f"""<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="tri"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/>
+        <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles material="m" count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s">{nodes.format(bind=bind)}</visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>"""
+
+
+_TWO_NODES = ('<node id="a"><instance_geometry url="#tri">{bind}</instance_geometry></node>'
+              '<node id="b"><matrix>0.5 0 0 2 0 0.5 0 0 0 0 0.5 0 0 0 0 1</matrix>'
+              '<instance_geometry url="#tri">{bind}</instance_geometry></node>')
+_BROKEN_MATERIAL = ('<bind_material><technique_common><instance_material symbol="m" target="#not-there"/>'
+                    '</technique_common></bind_material>')
+
+
+def test_dae_scene_is_one_mesh_in_the_scene_frame(tmp_path):
+    """trimesh reads a .dae as a scene: its nodes' geometries are concatenated with their transforms."""
+    pytest.importorskip("collada")
+    (tmp_path / "two.dae").write_text(_collada(_TWO_NODES))
+    loaded = MeshLoader(base_dir=tmp_path).load("two.dae")
+    assert loaded.warning is None, loaded.warning
+    assert len(loaded.mesh.faces) == 2
+    assert np.allclose(loaded.mesh.vertices.min(axis=0), 0) and np.allclose(loaded.mesh.vertices.max(axis=0),
+                                                                              (2.5, 1, 0))
+
+
+def test_dae_with_a_broken_material_still_draws_its_triangles(tmp_path):
+    """pycollada drops an instance whose material does not resolve; the triangles are read without it."""
+    pytest.importorskip("collada")
+    (tmp_path / "broken.dae").write_text(_collada(_TWO_NODES, _BROKEN_MATERIAL))
+    loaded = MeshLoader(base_dir=tmp_path).load("broken.dae")
+    assert loaded.warning is None, loaded.warning
+    assert len(loaded.mesh.faces) == 2 and np.isclose(loaded.mesh.vertices[:, 0].max(), 2.5)
+    assert loaded.rgba is None  # the URDF's or the default colour
+
+
+def test_dae_without_pycollada_says_what_to_install(tmp_path, monkeypatch):
+    import importlib.util
+
+    (tmp_path / "two.dae").write_text(_collada(_TWO_NODES))
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "collada" else find_spec(name, *a))
+    loaded = MeshLoader(base_dir=tmp_path).load("two.dae")
+    assert "needs pycollada: pip install pycollada" in loaded.warning and "no triangles" not in loaded.warning
+
+
+ANYMAL_B = [p for p in CORPUS if corpus_id(p) == "anymal_b_simple_description/robots/anymal.urdf"]
+
+
+@pytest.mark.skipif(not ANYMAL_B, reason="example-robot-data has no anymal_b_simple_description")
+def test_anymal_b_feet_load():
+    """The foot's material names a texture surface that is not in the file; the foot is 0.36 m long after
+    its node's millimetre-to-metre scale, and every mesh of the robot loads."""
+    pytest.importorskip("collada")
+    urdf = ANYMAL_B[0]
+    foot = urdf.parents[1] / "meshes" / "foot" / "anymal_foot.dae"
+    loaded = MeshLoader(base_dir=foot.parent).load(foot.name)
+    assert loaded.warning is None, loaded.warning
+    assert len(loaded.mesh.faces) == 81 + 4484 + 39
+    extent = loaded.mesh.vertices.max(axis=0) - loaded.mesh.vertices.min(axis=0)
+    assert np.allclose(extent, (0.0619, 0.0619, 0.3613), atol=1e-3)
+    scene = build_scene(kinetree.load(urdf), kinds=("visual",), package_roots=[urdf.parents[4]], max_faces=2000)
+    feet = [g for g in scene.geometries if g.label == "anymal_foot.dae"]
+    assert len(feet) == 4 and not any(g.is_placeholder for g in scene.geometries), scene.warnings
+
+
 def test_huge_mesh_is_decimated(tmp_path):
     dense = sphere_mesh(0.5, segments=300)
     write_binary_stl(tmp_path / "dense.stl", dense.vertices, dense.faces)

@@ -6,6 +6,8 @@ Files are found with :func:`kinetree.io.urdf.resolve_mesh_path`, as the reader f
 
 from __future__ import annotations
 
+import importlib.util
+import io
 import os
 import threading
 from pathlib import Path
@@ -67,6 +69,8 @@ class MeshLoader:
         if cached is None:
             try:
                 cached = _read(path, self.max_faces)
+            except _NeedsPycollada as e:
+                return LoadedMesh(placeholder_mesh(), None, path, f"mesh {uri!r} ({path}): {e}")
             except Exception as e:  # trimesh raises many kinds (ValueError, KeyError, ImportError, …)
                 return LoadedMesh(placeholder_mesh(), None, path,
                                   f"mesh {uri!r} ({path}) could not be read: {type(e).__name__}: {e}")
@@ -79,14 +83,52 @@ def _read(path: Path, max_faces: int) -> tuple[TriangleMesh, tuple[float, float,
     stl = _read_binary_stl(path) if path.suffix.lower() == ".stl" else None
     if stl is not None:  # the common case, read without importing trimesh
         return decimate(stl, max_faces), None
+    dae = path.suffix.lower() == ".dae"
+    if dae and importlib.util.find_spec("collada") is None:
+        raise _NeedsPycollada("reading COLLADA (.dae) needs pycollada: pip install pycollada "
+                              '(part of pip install "kinetree[view]")')
     import trimesh
 
-    loaded = trimesh.load(str(path), force="mesh", process=False)
-    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+    loaded = _one_mesh(trimesh.load(str(path), force="mesh", process=False))
+    if loaded is None and dae:  # pycollada drops a geometry whose material has a broken reference
+        loaded = _one_mesh(trimesh.load(io.BytesIO(_without_materials(path)), file_type="dae", force="mesh",
+                                        process=False))
+    if loaded is None:
         raise ValueError("no triangles in the file")
     rgba = _main_color(loaded)
     mesh = TriangleMesh(np.asarray(loaded.vertices, dtype=float), np.asarray(loaded.faces, dtype=np.int64))
     return decimate(mesh, max_faces), rgba
+
+
+class _NeedsPycollada(ImportError):
+    """A .dae file and no pycollada: the message says what to install."""
+
+
+def _one_mesh(loaded):  # noqa: ANN001, ANN202 - what trimesh.load returns
+    """``loaded`` as one ``trimesh.Trimesh`` with triangles (a scene's geometries concatenated in the scene's
+    frame), or None when it has none."""
+    import trimesh
+
+    if isinstance(loaded, trimesh.Scene):
+        if not loaded.geometry:
+            return None
+        loaded = loaded.to_geometry() if hasattr(loaded, "to_geometry") else loaded.dump(concatenate=True)
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        return None
+    return loaded
+
+
+def _without_materials(path: Path) -> bytes:
+    """The COLLADA document at ``path`` without its ``<bind_material>`` elements: pycollada skips an
+    ``<instance_geometry>`` whose material it cannot resolve (anymal_b's foot names a texture surface that
+    is not there), so the triangles are read without materials (drawn in the URDF's or the default colour)."""
+    from lxml import etree
+
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=True)
+    root = etree.parse(str(path), parser).getroot()
+    for bind in root.iter("{*}bind_material"):
+        bind.getparent().remove(bind)
+    return etree.tostring(root)
 
 
 _STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("vertices", "<f4", (3, 3)), ("attribute", "<u2")])
