@@ -39,6 +39,52 @@ def test_robot_without_geometry_is_drawn_as_a_skeleton(tmp_path):
     assert (pixels.sum(axis=-1) < 300).sum() > 100
 
 
+def _two_placeholders(tmp_path):  # noqa: ANN001, ANN202
+    """A robot whose link 'base' names a missing mesh and whose link 'other' an unreadable one."""
+    from tests.viewer._robots import mesh_robot
+
+    (tmp_path / "junk.stl").write_bytes(b"not a mesh at all")
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text(mesh_robot("nowhere/gone.stl").replace("</robot>", "") +
+                    mesh_robot("junk.stl").split("<robot name=\"meshy\">")[1].replace('"base"', '"other"')
+                    .replace("</robot>", '<joint name="j" type="fixed"><parent link="base"/>'
+                             '<child link="other"/></joint></robot>'))
+    return kinetree.load(urdf)
+
+
+def test_placeholders_are_labelled_in_the_picture_and_listed(tmp_path, capsys):
+    from kinetree.viz._render import _picture
+
+    robot = _two_placeholders(tmp_path)
+    fig = _picture(robot, None, "visual", (), (400, 300), 25.0, -60.0, None)
+    labels = [t.get_text() for t in fig.axes[0].texts]  # the two links are at one point: one label
+    assert labels == ["missing: gone.stl (link base)\nunreadable: junk.stl (link other)"]
+    (caption,) = [t.get_text() for t in fig.texts]
+    assert caption == ("magenta: 2 mesh(es) that did not load: missing: gone.stl (link base), "
+                       "unreadable: junk.stl (link other)")
+    capsys.readouterr()
+    render(robot, tmp_path / "r.png", size=(400, 300))
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 3 and "link 'base' visual 0: mesh 'nowhere/gone.stl' not found" in err[0]
+    assert "link 'other' visual 0" in err[1] and "could not be read" in err[1]
+    assert err[2] == "kinetree render: 2 mesh(es) drawn as labelled magenta placeholders"
+
+
+def test_no_caption_without_placeholders():
+    from kinetree.viz._render import _picture
+
+    fig = _picture(kinetree.load("urdf_exercise"), None, "visual", (), (300, 300), 25.0, -60.0, None)
+    assert len(fig.texts) == 0 and len(fig.axes[0].texts) == 0
+
+
+def test_placeholder_caption_names_the_first_few():
+    from kinetree.viz._render import placeholder_caption
+
+    text = placeholder_caption([f"missing: m{i}.stl (link l{i})" for i in range(6)])
+    assert text.startswith("magenta: 6 mesh(es) that did not load: missing: m0.stl (link l0), ")
+    assert "m3.stl" in text and "m4.stl" not in text and text.endswith(", and 2 more (see the warnings)")
+
+
 def test_cli_render(tmp_path):
     out = tmp_path / "robot.png"
     result = CliRunner().invoke(render_command, ["urdf_exercise", "--q", "tilt_x=0.5", "-o", str(out),

@@ -91,6 +91,7 @@ def test_missing_and_unreadable_meshes_become_labelled_placeholders(tmp_path):
     missing, junk = scene.geometries
     assert missing.is_placeholder and missing.rgba == PLACEHOLDER_RGBA and missing.label == "missing: gone.stl"
     assert "not found" in missing.warning and "could not be read" in junk.warning
+    assert junk.is_placeholder and junk.label == "unreadable: junk.stl"
     assert len(scene.warnings) == 2 and "link 'base' visual 0" in scene.warnings[0]
 
 

@@ -23,6 +23,7 @@ __all__ = ["render"]
 RENDER_MAX_FACES = 3000
 _LIGHT = np.array([0.4, -0.3, 0.85]) / np.linalg.norm([0.4, -0.3, 0.85])
 _DPI = 100
+_LABEL = "#a0009a"  # a darker magenta than the placeholders, readable on white
 
 
 def _shade(rgba: np.ndarray, normals: np.ndarray) -> np.ndarray:
@@ -38,8 +39,18 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
            elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None) -> str:
     """Draw ``robot``'s visual (or collision) geometry at ``q`` (default: neutral) to the picture file
     ``output`` (format from its suffix: png, svg, pdf); ``size`` in pixels; the view from
-    ``elevation``/``azimuth`` degrees. Returns the path written. Missing meshes are drawn as
-    placeholders (magenta) with a warning on stderr. ``kinetree render`` on the command line."""
+    ``elevation``/``azimuth`` degrees. Returns the path written. Meshes that do not load are drawn as
+    magenta placeholders labelled with the file and link, listed in a caption and, with the reason, on
+    stderr. ``kinetree render`` on the command line."""
+    fig = _picture(robot, q, kind, package_roots, size, elevation, azimuth, title)
+    path = os.fspath(output)
+    fig.savefig(path, dpi=_DPI)
+    return path
+
+
+def _picture(robot: Any, q: Any, kind: str, package_roots: Sequence[str | os.PathLike[str]], size: tuple[int, int],
+             elevation: float, azimuth: float, title: str | None) -> Any:
+    """The matplotlib Figure :func:`render` saves."""
     fig, ax = new_figure((size[0] / _DPI, size[1] / _DPI), projection="3d")
     fig.set_layout_engine("none")  # constrained layout crops a 3-D axes' labels in small pictures
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -52,8 +63,12 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
     for w in scene.warnings:
         print(f"kinetree render: warning: {w}", file=sys.stderr)
     Ts_root_link = link_poses(robot, q)
-    triangles, colors = [], []
+    triangles, colors, placeholders = [], [], []
+    at: dict[tuple[float, ...], list[str]] = {}  # placeholders drawn at one point share one label
     for g, mesh in scene.world_meshes(Ts_root_link, kind):
+        if g.is_placeholder:
+            placeholders.append(f"{g.label} (link {g.link})")
+            at.setdefault(tuple(np.round(mesh.vertices.mean(axis=0), 6)), []).append(placeholders[-1])
         tri = mesh.vertices[mesh.faces]
         triangles.append(tri)
         colors.append(np.broadcast_to(np.asarray(g.rgba, dtype=float), (len(tri), 4)))
@@ -73,6 +88,17 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
     else:  # nothing to draw: the skeleton
         draw_spatial_robot(robot, q, ax=ax, title=title)
     ax.view_init(elev=elevation, azim=azimuth)
-    path = os.fspath(output)
-    fig.savefig(path, dpi=_DPI)
-    return path
+    for p_root, labels in at.items():
+        ax.text(*p_root, "\n".join(labels), color=_LABEL, fontsize=7, zorder=10, va="top")
+    if placeholders:
+        fig.text(0.01, 0.01, placeholder_caption(placeholders), color=_LABEL, fontsize=7, ha="left", va="bottom",
+                 wrap=True)
+        print(f"kinetree render: {len(placeholders)} mesh(es) drawn as labelled magenta placeholders",
+              file=sys.stderr)
+    return fig
+
+
+def placeholder_caption(labels: Sequence[str], shown: int = 4) -> str:
+    """The picture's caption line for the placeholders: the first ``shown`` labels, then how many more."""
+    more = f", and {len(labels) - shown} more (see the warnings)" if len(labels) > shown else ""
+    return f"magenta: {len(labels)} mesh(es) that did not load: " + ", ".join(labels[:shown]) + more

@@ -33,7 +33,8 @@ Kind = Literal["visual", "collision"]
 class SceneGeometry:
     """One visual or collision element of link ``link``: ``mesh`` (in its own frame, scale applied)
     placed at ``T_link_geometry``; ``rgba`` in [0, 1]; ``label`` names the element (``"box 0.4×2×0.1"``,
-    the mesh file); ``warning`` is set when a mesh was replaced by a placeholder."""
+    the mesh file; ``"missing: a.stl"`` or ``"unreadable: a.dae"`` for a placeholder); ``warning`` is set when
+    a mesh was replaced by a placeholder."""
 
     link: str
     kind: Kind
@@ -140,7 +141,8 @@ def _geometry(link: str, kind: Kind, index: int, element, loader: MeshLoader) ->
     loaded = loader.load(geometry.filename)
     label = Path(geometry.filename).name or geometry.filename
     if loaded.warning is not None:
-        return SceneGeometry(link, kind, index, f"missing: {label}", loaded.mesh, T_link_geometry,
+        why = "missing" if loaded.path is None else "unreadable"
+        return SceneGeometry(link, kind, index, f"{why}: {label}", loaded.mesh, T_link_geometry,
                              PLACEHOLDER_RGBA, loaded.warning)
     if kind == "visual":
         rgba = urdf_rgba or loaded.rgba or DEFAULT_RGBA  # type: ignore[assignment]
