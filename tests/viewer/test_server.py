@@ -16,7 +16,7 @@ import kinetree.viewer
 from kinetree.cli._viewer import view as view_command
 from kinetree.robots import bundled_path
 from kinetree.viewer import ModelSource, Viewer
-from kinetree.viewer._server import status_html
+from kinetree.viewer._page import status_html
 
 
 def _port() -> int:
@@ -122,7 +122,7 @@ def test_reload_says_what_it_did_in_the_terminal(urdf, capsys):
 
 
 def test_reload_line_lists_every_diagnostic():
-    from kinetree.viewer._server import reload_line
+    from kinetree.viewer._page import reload_line
 
     text = reload_line("r.urdf", None, "r.urdf:3: error: one\nr.urdf:9: error: two", has_robot=False)
     assert text == "kinetree view: reload failed: r.urdf:3: error: one; nothing to show yet\n  r.urdf:9: error: two"

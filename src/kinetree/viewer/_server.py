@@ -8,8 +8,6 @@ diagnostics of a broken edit. Needs the ``view`` extra.
 
 from __future__ import annotations
 
-import html
-import json
 import os
 import sys
 import threading
@@ -22,6 +20,7 @@ from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._ik_handle import IKHandle
+from kinetree.viewer._page import reload_line, set_page_title, status_html, tab_title
 from kinetree.viewer._readout import pose_markdown
 from kinetree.viewer._reload import ModelSource, Reloader
 from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
@@ -38,36 +37,6 @@ def _viser():  # noqa: ANN202
     except ImportError:
         raise MissingDependencyError("the browser viewer", ("viser", "trimesh"), extra="view") from None
     return viser
-
-
-def status_html(diagnostics: str, warnings: Sequence[str], has_robot: bool) -> str:
-    """The page's status box: a failed load's diagnostics (wrapped, verbatim) and the warnings."""
-    pre = '<pre style="white-space: pre-wrap; word-break: break-word; font-size: 0.75em; margin: 0.3em 0">'
-    parts = []
-    if diagnostics:
-        kept = "showing the last good model" if has_robot else "nothing to show yet"
-        parts.append(f'<div style="color: #b00020"><b>⚠ the description does not load ({kept}); fix the file '
-                     f"and save:</b>{pre}{html.escape(diagnostics)}</pre></div>")
-    if warnings:
-        parts.append(f"<div><b>{len(warnings)} warning(s):</b>{pre}{html.escape(chr(10).join(warnings))}</pre></div>")
-    return "".join(parts)
-
-
-def tab_title(robot_name: str | None, file_name: str | None = None) -> str:
-    """The browser tab's title: ``kinetree — NAME`` (the robot, or the file while nothing loads yet)."""
-    name = robot_name or file_name
-    return f"kinetree — {name}" if name else "kinetree"
-
-
-def reload_line(file_name: str, robot: Any, diagnostics: str, has_robot: bool) -> str:
-    """What the terminal says after a reload: ``reloaded FILE: …`` or ``reload failed: file:line: …;
-    keeping the previous model`` (a second and later diagnostic on lines of their own)."""
-    if robot is not None and not diagnostics:
-        return (f"kinetree view: reloaded {file_name}: {robot.name!r}, {len(robot.link_names)} links, "
-                f"nq = {robot.nq}")
-    first, *rest = diagnostics.splitlines() or ["(no message)"]
-    kept = "keeping the previous model" if has_robot else "nothing to show yet"
-    return "\n".join([f"kinetree view: reload failed: {first}; {kept}", *(f"  {line}" for line in rest)])
 
 
 def _rgb(rgba: Sequence[float]) -> tuple[int, int, int]:
@@ -207,17 +176,8 @@ class Viewer:
         self._rng = np.random.default_rng()
 
     def _set_page_title(self, title: str) -> None:
-        """Name the browser tab (viser's page says "Viser"). viser 1.1 has no call for it, so this sends the
-        message viser itself uses to run its Plotly setup script; kept for pages that connect later. Without
-        that message (another viser) the tab keeps viser's title."""
         self.page_title = title
-        try:
-            from viser._messages import RunJavascriptMessage
-
-            interface = self.server.gui._websock_interface
-        except (ImportError, AttributeError):
-            return
-        interface.queue_message(RunJavascriptMessage(source=f"document.title = {json.dumps(title)};"))
+        set_page_title(self.server, title)
 
     def _show_status(self, text: str, *, failed: bool) -> None:
         self.diagnostics = text if failed else ""
