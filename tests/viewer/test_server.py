@@ -121,6 +121,18 @@ def test_reload_says_what_it_did_in_the_terminal(urdf, capsys):
         assert err.endswith("; keeping the previous model\n") and "prismatc" in err and err.count("\n") == 1
 
 
+def test_an_internal_error_while_reloading_is_said_in_the_page_and_the_terminal(urdf, capsys, monkeypatch):
+    with Viewer(ModelSource(urdf), port=_port(), poll_interval=0.05) as viewer:
+        def boom(*args):
+            raise RuntimeError("boom")
+
+        monkeypatch.setattr(viewer, "_install", boom)
+        urdf.write_text(urdf.read_text().replace('name="urdf_exercise"', 'name="edited"'))
+        _wait(lambda: viewer.diagnostics)
+        assert viewer.diagnostics == "internal error while reloading: RuntimeError: boom"
+    assert "kinetree view: internal error while reloading: RuntimeError: boom\n" in capsys.readouterr().err
+
+
 def test_reload_line_lists_every_diagnostic():
     from kinetree.viewer._page import reload_line
 

@@ -346,9 +346,11 @@ class Viewer:
                     continue
                 time.sleep(min(interval, 0.1))  # let an editor finish writing
                 self.reload()
-            except Exception as e:  # keep watching whatever happens; say it in the page
+            except Exception as e:  # keep watching whatever happens; say it in the page and the terminal
+                message = f"internal error while reloading: {type(e).__name__}: {e}"
+                print(f"kinetree view: {message}", file=sys.stderr, flush=True)
                 with self._lock:
-                    self._show_status(f"internal error while reloading: {type(e).__name__}: {e}", failed=True)
+                    self._show_status(message, failed=True)
 
 
 def view(robot: Any, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
