@@ -8,7 +8,6 @@ diagnostics of a broken edit. Needs the ``view`` extra.
 
 from __future__ import annotations
 
-import html
 import os
 import sys
 import threading
@@ -22,6 +21,7 @@ from kinetree.model import default_end_link
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._ik_handle import IKHandle
+from kinetree.viewer._page import reload_line, set_page_title, status_html, tab_title
 from kinetree.viewer._readout import pose_markdown
 from kinetree.viewer._reload import ModelSource, Reloader
 from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
@@ -40,19 +40,6 @@ def _viser():  # noqa: ANN202
     return viser
 
 
-def status_html(diagnostics: str, warnings: Sequence[str], has_robot: bool) -> str:
-    """The page's status box: a failed load's diagnostics (wrapped, verbatim) and the warnings."""
-    pre = '<pre style="white-space: pre-wrap; word-break: break-word; font-size: 0.75em; margin: 0.3em 0">'
-    parts = []
-    if diagnostics:
-        kept = "showing the last good model" if has_robot else "nothing to show yet"
-        parts.append(f'<div style="color: #b00020"><b>⚠ the description does not load ({kept}); fix the file '
-                     f"and save:</b>{pre}{html.escape(diagnostics)}</pre></div>")
-    if warnings:
-        parts.append(f"<div><b>{len(warnings)} warning(s):</b>{pre}{html.escape(chr(10).join(warnings))}</pre></div>")
-    return "".join(parts)
-
-
 def _rgb(rgba: Sequence[float]) -> tuple[int, int, int]:
     return tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])  # type: ignore[return-value]
 
@@ -63,7 +50,8 @@ class Viewer:
 
     With a ``ModelSource`` and ``watch=True`` a background thread polls the files every
     ``poll_interval`` seconds and reloads; a broken edit keeps the last good robot and shows its
-    diagnostics in the page (``diagnostics``).
+    diagnostics in the page (``diagnostics``); each reload says what it did on stderr. ``page_title`` is
+    the browser tab's title, ``kinetree — ROBOT``.
     """
 
     def __init__(self, robot: Any, *, host: str = "127.0.0.1", port: int = 8080,
@@ -148,6 +136,8 @@ class Viewer:
                 self._install(event.robot, self.slider_values(), event.warnings)
             else:
                 self._show_status(event.diagnostics, failed=True)
+            print(reload_line(self._source.path.name, event.robot if event.status == "loaded" else None,
+                              event.diagnostics, self.robot is not None), file=sys.stderr, flush=True)
         return event.status
 
     def close(self) -> None:
@@ -167,6 +157,7 @@ class Viewer:
     def _gui(self) -> None:
         gui = self.server.gui
         gui.configure_theme(control_width="large", show_share_button=False)
+        self._set_page_title(tab_title(None, self._source.path.name if self._source else None))
         self._title = gui.add_markdown("**kinetree**")
         self._status = gui.add_html("", visible=False)
         self._show_collision = gui.add_checkbox("collision geometry", False)
@@ -184,6 +175,10 @@ class Viewer:
         self._link_dropdown.on_update(lambda _: self._select(self._link_dropdown.value))
         self._ik_checkbox.on_update(lambda _: self._toggle_ik())
         self._rng = np.random.default_rng()
+
+    def _set_page_title(self, title: str) -> None:
+        self.page_title = title
+        set_page_title(self.server, title)
 
     def _show_status(self, text: str, *, failed: bool) -> None:
         self.diagnostics = text if failed else ""
@@ -217,6 +212,8 @@ class Viewer:
             self._make_scene(self.scene, Ts)
             self._title.content = (f"**kinetree** · `{robot.name}` · {len(robot.link_names)} links, "
                                    f"nq = {robot.nq}")
+            if self.page_title != tab_title(robot.name):
+                self._set_page_title(tab_title(robot.name))
             links = tuple(robot.link_names)
             selected = self._selected if self._selected in links else default_end_link(robot)
             self._link_dropdown.options = links
@@ -350,9 +347,11 @@ class Viewer:
                     continue
                 time.sleep(min(interval, 0.1))  # let an editor finish writing
                 self.reload()
-            except Exception as e:  # keep watching whatever happens; say it in the page
+            except Exception as e:  # keep watching whatever happens; say it in the page and the terminal
+                message = f"internal error while reloading: {type(e).__name__}: {e}"
+                print(f"kinetree view: {message}", file=sys.stderr, flush=True)
                 with self._lock:
-                    self._show_status(f"internal error while reloading: {type(e).__name__}: {e}", failed=True)
+                    self._show_status(message, failed=True)
 
 
 def view(robot: Any, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
