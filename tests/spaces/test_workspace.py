@@ -11,7 +11,7 @@ import pytest
 import kinetree
 from kinetree._errors import ConfigurationError
 from kinetree.planar import PlanarChain
-from kinetree.spaces import OrientationConstraint, default_link, motion_plane, workspace
+from kinetree.spaces import OrientationConstraint, WorkspaceWarning, default_link, motion_plane, workspace
 from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
 from kinetree.spaces._task import reach_bound
 from kinetree.spaces._workspace import default_resolution
@@ -68,7 +68,8 @@ def test_planar_3r_reach_is_the_sum_of_the_lengths():
 
 
 def test_occupancy_grows_with_the_stream_prefix():
-    small = workspace(two_r(0.5), samples=10_000, resolution=0.05)
+    with pytest.warns(WorkspaceWarning, match="fewer than 4"):  # small on purpose
+        small = workspace(two_r(0.5), samples=10_000, resolution=0.05)
     large = workspace(two_r(0.5), samples=40_000, resolution=0.05)
     assert {tuple(c) for c in small.cells} <= {tuple(c) for c in large.cells}
     assert large.counts.sum() == 40_000
@@ -84,7 +85,8 @@ def test_result_does_not_depend_on_the_chunk_size(method):
 
 
 def test_grid_method_uses_a_whole_grid():
-    ws = workspace(two_r(0.5), samples=10_000, method="grid", resolution=0.05)
+    with pytest.warns(WorkspaceWarning, match="fewer than 4"):
+        ws = workspace(two_r(0.5), samples=10_000, method="grid", resolution=0.05)
     assert ws.samples == 100 * 100
 
 
@@ -125,7 +127,8 @@ def test_orientation_constraint_gives_the_dexterous_workspace():
     """planar_3r with the gripper's x axis pointing along +x within 10°: reach 2.3 along +x only."""
     robot = kinetree.load("planar_3r")
     c = OrientationConstraint(direction=(1, 0, 0), tolerance=math.radians(10), tool_axis=(1, 0, 0))
-    ws = workspace(robot, samples=100_000, resolution=0.05, orientation=c)
+    with pytest.warns(WorkspaceWarning, match="accepted by the orientation constraint"):
+        ws = workspace(robot, samples=100_000, resolution=0.05, orientation=c)
     free = workspace(robot, samples=100_000, resolution=0.05)
     assert 0 < ws.accepted < ws.samples
     assert ws.value < free.value

@@ -12,7 +12,7 @@ import pytest
 import kinetree
 from kinetree._errors import ConfigurationError
 from kinetree.planar import PlanarChain
-from kinetree.spaces import (ConfigurationSampler, MetricSummary, OrientationConstraint, WorkspaceMetric,
+from kinetree.spaces import (WorkspaceWarning, ConfigurationSampler, MetricSummary, OrientationConstraint, WorkspaceMetric,
                              motion_plane, sample_metric, sample_task_space, task_space, workspace)
 from kinetree.spaces._occupancy import CellCounts, ValueStats, cell_codes
 
@@ -112,7 +112,8 @@ def test_cells_keep_the_largest_metric_of_their_samples_and_the_summary_is_exact
     doc = ws.as_dict()
     json.dumps(doc, allow_nan=False)
     assert doc["metric"] == {"name": "manipulability", "samples": n, "min": m.min, "median": m.median, "max": m.max}
-    assert "metric" not in workspace(robot, link, samples=1000, resolution=R).as_dict()
+    with pytest.warns(WorkspaceWarning, match="fewer than 4"):
+        assert "metric" not in workspace(robot, link, samples=1000, resolution=R).as_dict()
 
 
 def test_metric_results_do_not_depend_on_the_chunk_size():
@@ -126,11 +127,13 @@ def test_metric_results_do_not_depend_on_the_chunk_size():
 
 def test_the_dexterous_workspace_summarises_its_accepted_samples_only():
     robot = kinetree.load("planar_3r")
-    ws = workspace(robot, samples=20_000, resolution=0.1, metric="planar",
-                   orientation=OrientationConstraint((1, 0, 0), math.radians(15), (1, 0, 0)))
+    with pytest.warns(WorkspaceWarning, match="accepted by the orientation constraint"):
+        ws = workspace(robot, samples=20_000, resolution=0.1, metric="planar",
+                       orientation=OrientationConstraint((1, 0, 0), math.radians(15), (1, 0, 0)))
     assert 0 < ws.accepted < ws.samples and ws.metric.samples == ws.accepted
-    nothing = workspace(robot, samples=1000, resolution=0.1, metric="planar",
-                        orientation=OrientationConstraint((0, 0, 1), 0.01, (1, 0, 0)))
+    with pytest.warns(WorkspaceWarning, match="accepted none"):
+        nothing = workspace(robot, samples=1000, resolution=0.1, metric="planar",
+                            orientation=OrientationConstraint((0, 0, 1), 0.01, (1, 0, 0)))
     assert nothing.accepted == 0 and nothing.metric.samples == 0 and math.isnan(nothing.metric.median)
     assert nothing.as_dict()["metric"]["median"] is None and nothing.cell_metric_max.shape == (0,)
 

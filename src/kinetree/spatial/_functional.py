@@ -139,7 +139,8 @@ def matrix_to_axis_angle(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _unit_quat(q: object, name: str) -> np.ndarray:
     q = as_float_array(q, name, (4,))
-    norm = np.linalg.norm(q, axis=-1)
+    with np.errstate(over="ignore"):  # |q|² beyond float64: the error below, not a RuntimeWarning first
+        norm = np.linalg.norm(q, axis=-1)
     if np.any(norm == 0) or not np.all(np.isfinite(norm)):
         raise SpatialInputError(f"{name} must be a finite non-zero quaternion; got norms {norm.ravel()[:8]}")
     return q / norm[..., None]
