@@ -44,3 +44,14 @@ def write_binary_stl(path: Path, vertices: np.ndarray, faces: np.ndarray) -> Pat
     record["v"] = tri
     path.write_bytes(b"\0" * 80 + np.uint32(len(tri)).tobytes() + record.tobytes())
     return path
+
+
+def two_placeholder_urdf(tmp_path) -> "Path":  # noqa: ANN001
+    """A URDF in ``tmp_path`` whose link 'base' names a missing mesh and whose link 'other' an unreadable one."""
+    (tmp_path / "junk.stl").write_bytes(b"not a mesh at all")
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text(mesh_robot("nowhere/gone.stl").replace("</robot>", "") +
+                    mesh_robot("junk.stl").split("<robot name=\"meshy\">")[1].replace('"base"', '"other"')
+                    .replace("</robot>", '<joint name="j" type="fixed"><parent link="base"/>'
+                             '<child link="other"/></joint></robot>'))
+    return urdf

@@ -41,15 +41,9 @@ def test_robot_without_geometry_is_drawn_as_a_skeleton(tmp_path):
 
 def _two_placeholders(tmp_path):  # noqa: ANN001, ANN202
     """A robot whose link 'base' names a missing mesh and whose link 'other' an unreadable one."""
-    from tests.viewer._robots import mesh_robot
+    from tests.viewer._robots import two_placeholder_urdf
 
-    (tmp_path / "junk.stl").write_bytes(b"not a mesh at all")
-    urdf = tmp_path / "r.urdf"
-    urdf.write_text(mesh_robot("nowhere/gone.stl").replace("</robot>", "") +
-                    mesh_robot("junk.stl").split("<robot name=\"meshy\">")[1].replace('"base"', '"other"')
-                    .replace("</robot>", '<joint name="j" type="fixed"><parent link="base"/>'
-                             '<child link="other"/></joint></robot>'))
-    return kinetree.load(urdf)
+    return kinetree.load(two_placeholder_urdf(tmp_path))
 
 
 def test_placeholders_are_labelled_in_the_picture_and_listed(tmp_path, capsys):

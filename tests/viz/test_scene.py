@@ -15,7 +15,7 @@ from kinetree.viz._meshes import MeshLoader
 from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, build_scene, link_poses
 from kinetree.viz._shapes import box_mesh, sphere_mesh
 from tests.conftest import CORPUS, corpus_id
-from tests.viewer._robots import mesh_robot, write_binary_stl
+from tests.viewer._robots import mesh_robot, two_placeholder_urdf, write_binary_stl
 
 
 def test_urdf_exercise_primitives_materials_and_poses():
@@ -81,12 +81,7 @@ def test_obj_and_ascii_stl_through_trimesh(tmp_path):
 
 
 def test_missing_and_unreadable_meshes_become_labelled_placeholders(tmp_path):
-    (tmp_path / "junk.stl").write_bytes(b"not a mesh at all")
-    urdf = tmp_path / "r.urdf"
-    urdf.write_text(mesh_robot("nowhere/gone.stl").replace("</robot>", "") +
-                    mesh_robot("junk.stl").split("<robot name=\"meshy\">")[1].replace('"base"', '"other"')
-                    .replace("</robot>", '<joint name="j" type="fixed"><parent link="base"/>'
-                             '<child link="other"/></joint></robot>'))
+    urdf = two_placeholder_urdf(tmp_path)
     scene = build_scene(kinetree.load(urdf), kinds=("visual",))
     missing, junk = scene.geometries
     assert missing.is_placeholder and missing.rgba == PLACEHOLDER_RGBA and missing.label == "missing: gone.stl"
