@@ -26,6 +26,7 @@ __all__ = [
     "resolve_mesh_path",
     "RobotBuilder",
     "Shape",
+    "SourceExpression",
     "sphere",
     "urdf_to_string",
     "write_urdf",
@@ -41,6 +42,7 @@ _LAZY = {
     "XacroError": "kinetree.io._xacro",
     "expand_xacro": "kinetree.io._xacro",
     "Shape": "kinetree.io._builder",
+    "SourceExpression": "kinetree.io._expression",
     "box": "kinetree.io._builder",
     "cylinder": "kinetree.io._builder",
     "mesh": "kinetree.io._builder",
@@ -55,7 +57,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from kinetree.io._expression import ExpressionError, expression_of
+    from kinetree.io._expression import ExpressionError, SourceExpression, expression_of
     from kinetree.io._dh import DHError, DHRow
     from kinetree.io._xacro import XacroError, expand_xacro
     from kinetree.io._builder import RobotBuilder, Shape, box, cylinder, mesh, sphere

@@ -6,7 +6,8 @@ factors and their folding into a robot: :mod:`kinetree.io._factors` (docs/conven
 
 from __future__ import annotations
 
-from kinetree.io._expression_parse import ExpressionError, parse_expression, robot_from_expression
+from kinetree.io._expression_parse import ExpressionError, SourceExpression, parse_expression, robot_from_expression
 from kinetree.io._expression_write import expression_of, format_expression
 
-__all__ = ["ExpressionError", "expression_of", "format_expression", "parse_expression", "robot_from_expression"]
+__all__ = ["ExpressionError", "SourceExpression", "expression_of", "format_expression", "parse_expression",
+           "robot_from_expression"]

@@ -12,7 +12,9 @@ A small recursive-descent parser over a tokenizer (no ``eval``). Grammar, whites
 A NAME is a parameter from ``params`` (these take precedence), ``π``/``pi``, or a joint variable
 ``θ<n>``, ``theta<n>``, ``q<n>``, ``d<n>`` (``θ`` is normalised to ``theta``: ``θ1`` is joint ``theta1``).
 An argument is ``constant + sign·variable`` with at most one variable and ``sign`` = ±1; constants are
-evaluated as floats in the usual order (``π/2`` is ``math.pi / 2``). Folding into a robot:
+evaluated as floats in the usual order (``π/2`` is ``math.pi / 2``); each factor also keeps its constant
+as written (:data:`kinetree.io._factors.Formula`: names and π unevaluated), which the robot carries in
+``robot.source_expression`` for ``kinetree.symbolic``. Folding into a robot:
 :func:`kinetree.io._factors.robot_from_factors`.
 """
 
@@ -20,14 +22,15 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping, NamedTuple, Sequence
 
 from kinetree._errors import KinetreeError
-from kinetree.io._factors import Factor, robot_from_factors
+from kinetree.io._factors import Factor, Formula, robot_from_factors
 from kinetree.model import Robot
 
-__all__ = ["ExpressionError", "checked_param_names", "is_joint_variable", "parse_expression", "robot_from_expression"]
+__all__ = ["ExpressionError", "SourceExpression", "checked_param_names", "is_joint_variable", "parse_expression",
+           "robot_from_expression"]
 
 FACTOR_NAMES = ("Rx", "Ry", "Rz", "Tx", "Ty", "Tz")
 _VARIABLE = re.compile(r"(?:θ|theta|q|d)[0-9]+")
@@ -96,12 +99,14 @@ def _tokenize(text: str) -> list[_Token]:
 
 @dataclass(frozen=True)
 class _Linear:
-    """``c + k·var`` (``var`` None: a constant); ``token`` is where the variable was written."""
+    """``c + k·var`` (``var`` None: a constant); ``token`` is where the variable was written; ``formula`` is
+    ``c`` as written (:data:`~kinetree.io._factors.Formula`)."""
 
     c: float
     k: float = 0.0
     var: str | None = None
     token: _Token = _Token("end", "", 0)
+    formula: Formula = ("num", "0")
 
 
 class _Parser:
@@ -164,7 +169,8 @@ class _Parser:
             raise self.fail(f"joint variable {value.token.text!r} must enter with coefficient +1 or −1 (as in "
                             f"Rz(θ1), Rz(−θ6), Tz(L + θ4)); here its coefficient is {value.k:g}", value.token)
         sign = 1.0 if value.var is None else value.k
-        return Factor(name.text[0], name.text[1], value.c + 0.0, value.var, sign)  # type: ignore[arg-type]
+        return Factor(name.text[0], name.text[1], value.c + 0.0, value.var, sign,  # type: ignore[arg-type]
+                      formula=value.formula)
 
     def sum(self) -> _Linear:
         a = self.term()
@@ -178,7 +184,9 @@ class _Parser:
                 raise self.fail(reason, b.token)
             s = 1.0 if op.op == "+" else -1.0
             c = a.c + b.c if s > 0 else a.c - b.c
-            a = _Linear(c, a.k, a.var, a.token) if a.var is not None else _Linear(c, s * b.k, b.var, b.token)
+            formula = (op.op, a.formula, b.formula)
+            a = (_Linear(c, a.k, a.var, a.token, formula) if a.var is not None else
+                 _Linear(c, s * b.k, b.var, b.token, formula))
         return a
 
     def term(self) -> _Linear:
@@ -195,25 +203,26 @@ class _Parser:
                                 "is constant ± one joint variable", op)
             if b.c == 0.0:
                 raise self.fail("division by zero", op)
-            return _Linear(a.c / b.c, a.k / b.c, a.var, a.token)
+            return _Linear(a.c / b.c, a.k / b.c, a.var, a.token, ("/", a.formula, b.formula))
         if a.var is not None and b.var is not None:
             raise self.fail(f"product of joint variables {a.token.text!r} and {b.token.text!r} is not "
                             "linear; an argument is constant ± one joint variable", op)
+        formula = ("*", a.formula, b.formula)
         if a.var is not None:
-            return _Linear(a.c * b.c, a.k * b.c, a.var, a.token)
-        return _Linear(a.c * b.c, b.k * a.c, b.var, b.token)
+            return _Linear(a.c * b.c, a.k * b.c, a.var, a.token, formula)
+        return _Linear(a.c * b.c, b.k * a.c, b.var, b.token, formula)
 
     def unary(self) -> _Linear:
         if self.peek().op in ("+", "-"):
             op = self.take()
             a = self.unary()
-            return a if op.op == "+" else _Linear(-a.c, -a.k, a.var, a.token)
+            return a if op.op == "+" else _Linear(-a.c, -a.k, a.var, a.token, ("neg", a.formula))
         return self.atom()
 
     def atom(self) -> _Linear:
         token = self.take()
         if token.kind == "num":
-            value = _Linear(float(token.text.replace("−", "-")))
+            value = _Linear(float(token.text.replace("−", "-")), formula=("num", token.text.replace("−", "-")))
             if not math.isfinite(value.c):
                 raise self.fail(f"the number {token.text} is too large", token)
             after = self.peek()
@@ -242,14 +251,37 @@ class _Parser:
                 raise self.fail(f"parameter {text!r} = {raw!r} is not a number", token) from None
             if not math.isfinite(value):
                 raise self.fail(f"parameter {text!r} = {value} is not finite", token)
-            return _Linear(value)
+            return _Linear(value, formula=("name", text))
         if text in ("π", "pi"):
-            return _Linear(math.pi)
+            return _Linear(math.pi, formula=("pi",))
         if is_joint_variable(text):
             return _Linear(0.0, 1.0, _normalise(text), token)
         function = "functions are not supported; " if self.peek().op == "(" else ""
         known = ", ".join(self.params) or "(none)"
         raise self.fail(f"unknown name {text!r}; {function}parameters are: {known}; {_VARIABLE_HINT}", token)
+
+
+@dataclass(frozen=True)
+class SourceExpression:
+    """The product of elementary transforms a robot was read from (``robot.source_expression``).
+
+    ``text`` as given; ``params``, ``(name, value)`` pairs, the named constants it uses, in order of first
+    use; ``factors`` the parsed product, each constant also as written (``Factor.formula``), so that
+    ``kinetree.symbolic`` can keep ``L`` a symbol where the robot's joints hold 0.5.
+    """
+
+    text: str
+    params: tuple[tuple[str, float], ...]
+    factors: tuple[Factor, ...]
+
+
+def _names(formula: Formula | None) -> list[str]:
+    """The parameter names in ``formula``, in order of appearance."""
+    if formula is None or formula[0] in ("num", "pi"):
+        return []
+    if formula[0] == "name":
+        return [str(formula[1])]
+    return [n for part in formula[1:] for n in _names(part)]  # type: ignore[arg-type]
 
 
 def checked_param_names(params: Mapping[str, float] | None) -> dict[str, float]:
@@ -283,8 +315,12 @@ def robot_from_expression(text: str, params: Mapping[str, float] | None = None, 
     :func:`~kinetree.io._factors.robot_from_factors`): joints named after their variables, links
     ``base``, ``link1 … linkN`` (or ``link_names``) and a fixed ``flange`` for trailing constants.
 
-    ``limits`` is keyed by variable (``θ1`` or ``theta1``); defaults: [−π, π] rad, [−1, 1] m.
+    ``limits`` is keyed by variable (``θ1`` or ``theta1``); defaults: [−π, π] rad, [−1, 1] m. The robot
+    keeps the product as written in ``robot.source_expression`` (:class:`SourceExpression`).
     """
     factors = parse_expression(text, params)
     keyed = {_normalise(k): v for k, v in (limits or {}).items()}
-    return robot_from_factors(name, factors, limits=keyed, link_names=link_names)
+    robot = robot_from_factors(name, factors, limits=keyed, link_names=link_names)
+    used = dict.fromkeys(n for f in factors for n in _names(f.formula))
+    values = tuple((n, float(params[n])) for n in used)  # type: ignore[index]
+    return replace(robot, source_expression=SourceExpression(text, values, factors))

@@ -10,8 +10,8 @@ a variable seen again becomes a mimic joint of its first joint; trailing constan
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal, Mapping, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -19,21 +19,30 @@ from kinetree._errors import ModelError
 from kinetree.model import Robot
 from kinetree.spatial import rot_x, rot_y, rot_z
 
-__all__ = ["Factor", "factor_matrix", "robot_from_factors"]
+__all__ = ["Factor", "Formula", "factor_matrix", "robot_from_factors"]
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 _ROT = {"x": rot_x, "y": rot_y, "z": rot_z}
 
+#: A constant as it was written, unevaluated: ``("num", "0.5")`` (the number's text), ``("name", "L")`` (a
+#: parameter), ``("pi",)``, ``("neg", f)``, or ``(op, f, g)`` with ``op`` one of ``+ - * /``.
+Formula = Tuple[Union[str, "Formula"], ...]
+
 
 @dataclass(frozen=True)
 class Factor:
-    """``R<axis>(sign·variable + constant)`` (radians) or ``T<axis>(…)`` (metres); no variable: a constant."""
+    """``R<axis>(sign·variable + constant)`` (radians) or ``T<axis>(…)`` (metres); no variable: a constant.
+
+    ``formula`` is the constant as written (:data:`Formula`), when the factor was read from text; it takes
+    no part in equality (``Tz(L)`` with L = 0.5 equals ``Tz(0.5)``).
+    """
 
     kind: Literal["R", "T"]
     axis: Literal["x", "y", "z"]
     constant: float = 0.0
     variable: str | None = None
     sign: float = 1.0
+    formula: Formula | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.kind not in ("R", "T") or self.axis not in _AXES:

@@ -79,14 +79,16 @@ class Robot:
     Build with :func:`kinetree.load` (a file or bundled name) or a named constructor: :meth:`from_urdf`,
     :meth:`from_expression`, :meth:`from_dh`, :meth:`from_planar`, :meth:`from_joints` (which checks and
     orders). ``source`` keeps the description the robot was read from (e.g. the parsed URDF), when there is
-    one. A plain value: derived data (names, limits, :attr:`arrays`) is computed once on first use; compiled
-    state lives in the engine the caller holds (:func:`kinetree.compile`).
+    one; ``source_expression`` the lecture product (:class:`kinetree.io.SourceExpression`) of a robot read from
+    one, with its named constants. A plain value: derived data (names, limits, :attr:`arrays`) is computed once
+    on first use; compiled state lives in the engine the caller holds (:func:`kinetree.compile`).
     """
 
     name: str
     link_names: tuple[str, ...]
     joints: tuple[Joint, ...]
     source: Any = field(default=None, repr=False)
+    source_expression: Any = field(default=None, repr=False)
 
     @classmethod
     def from_joints(cls, name: str, link_names: Sequence[str], joints: Sequence[Joint], *,
