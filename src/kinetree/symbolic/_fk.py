@@ -44,7 +44,7 @@ def fk(robot: Robot | PlanarChain, link: str | int | None = None, *, simplify: b
     In the robot's joint symbols (:func:`kinetree.symbolic.joint_symbols`) and, for a robot read from an
     expression, its named constants (``L``; values: :func:`parameters`), numbers otherwise. Compact
     trigonometric form: products expanded, sums of angles collected (``cos(θ1 + θ2)``); an entry of more
-    than ``budget`` operations is left expanded with a :class:`SimplificationSkipped` warning
+    than ``budget`` terms is left expanded with a :class:`SimplificationSkipped` warning
     (``simplify=False``: expanded only). Agrees with ``robot.fk(q, link)`` (tested at random q).
     A Panda's ``panda_hand`` pose has 1,621 operations (``sympy.count_ops``); its time: README, "Symbolic
     kinematics"."""
@@ -66,9 +66,9 @@ def joint_symbols(robot: Robot | PlanarChain) -> tuple[Any, ...]:
 
 
 def parameters(robot: Robot) -> dict[Any, Any]:
-    """``{symbol: value}`` of the named constants the symbolic results of ``robot`` use (``{L: 0.5}``);
+    """``{symbol: value}`` (floats) of the named constants the symbolic results of ``robot`` use (``{L: 0.5}``);
     empty when its constants are numbers. ``fk(robot, link).subs(parameters(robot))`` has numbers only."""
-    return dict(origins(robot).values)
+    return {symbol: float(value) for symbol, value in origins(robot).values}
 
 
 def planar_pose(robot: Robot | PlanarChain, link: str | int | None = None, *, simplify: bool = True,

@@ -5,9 +5,10 @@ Every product is expanded (so that equal terms cancel), then pairs of terms that
 ``cos(a ± b)`` and ``sin(a ± b)``, again until none is left (``cos θ1 cos θ2 − sin θ1 sin θ2`` →
 ``cos(θ1 + θ2)``, then with θ3 → ``cos(θ1 + θ2 + θ3)``). Only sums of two different arguments are
 formed: ``L sin θ + L cos θ`` stays as it is (sympy's ``TR10i`` would write ``√2 L sin(θ + π/4)``).
-``expand`` never expands ``cos(θ1 + θ2)`` back. An entry of more than ``budget`` operations
-(``sympy.count_ops``) after expansion is left expanded, and the caller is told
-(:class:`SimplificationSkipped`).
+``expand`` never expands ``cos(θ1 + θ2)`` back. An entry of more than ``budget`` terms after expansion
+is left expanded, and the caller is told (:class:`SimplificationSkipped`). (The expansion itself is what
+takes the time, and the size of the formula is what it is: a Panda's entries have up to 25 terms, its
+local Jacobian's up to 120; a chain of floating, planar and general-axis joints grows much faster.)
 """
 
 from __future__ import annotations
@@ -21,9 +22,8 @@ sympy = require("symbolic kinematics", "sympy", extra="symbolic")
 
 __all__ = ["DEFAULT_BUDGET", "SimplificationSkipped", "Simplifier", "collect_angle_sums"]
 
-#: operations (``sympy.count_ops``) above which an entry is left expanded; a Panda's pose and Jacobian entries
-#: have at most about 2,400
-DEFAULT_BUDGET = 5000
+#: terms above which an expanded entry is not searched for sums of angles (a Panda's have at most 120)
+DEFAULT_BUDGET = 1000
 
 
 class SimplificationSkipped(UserWarning):
@@ -41,7 +41,7 @@ class Simplifier:
         if isinstance(budget, bool) or not isinstance(budget, int) or budget < 0:
             from kinetree._errors import ConfigurationError
 
-            raise ConfigurationError(f"budget must be a non-negative int (operations per entry), got {budget!r}")
+            raise ConfigurationError(f"budget must be a non-negative int (terms per entry), got {budget!r}")
         self.simplify, self.budget = bool(simplify), budget
         self.skipped = 0
         self.largest = 0
@@ -50,7 +50,7 @@ class Simplifier:
         expr = sympy.expand(expr)
         if not self.simplify or expr.is_number or expr.is_Symbol:
             return expr
-        size = sympy.count_ops(expr)
+        size = len(expr.args) if expr.is_Add else 1
         if size > self.budget:
             self.skipped += 1
             self.largest = max(self.largest, size)
@@ -66,7 +66,7 @@ class Simplifier:
         if self.skipped:
             warnings.warn(SimplificationSkipped(
                 f"{what}: simplification skipped for size: {self.skipped} intermediate or final entr"
-                f"{'y' if self.skipped == 1 else 'ies'} of up to {self.largest} operations (more than "
+                f"{'y' if self.skipped == 1 else 'ies'} of up to {self.largest} terms (more than "
                 f"budget={self.budget}) left expanded; the result is correct, with sums of angles not "
                 "collected there (give a larger budget= to simplify them)"), stacklevel=3)
 
