@@ -38,16 +38,29 @@ def _column_labels(robot: Any) -> list[str]:
                    "world: the twist at the base origin.")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"robot", "link", "frame", "q", "rows", "columns", '
               '"jacobian", "metrics"}.')
-def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_json: bool, **source: Any) -> None:
+@click.option("--symbolic", is_flag=True, help="The Jacobian as formulas in the joint symbols (and the named "
+              "constants of --expr), instead of numbers and metrics (needs kinetree[symbolic]).")
+@click.option("--latex", is_flag=True, help="With --symbolic: LaTeX, ready for a slide (implies --symbolic).")
+def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_json: bool, symbolic: bool,
+             latex: bool, **source: Any) -> None:
     """A link's Jacobian (6 × dof, linear rows first) with row and column labels, and its metrics:
-    manipulability, condition number, smallest singular value."""
+    manipulability, condition number, smallest singular value; --symbolic: as formulas."""
     import numpy as np
 
     from kinetree.cli._main import _parse_q
     from kinetree.spaces import default_link
 
+    if symbolic or latex:
+        from kinetree.cli._symbolic import check_symbolic_options
+
+        check_symbolic_options(q=q_text, deg=deg, json=as_json)
     robot = robot_from_options(**source)
     link = default_link(robot) if link is None else robot.link_names[robot.link_index(link)]
+    if symbolic or latex:
+        from kinetree.cli._symbolic import print_symbolic_jacobian
+
+        print_symbolic_jacobian(robot, link, frame, _column_labels(robot), latex)
+        return
     q = _parse_q(robot, q_text, deg)
     # one answer: the reference (numba's import would cost more than the computation)
     J = robot.jacobian(q, link, frame=frame, method="reference")

@@ -117,9 +117,16 @@ def list_cmd() -> None:
         click.echo(f"{name.ljust(width)}  {text}")
 
 
+_SYMBOLIC_HELP = ("The formulas instead of numbers: T(q) in the joint symbols (and the named constants of "
+                  "--expr), x, y, φ for a chain turning about z (needs kinetree[symbolic]).")
+_LATEX_HELP = "With --symbolic: LaTeX, ready for a slide (implies --symbolic)."
+
+
 @cli.command()
 @source_options
-def info(**source: Any) -> None:
+@click.option("--symbolic", is_flag=True, help="Also the end link's pose as formulas (see `kinetree fk --symbolic`).")
+@click.option("--latex", is_flag=True, help=_LATEX_HELP)
+def info(symbolic: bool, latex: bool, **source: Any) -> None:
     """Links, joints (type, axis, limits), nq, the tree drawn as text, and the lecture's transform product."""
     from kinetree.cli._format import joint_table, summary, tree_text
 
@@ -131,6 +138,12 @@ def info(**source: Any) -> None:
     product = _product(robot)
     if product:
         click.echo(f"\nT_{robot.root_link}_{robot.link_names[-1]} = {product}")
+    if symbolic or latex:
+        from kinetree.cli._symbolic import print_symbolic_pose
+        from kinetree.spaces import default_link
+
+        click.echo("")
+        print_symbolic_pose(robot, default_link(robot), latex)
 
 
 def _product(robot) -> str | None:  # noqa: ANN001
@@ -172,10 +185,22 @@ def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...
 @click.option("--deg", is_flag=True, help="Angles of --q in degrees (printed results stay in radians).")
 @click.option("--link", help="Only this link.")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"robot", "q": {joint: value}, "poses": {link: 4×4}}.')
-def fk(q_text: str | None, deg: bool, link: str | None, as_json: bool, **source: Any) -> None:
-    """Base-frame pose of every link (or one) for a configuration."""
+@click.option("--symbolic", is_flag=True, help=_SYMBOLIC_HELP + " One link: --link, or the end of the trunk.")
+@click.option("--latex", is_flag=True, help=_LATEX_HELP)
+def fk(q_text: str | None, deg: bool, link: str | None, as_json: bool, symbolic: bool, latex: bool,
+       **source: Any) -> None:
+    """Base-frame pose of every link (or one) for a configuration; --symbolic: as formulas."""
     from kinetree.cli._format import pose_table, summary
 
+    if symbolic or latex:
+        from kinetree.cli._symbolic import check_symbolic_options, print_symbolic_pose
+        from kinetree.spaces import default_link
+
+        check_symbolic_options(q=q_text, deg=deg, json=as_json)
+        robot = robot_from_options(**source)
+        print_symbolic_pose(robot, default_link(robot) if link is None else robot.link_names[robot.link_index(link)],
+                            latex)
+        return
     robot = robot_from_options(**source)
     q = _parse_q(robot, q_text, deg)
     names = list(robot.link_names) if link is None else [robot.link_names[robot.link_index(link)]]
