@@ -341,3 +341,19 @@ def test_every_bundled_robot_round_trips_at_default_digits(name):
         q = robot.random_configuration(np.random.default_rng(1), (100,))
         np.testing.assert_allclose(again.fk(q, again.link_names[-1]), robot.fk(q, robot.link_names[-1]),
                                    rtol=0, atol=1e-9)
+
+
+def test_constants_are_kept_as_written_and_the_robot_keeps_its_product():
+    import pickle
+
+    text = "Tz(l0) Rz(θ1 + π/2) Ty(−L/2) Tz(L + θ4)"
+    factors = parse_expression(text, {"l0": 0.4, "L": 0.5, "unused": 1.0})
+    assert [f.formula for f in factors] == [
+        ("name", "l0"), ("+", ("num", "0"), ("/", ("pi",), ("num", "2"))),
+        ("/", ("neg", ("name", "L")), ("num", "2")), ("+", ("name", "L"), ("num", "0"))]  # unary minus first
+    assert factors[1] == Factor("R", "z", math.pi / 2, "theta1")  # the formula takes no part in equality
+    robot = kinetree.Robot.from_expression(text, {"l0": 0.4, "L": 0.5, "unused": 1.0})
+    src = robot.source_expression
+    assert (src.text, src.params, src.factors) == (text, (("l0", 0.4), ("L", 0.5)), factors)
+    assert pickle.loads(pickle.dumps(robot)).source_expression == src and "source_expression" not in repr(robot)
+    assert kinetree.load("lecture_chain").source_expression is None

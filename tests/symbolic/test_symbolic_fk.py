@@ -45,7 +45,8 @@ def test_the_lecture_chains_keep_their_named_constants(text, params):
     T = symbolic.fk(robot, robot.link_names[-1])
     names = {str(s) for s in T.free_symbols}
     assert set(params) <= names and not names - set(params) - {str(s) for s in symbolic.joint_symbols(robot)}
-    assert symbolic.parameters(robot) == {sympy.Symbol(k, real=True): v for k, v in params.items()}
+    assert {k: float(v) for k, v in symbolic.parameters(robot).items()} == {
+        sympy.Symbol(k, real=True): v for k, v in params.items()}
     _check_fk(robot)
 
 

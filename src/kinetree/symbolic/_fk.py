@@ -66,9 +66,10 @@ def joint_symbols(robot: Robot | PlanarChain) -> tuple[Any, ...]:
 
 
 def parameters(robot: Robot) -> dict[Any, Any]:
-    """``{symbol: value}`` (floats) of the named constants the symbolic results of ``robot`` use (``{L: 0.5}``);
-    empty when its constants are numbers. ``fk(robot, link).subs(parameters(robot))`` has numbers only."""
-    return {symbol: float(value) for symbol, value in origins(robot).values}
+    """``{symbol: value}`` of the named constants the symbolic results of ``robot`` use (``{L: 0.5}``; sympy
+    numbers, 1 for 1.0), empty when its constants are numbers. ``fk(robot, link).subs(parameters(robot))`` has
+    numbers only."""
+    return dict(origins(robot).values)
 
 
 def planar_pose(robot: Robot | PlanarChain, link: str | int | None = None, *, simplify: bool = True,
