@@ -22,7 +22,9 @@ def test_fk_prints_the_lecture_formula(capsys, monkeypatch):
     assert "x = cos(θ₁) + 0.8⋅cos(θ₁ + θ₂) + 0.5⋅cos(θ₁ + θ₂ + θ₃)\n" in out
     assert "y = sin(θ₁) + 0.8⋅sin(θ₁ + θ₂) + 0.5⋅sin(θ₁ + θ₂ + θ₃)\n" in out and out.endswith("φ = θ₁ + θ₂ + θ₃\n")
     assert "T = ⎢" in out and "⎡cos(θ₁ + θ₂ + θ₃)  -sin(θ₁ + θ₂ + θ₃)  0" in out  # the whole matrix: it fits
-    assert err.startswith("derived in ") and "operations (sympy.count_ops)" in err
+    link, derived = err.splitlines()[:2]  # the default link said first, as every command says it
+    assert link.startswith("link: gripper (default:")
+    assert derived.startswith("derived in ") and "operations (sympy.count_ops)" in derived
 
 
 def test_latex_for_a_slide(capsys):

@@ -140,8 +140,10 @@ def info(as_json: bool, symbolic: bool, latex: bool, **source: Any) -> None:
     """Links, joints (type, axis, limits), nq, the tree drawn as text, and the lecture's transform product."""
     from kinetree.cli._format import joint_table, robot_json, summary, tree_text
 
-    if as_json and (symbolic or latex):
-        raise click.UsageError("--symbolic prints formulas for people; it has no --json form")
+    if symbolic or latex:
+        from kinetree.cli._symbolic import check_symbolic_options
+
+        check_symbolic_options(json=as_json)  # (and sympy installed) before any output
     robot = robot_from_options(**source)
     if as_json:
         click.echo(json.dumps(robot_json(robot, _product(robot)), indent=2, ensure_ascii=False))

@@ -14,7 +14,7 @@ from typing import Any, Callable, Sequence
 
 import click
 
-from kinetree._errors import KinetreeError, ModelError
+from kinetree._errors import KinetreeError, ModelError, require
 
 __all__ = ["check_symbolic_options", "print_symbolic_jacobian", "print_symbolic_pose"]
 
@@ -22,11 +22,13 @@ _ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 
 
 def check_symbolic_options(**given: Any) -> None:
-    """Fail when a numeric option (``--q``, ``--deg``, ``--json``) comes with ``--symbolic``/``--latex``."""
+    """Fail when a numeric option (``--q``, ``--deg``, ``--json``) comes with ``--symbolic``/``--latex``, or
+    when sympy is missing (before any other work or output)."""
     numeric = [f"--{name}" for name, value in given.items() if value]
     if numeric:
         raise KinetreeError(f"--symbolic prints formulas in the joint symbols; {', '.join(numeric)} "
                             f"{'is' if len(numeric) == 1 else 'are'} for numbers: give one or the other")
+    require("symbolic kinematics", "sympy", extra="symbolic")
 
 
 def _derive(what: Callable[[], Any]) -> tuple[Any, float]:

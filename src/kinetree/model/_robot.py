@@ -16,10 +16,11 @@ from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jaco
 from kinetree.engine._reference import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._reach import reach_problems, resolve_mimics, spans
-from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problems, tree_topology
+from kinetree.model._structure import mimic_type_problems, structure_problems
+from kinetree.model._topology import tree_topology
 from kinetree.spatial import inverse_transform
 
-__all__ = ["JointCoordinates", "Robot", "structure_problems"]
+__all__ = ["JointCoordinates", "Robot"]
 
 
 @dataclass(frozen=True)
@@ -50,29 +51,6 @@ def _batch_shape(batch_shape: Any) -> tuple[int, ...]:
                                for d in dims):
         raise ConfigurationError(f"batch_shape must be non-negative ints, e.g. (1000,) or (10, 20), got {batch_shape!r}")
     return tuple(int(d) for d in dims)
-
-
-def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> list[TreeProblem]:
-    """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed, representable mimics
-    and reach (``kinetree.model._reach``; checked once the tree and the mimics are sound)."""
-    topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
-    problems += _mimic_problems(joints)
-    if topology is None or problems:
-        return problems
-    return reach_problems(spans(joints), topology.root)
-
-
-def _mimic_problems(joints: Sequence[Joint]) -> list[TreeProblem]:
-    leaders = {j.name: j.mimic.joint for j in joints if j.mimic is not None}
-    problems = mimic_problems([j.name for j in joints], leaders)
-    by_name = {j.name: j for j in joints}
-    for follower, leader in leaders.items():
-        if leader in by_name and not by_name[leader].type.can_mimic:
-            problems.append(TreeProblem(
-                TreeProblemKind.UNMIMICKABLE_LEADER,
-                f"joint {follower!r} mimics joint {leader!r} of type {by_name[leader].type.value!r}; "
-                "a leader must be revolute, continuous or prismatic", joint=follower))
-    return problems
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +96,7 @@ class Robot:
                              "link_names[i + 1]; use Robot.from_joints to order an arbitrary tree")
         if len({j.name for j in self.joints}) != len(self.joints):
             raise ModelError("; ".join(p.message for p in structure_problems(self.link_names, self.joints)))
-        problems = _mimic_problems(self.joints) or reach_problems(spans(self.joints), self.link_names[0])
+        problems = mimic_type_problems(self.joints) or reach_problems(spans(self.joints), self.link_names[0])
         if problems:
             raise ModelError("; ".join(p.message for p in problems))
 
