@@ -46,7 +46,7 @@ def fk(robot: Robot | PlanarChain, link: str | int | None = None, *, simplify: b
     trigonometric form: products expanded, sums of angles collected (``cos(θ1 + θ2)``); an entry of more
     than ``budget`` terms is left expanded with a :class:`SimplificationSkipped` warning
     (``simplify=False``: expanded only). Agrees with ``robot.fk(q, link)`` (tested at random q).
-    A Panda's ``panda_hand`` pose has 1,621 operations (``sympy.count_ops``); its time: README, "Symbolic
+    A Panda's ``panda_hand_tcp`` pose has 1,621 operations (``sympy.count_ops``); its time: README, "Symbolic
     kinematics"."""
     simplifier = Simplifier(simplify, budget)
     if isinstance(robot, PlanarChain):
