@@ -57,7 +57,7 @@ def ik_rows(name, path, robot, link, n, quick, rows, notes):  # noqa: ANN001, C9
     rng = np.random.default_rng(11)
     T = robot.fk(robot.random_configuration(rng, (n,)), link)
     base = robot.neutral_configuration()
-    solver = ik.Solver(robot, link)  # seeds=8
+    solver = ik.Solver(robot, link)  # the default seeds (kinetree.ik._solve.DEFAULT_SEEDS)
     solver.solve(T[:8])  # compile
     solver.solve(T[0])
     t = time.perf_counter()
@@ -65,7 +65,7 @@ def ik_rows(name, path, robot, link, n, quick, rows, notes):  # noqa: ANN001, C9
     batch = (time.perf_counter() - t) / n
     ok, inside = _errors(robot, link, r.q, T)
     assert np.array_equal(ok, r.converged) or np.mean(ok == r.converged) > 0.999, "converged flag disagrees with FK"
-    rows.append((name, "kinetree Solver.solve, batched (8 seeds)", n, 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
+    rows.append((name, f"kinetree Solver.solve, batched ({solver.seeds} seeds)", n, 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
                  batch * 1e6, float("nan"), "per target: batch time / N"))
     res, times = _timed(solver.solve, T[: min(n, 200)])
     q = np.array([x.q for x in res])

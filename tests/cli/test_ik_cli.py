@@ -48,3 +48,11 @@ def test_unreachable_exits_1_with_the_best_found(capsys):
 def test_errors_name_the_problem(capsys, args, message):
     code, out, err = run(capsys, "ik", "planar_3r", *args)
     assert code == 2 and message in out + err and "Traceback" not in out + err
+
+
+def test_the_cli_tries_as_many_seeds_as_the_library_by_default():
+    from kinetree.cli._ik import ik as command
+    from kinetree.ik._solve import DEFAULT_SEEDS, Solver
+
+    (seeds,) = [p for p in command.params if p.name == "seeds"]
+    assert seeds.default == DEFAULT_SEEDS == Solver(kinetree.load("planar_3r"), "gripper").seeds
