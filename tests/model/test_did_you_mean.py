@@ -116,3 +116,23 @@ def test_expression_parameter_typo_suggests_it():
     with pytest.raises(KinetreeError, match=r"unknown name 'L'.*did you mean 'l'\?"):
         Robot.from_expression("Rz(q1) Tx(L)", {"l": 1.0})
     assert np.isfinite(Robot.from_expression("Rz(q1) Tx(l)", {"l": 1.0}).fk([0.0], "link1")).all()
+
+
+def test_suggestions_stop_after_a_few_misspelt_names():
+    # each suggestion compares with every name: a file of thousands of typos must not take quadratic time
+    from kinetree.model._topology import SUGGESTED_NAMES
+
+    n = 3 * SUGGESTED_NAMES
+    links = [f"link_{i}" for i in range(n + 1)]
+    joints = [Joint(f"j{i}", F, f"lnk_{i}", f"link_{i + 1}") for i in range(n)]
+    joints += [Joint("k", F, "lnk_0", "link_0")]  # a name asked again keeps its suggestion
+    problems = structure_problems(links, joints)
+    missing = [p for p in problems if p.kind is TreeProblemKind.MISSING_PARENT_LINK]
+    assert len(missing) == n + 1
+    suggested = [p for p in missing if "did you mean" in p.message]
+    assert len(suggested) == SUGGESTED_NAMES + 1
+    assert "did you mean 'link_0'" in suggested[0].message and suggested[-1].joint == "k"
+    leaders = [Joint(f"m{i}", R, "link_0" if i == 0 else f"link_{i}", f"link_{i + 1}",
+                     mimic=Mimic(f"mm{i}") if i else None) for i in range(n)]
+    problems = structure_problems(links[:n + 1], leaders)
+    assert sum("did you mean" in p.message for p in problems) <= SUGGESTED_NAMES

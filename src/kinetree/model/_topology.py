@@ -7,11 +7,27 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 from kinetree._errors import did_you_mean
 
-__all__ = ["TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
+__all__ = ["SUGGESTED_NAMES", "TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
+
+#: The most distinct misspelt names one check suggests close names for ("did you mean …?"): each suggestion
+#: compares the name with every valid one, so a file with thousands of broken names would take quadratic time.
+SUGGESTED_NAMES = 20
+
+
+def _suggester(valid: Sequence[str]) -> Callable[[str], str]:
+    """``did_you_mean(name, valid)`` for the first :data:`SUGGESTED_NAMES` distinct names asked, then ``""``."""
+    said: dict[str, str] = {}
+
+    def suggest(name: str) -> str:
+        if name not in said:
+            said[name] = did_you_mean(name, valid) if len(said) < SUGGESTED_NAMES else ""
+        return said[name]
+
+    return suggest
 
 
 class TreeProblemKind(enum.Enum):
@@ -86,6 +102,7 @@ def tree_topology(
     # parent it was meant to have
     claimed: set[str] = set()
     unclaimed = 0
+    suggest = _suggester(unique)
     child_links: dict[str, list[str]] = {}  # parent link -> its children, in joint order
     for i, (name, parent, child) in enumerate(joints):
         if name in joint_seen:
@@ -98,7 +115,7 @@ def tree_topology(
                 if link not in links:
                     problems.append(TreeProblem(
                         kind, f"joint {name!r} names {role} link {link!r}, which does not exist"
-                        + did_you_mean(link, unique), joint=name))
+                        + suggest(link), joint=name))
             if child in links:
                 claimed.add(child)
             else:
@@ -171,11 +188,12 @@ def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> 
     """Check mimic relations ``follower -> leader``: leaders must exist and chains must not loop."""
     problems: list[TreeProblem] = []
     known = set(joint_names)
+    suggest = _suggester(joint_names)
     for follower, leader in leader_of.items():
         if leader not in known:
             problems.append(TreeProblem(
                 TreeProblemKind.MISSING_MIMIC_LEADER,
-                f"joint {follower!r} mimics joint {leader!r}, which does not exist" + did_you_mean(leader, joint_names),
+                f"joint {follower!r} mimics joint {leader!r}, which does not exist" + suggest(leader),
                 joint=follower))
     done: set[str] = set()
     for start in leader_of:
