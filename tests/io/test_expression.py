@@ -341,3 +341,23 @@ def test_every_bundled_robot_round_trips_at_default_digits(name):
         q = robot.random_configuration(np.random.default_rng(1), (100,))
         np.testing.assert_allclose(again.fk(q, again.link_names[-1]), robot.fk(q, robot.link_names[-1]),
                                    rtol=0, atol=1e-9)
+
+
+def test_a_mimic_of_a_mimic_repeats_the_first_leader_in_linear_time():
+    import time
+
+    from kinetree.joints import Joint, Limits, Mimic
+
+    def chain(n, bad=None):
+        joints = [Joint(f"q{i + 1}", JointType.REVOLUTE, f"l{i}", f"l{i + 1}", axis=(1.0, 0.0, 0.0),
+                        limits=Limits(-1.0, 1.0), mimic=None if i == 0 else Mimic(f"q{i}", 2.0 if i == bad else 1.0))
+                  for i in range(n)]
+        return kinetree.Robot.from_joints("c", [f"l{i}" for i in range(n + 1)], joints)
+
+    assert expression_of(chain(3)) == "Rx(q1) Rx(q1) Rx(q1)"
+    with pytest.raises(ModelError, match="'q3' mimics 'q2' with multiplier 2"):
+        expression_of(chain(5, bad=2))
+    robot = chain(15000)  # walking each chain up to its leader would take n²/2 steps
+    start = time.perf_counter()
+    assert expression_of(robot, ascii=True).count("Rx(q1)") == 15000
+    assert time.perf_counter() - start < 5.0

@@ -123,15 +123,15 @@ def _variables(robot: Robot) -> dict[str, str]:
     return {n: f"q{i + 1}" for i, n in enumerate(names)}
 
 
-def _leader(robot: Robot, joint: Joint) -> str:
-    while joint.mimic is not None:
-        m = joint.mimic
-        if m.multiplier != 1.0 or m.offset != 0.0:
-            raise ModelError(f"joint {joint.name!r} mimics {m.joint!r} with multiplier {m.multiplier:g} and "
-                             f"offset {m.offset:g}; an expression can only repeat a variable (multiplier 1, "
-                             "offset 0)")
-        joint = robot.joint(m.joint)
-    return joint.name
+def _leader(joint: Joint, leader: str) -> str:
+    """``leader`` (``robot.coordinates``: chains resolved once, in linear time), the actuated joint whose
+    variable ``joint`` repeats; each mimic joint of a chain is checked when its own turn comes."""
+    m = joint.mimic
+    if m is not None and (m.multiplier != 1.0 or m.offset != 0.0):
+        raise ModelError(f"joint {joint.name!r} mimics {m.joint!r} with multiplier {m.multiplier:g} and "
+                         f"offset {m.offset:g}; an expression can only repeat a variable (multiplier 1, "
+                         "offset 0)")
+    return leader
 
 
 def _origin_factors(T: np.ndarray) -> list[Factor]:
@@ -152,7 +152,7 @@ def factors_of(robot: Robot) -> tuple[Factor, ...]:
                              "describes a serial chain only")
     variables = _variables(robot)
     out: list[Factor] = []
-    for joint in robot.joints:
+    for joint, coordinates in zip(robot.joints, robot.coordinates):
         out += _origin_factors(np.asarray(joint.T_parent_joint))
         if joint.type is JointType.FIXED:
             continue
@@ -164,7 +164,8 @@ def factors_of(robot: Robot) -> tuple[Factor, ...]:
         constant = 0.0
         if out and out[-1].variable is None and (out[-1].kind, out[-1].axis) == (kind, axis):
             constant = out.pop().constant  # Tz(0.5) Tz(θ4) → Tz(0.5 + θ4): they commute, same axis
-        out.append(Factor(kind, axis, constant, variables[_leader(robot, joint)], sign))  # type: ignore[arg-type]
+        variable = variables[_leader(joint, coordinates.leader)]
+        out.append(Factor(kind, axis, constant, variable, sign))  # type: ignore[arg-type]
     return tuple(out)
 
 
