@@ -136,3 +136,13 @@ def test_suggestions_stop_after_a_few_misspelt_names():
                      mimic=Mimic(f"mm{i}") if i else None) for i in range(n)]
     problems = structure_problems(links[:n + 1], leaders)
     assert sum("did you mean" in p.message for p in problems) <= SUGGESTED_NAMES
+
+
+def test_a_joint_is_not_suggested_as_its_own_leader_nor_a_child_as_its_parent():
+    # alex_psyonic_hands.urdf: 'Left_index_q2' mimics 'index_q1'; the joint itself is no candidate
+    joints = [Joint("Left_index_q1", R, "a", "b"), Joint("Left_index_q2", R, "b", "c", mimic=Mimic("index_q1"))]
+    (problem,) = structure_problems(["a", "b", "c"], joints)
+    assert problem.message.endswith("did you mean 'Left_index_q1'?")
+    problems = structure_problems(["base", "link1", "link2"], [Joint("j1", R, "lnk1", "link1"),
+                                                               Joint("j2", R, "link1", "link2")])
+    assert "did you mean" not in problems[0].message  # 'link1' is the joint's child already

@@ -9,7 +9,7 @@ import enum
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
-from kinetree._errors import did_you_mean
+from kinetree._errors import close_names, did_you_mean
 
 __all__ = ["SUGGESTED_NAMES", "TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
 
@@ -18,14 +18,15 @@ __all__ = ["SUGGESTED_NAMES", "TreeProblem", "TreeProblemKind", "Topology", "mim
 SUGGESTED_NAMES = 20
 
 
-def _suggester(valid: Sequence[str]) -> Callable[[str], str]:
-    """``did_you_mean(name, valid)`` for the first :data:`SUGGESTED_NAMES` distinct names asked, then ``""``."""
-    said: dict[str, str] = {}
+def _suggester(valid: Sequence[str]) -> Callable[[str, str], str]:
+    """``did_you_mean(name, valid)`` without the name ``besides`` (a joint's own name is no leader for it,
+    its child no parent), for the first :data:`SUGGESTED_NAMES` distinct names asked, then ``""``."""
+    said: dict[str, tuple[str, ...]] = {}
 
-    def suggest(name: str) -> str:
+    def suggest(name: str, besides: str) -> str:
         if name not in said:
-            said[name] = did_you_mean(name, valid) if len(said) < SUGGESTED_NAMES else ""
-        return said[name]
+            said[name] = close_names(name, valid, 4) if len(said) < SUGGESTED_NAMES else ()
+        return did_you_mean(name, [c for c in said[name] if c != besides][:3])
 
     return suggest
 
@@ -115,7 +116,7 @@ def tree_topology(
                 if link not in links:
                     problems.append(TreeProblem(
                         kind, f"joint {name!r} names {role} link {link!r}, which does not exist"
-                        + suggest(link), joint=name))
+                        + suggest(link, child if role == "parent" else parent), joint=name))
             if child in links:
                 claimed.add(child)
             else:
@@ -193,7 +194,7 @@ def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> 
         if leader not in known:
             problems.append(TreeProblem(
                 TreeProblemKind.MISSING_MIMIC_LEADER,
-                f"joint {follower!r} mimics joint {leader!r}, which does not exist" + suggest(leader),
+                f"joint {follower!r} mimics joint {leader!r}, which does not exist" + suggest(leader, follower),
                 joint=follower))
     done: set[str] = set()
     for start in leader_of:
