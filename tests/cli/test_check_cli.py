@@ -171,8 +171,8 @@ def test_info_json_of_mimic_and_unbounded_joints(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("command", ["fk", "info", "jacobian", "convert", "ik", "view", "render"])
-def test_a_mechanism_toml_points_to_dof(capsys, command):
-    extra = {"ik": ["--xyz", "0 0 0"], "render": ["-o", "x.png"]}.get(command, [])
+def test_a_mechanism_toml_points_to_dof(capsys, tmp_path, command):
+    extra = {"ik": ["--xyz", "0 0 0"], "render": ["-o", str(tmp_path / "x.png")]}.get(command, [])
     code, out, err = run(capsys, command, str(FOUR_BAR), *extra)
     if command == "render" and "matplotlib" in err:
         pytest.skip("render needs matplotlib")
