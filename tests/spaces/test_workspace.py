@@ -164,3 +164,17 @@ def test_bad_input_is_a_kinetree_error():
         workspace(robot, samples=0)
     with pytest.raises(ConfigurationError):
         workspace(robot, samples=10, resolution=float("nan"))
+
+
+def test_a_robot_without_coordinates_has_a_point_workspace():
+    # nq = 0 (fixed joints only): q of shape (n, 0) cannot be reshaped with -1; the link never moves
+    robot = kinetree.Robot.from_urdf('<robot name="f"><link name="base"/><link name="a"/>'
+                                     '<joint name="j" type="fixed"><origin xyz="0.3 0 0"/><parent link="base"/>'
+                                     '<child link="a"/></joint></robot>')
+    assert robot.nq == 0
+    from kinetree.spaces import task_space
+
+    np.testing.assert_allclose(task_space(robot, np.zeros((5, 0)), "a").p_root_link, [[0.3, 0.0, 0.0]] * 5)
+    ws = workspace(robot, "a", samples=50)
+    assert ws.accepted == 50 and len(ws.cells) == 1
+    np.testing.assert_allclose(ws.bounds, [[0.3, 0.0, 0.0], [0.3, 0.0, 0.0]])

@@ -14,6 +14,8 @@ position p of the link satisfies ``n·p = offset``; in-plane coordinates are ``(
 
 from __future__ import annotations
 
+import math
+
 from typing import Any, Iterator, NamedTuple
 
 import numpy as np
@@ -166,4 +168,5 @@ def sample_task_space(robot: Robot, samples: int, link: str | None = None, *, me
 
 def _fk_same_for_any_batch(robot: Robot, q: Any, link: str) -> np.ndarray:
     q = robot.check_configuration(q)  # as a batch: one configuration runs the batched code too
-    return robot.fk(q.reshape(-1, robot.nq), link).reshape(q.shape[:-1] + (4, 4))
+    batch = math.prod(q.shape[:-1])  # not -1: a robot without coordinates (nq = 0) has q of size 0
+    return robot.fk(q.reshape(batch, robot.nq), link).reshape(q.shape[:-1] + (4, 4))
