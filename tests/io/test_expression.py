@@ -361,3 +361,12 @@ def test_a_mimic_of_a_mimic_repeats_the_first_leader_in_linear_time():
     start = time.perf_counter()
     assert expression_of(robot, ascii=True).count("Rx(q1)") == 15000
     assert time.perf_counter() - start < 5.0
+
+
+@pytest.mark.parametrize("make", [lambda: kinetree.Robot.from_expression("Rz(q1) Tx(1e200)"),
+                                  lambda: kinetree.Robot.from_planar("RR", [1e200, 1.0])])
+def test_an_unrepresentable_expression_is_a_model_error_without_a_callers_file_line(make):
+    # the URDF behind an expression is built inside kinetree: the builder's file:line would be the caller's
+    with pytest.raises(ModelError, match=r"^\w+: link '\w+' can lie 1e\+200 m from the root link 'base'") as info:
+        make()
+    assert __file__ not in str(info.value) and ".py:" not in str(info.value)

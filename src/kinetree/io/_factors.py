@@ -15,7 +15,7 @@ from typing import Literal, Mapping, Sequence
 
 import numpy as np
 
-from kinetree._errors import ModelError
+from kinetree._errors import ModelError, URDFError
 from kinetree.model import Robot
 from kinetree.spatial import rot_x, rot_y, rot_z
 
@@ -100,4 +100,8 @@ def robot_from_factors(name: str, factors: Sequence[Factor], *,
         pending, parent = np.eye(4), child
     if not np.array_equal(pending, np.eye(4)):
         builder.link(end).joint(f"{end}_joint", "fixed", parent, end, origin=pending)
-    return builder.build()
+    try:
+        return builder.build()
+    except URDFError as e:  # the URDF is built here: a file:line would be the caller's (click's, in the CLI)
+        errors = [d.message for d in e.diagnostics if d.severity == "error"] or [str(e)]
+        raise ModelError(f"{name}: " + "; ".join(errors)) from None
