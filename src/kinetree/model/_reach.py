@@ -1,11 +1,12 @@
 """What float64 can represent: composed mimic relations and every link's distance from the root.
 
-A model is *representable* when every composed mimic multiplier and offset, every coordinate value a
-joint can take over the limits, and every link's distance from the root over the limits stay within
+A model is *representable* when every composed mimic multiplier and offset, every value a mimic joint
+takes over its leader's limits, and every link's distance from the root over the limits stay within
 ``REACH_LIMIT`` (1e150): then poses, Jacobians and squared distances (IK errors, metrics) are finite for every
 configuration within the limits, on every path (reference and compiled alike). Anything else is a problem
 the reader reports at its line. Coordinates without finite limits (continuous angles, planar and floating
-joints) are the caller's: their values are not bounded here.
+joints) are the caller's: their values are not bounded here; nor are an actuated revolute joint's own
+limits (any finite angle gives a finite pose), as docs/conventions.md says.
 
 Pure Python over a few numbers per joint, linear in the number of joints (a mimic chain of n joints is
 resolved once per joint, not walked n times).
