@@ -357,3 +357,32 @@ def test_constants_are_kept_as_written_and_the_robot_keeps_its_product():
     assert (src.text, src.params, src.factors) == (text, (("l0", 0.4), ("L", 0.5)), factors)
     assert pickle.loads(pickle.dumps(robot)).source_expression == src and "source_expression" not in repr(robot)
     assert kinetree.load("lecture_chain").source_expression is None
+
+
+def test_a_mimic_of_a_mimic_repeats_the_first_leader_in_linear_time():
+    import time
+
+    from kinetree.joints import Joint, Limits, Mimic
+
+    def chain(n, bad=None):
+        joints = [Joint(f"q{i + 1}", JointType.REVOLUTE, f"l{i}", f"l{i + 1}", axis=(1.0, 0.0, 0.0),
+                        limits=Limits(-1.0, 1.0), mimic=None if i == 0 else Mimic(f"q{i}", 2.0 if i == bad else 1.0))
+                  for i in range(n)]
+        return kinetree.Robot.from_joints("c", [f"l{i}" for i in range(n + 1)], joints)
+
+    assert expression_of(chain(3)) == "Rx(q1) Rx(q1) Rx(q1)"
+    with pytest.raises(ModelError, match="'q3' mimics 'q2' with multiplier 2"):
+        expression_of(chain(5, bad=2))
+    robot = chain(15000)  # walking each chain up to its leader would take n²/2 steps
+    start = time.perf_counter()
+    assert expression_of(robot, ascii=True).count("Rx(q1)") == 15000
+    assert time.perf_counter() - start < 5.0
+
+
+@pytest.mark.parametrize("make", [lambda: kinetree.Robot.from_expression("Rz(q1) Tx(1e200)"),
+                                  lambda: kinetree.Robot.from_planar("RR", [1e200, 1.0])])
+def test_an_unrepresentable_expression_is_a_model_error_without_a_callers_file_line(make):
+    # the URDF behind an expression is built inside kinetree: the builder's file:line would be the caller's
+    with pytest.raises(ModelError, match=r"^\w+: link '\w+' can lie 1e\+200 m from the root link 'base'") as info:
+        make()
+    assert __file__ not in str(info.value) and ".py:" not in str(info.value)
