@@ -34,7 +34,7 @@ def test_a_constraint_that_accepts_nothing_says_so_and_what_to_change():
     message = str(w.message)
     assert message.startswith("dexterous workspace of planar_3r:gripper: the orientation constraint accepted none "
                               "of the 2000 samples (tool axis (1, 0, 0) within 5° of (0, 0, 1))")
-    assert "widen the tolerance (--within)" in message and "more samples (--samples)" in message
+    assert "widen the tolerance (tolerance=, --within)" in message and "more samples (samples=, --samples)" in message
     assert "--pointing" in message and w.filename == __file__  # the caller's line, not kinetree's
 
 
@@ -48,8 +48,8 @@ def test_too_few_accepted_samples_per_cell_say_so_with_a_coarser_resolution():
     message = str(w.message)
     assert f": {ws.accepted} of 20000 samples accepted by the orientation constraint, {per_cell:.3g} per occupied " \
            "pixel at resolution 0.05 m (fewer than 4): pixels are missed and the area is underestimated" in message
-    assert "widen the tolerance (--within)" in message and "more samples (--samples)" in message
-    coarser = float(re.search(r"--resolution, ([0-9.]+) m is enough", message).group(1))
+    assert "widen the tolerance (tolerance=, --within)" in message and "more samples (samples=, --samples)" in message
+    coarser = float(re.search(r"--resolution: ([0-9.]+) m is enough", message).group(1))
     assert coarser > 0.05
     with warnings.catch_warnings():  # enough by construction: even the bounding box has 4 per pixel there
         warnings.simplefilter("error", WorkspaceWarning)
@@ -88,6 +88,6 @@ def test_the_cli_prints_the_hint_on_stderr_after_the_result(capsys):
                          "--resolution", "0.05", "--quiet", "--link", "gripper")
     assert code == 0 and "dexterous workspace of gripper" in out
     [line] = [x for x in err.splitlines() if x.startswith("warning:")]
-    assert "per occupied pixel" in line and "widen the tolerance (--within)" in line and "Traceback" not in err
+    assert "per occupied pixel" in line and "widen the tolerance (tolerance=, --within)" in line and "Traceback" not in err
     code, _, err = run(capsys, "workspace", "planar_3r", "--samples", "100000", "--quiet", "--link", "gripper")
     assert code == 0 and err == ""

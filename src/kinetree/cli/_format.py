@@ -127,7 +127,7 @@ def _joint_json(robot: Robot, joint: Joint, coordinates) -> dict[str, Any]:  # n
     limits = None
     if joint.limits is not None and joint.type in (JointType.REVOLUTE, JointType.PRISMATIC):
         limits = {"lower": _finite(joint.limits.lower), "upper": _finite(joint.limits.upper),
-                  "effort": float(joint.limits.effort), "velocity": float(joint.limits.velocity),
+                  "effort": _finite(joint.limits.effort), "velocity": _finite(joint.limits.velocity),
                   "unit": "rad" if joint.type is JointType.REVOLUTE else "m"}
     mimic = None
     if joint.mimic is not None:

@@ -216,14 +216,14 @@ def sampling_problem(ws: Workspace) -> str | None:
     """Why ``ws``'s samples cannot support its measure, with the remedies, or None: the orientation
     constraint accepted none of them, or fewer than :data:`MIN_SAMPLES_PER_CELL` per occupied cell."""
     what = f"{'dexterous ' if ws.constraint else ''}workspace of {ws.robot}:{ws.link}"
-    widen = "widen the tolerance (--within), " if ws.constraint is not None else ""
+    widen = "widen the tolerance (tolerance=, --within), " if ws.constraint is not None else ""
     c = ws.constraint
     if ws.accepted == 0 and c is not None:  # (without a constraint every sample is accepted)
         return (f"{what}: the orientation constraint accepted none of the {ws.samples} samples (tool axis "
                 f"{_vector_text(c.tool_axis)} within {math.degrees(c.tolerance):.3g}° of "
                 f"{_vector_text(c.direction)}); "
-                f"{widen}take more samples (--samples) or check the direction and the tool axis (--pointing, "
-                "--tool-axis)")
+                f"{widen}take more samples (samples=, --samples) or check the direction and the tool axis "
+                "(direction= and tool_axis=, --pointing and --tool-axis)")
     per_cell = ws.accepted / max(len(ws.cells), 1)
     if per_cell >= MIN_SAMPLES_PER_CELL or ws.accepted == 0:
         return None
@@ -233,8 +233,9 @@ def sampling_problem(ws: Workspace) -> str | None:
                 if ws.constraint is not None else f"{ws.samples} samples")
     return (f"{what}: {accepted}, {per_cell:.3g} per occupied {kind} at resolution {ws.resolution:g} m (fewer "
             f"than {MIN_SAMPLES_PER_CELL}): {kind}s are missed and the {ws.measure} is underestimated; {widen}take "
-            "more samples (--samples)" + ("" if coarser is None else
-                                           f" or a coarser resolution (--resolution, {coarser:g} m is enough)"))
+            "more samples (samples=, --samples)" + ("" if coarser is None else
+                                                      f" or a coarser resolution (resolution=, --resolution: {coarser:g} m "
+                                                      "is enough)"))
 
 
 def _vector_text(v: Sequence[float]) -> str:

@@ -16,6 +16,13 @@ XACRO_SUFFIX = " (as expanded by xacro)"
 PathLike = Union[str, "os.PathLike[str]"]
 
 
+def _file_path(path: str) -> Path:
+    """The local path of a ``file://`` URI's path part: ``/C:/m.stl`` → ``C:\\m.stl`` on Windows, unquoted."""
+    from urllib.request import url2pathname  # (a heavy import: only for file:// URIs)
+
+    return Path(url2pathname(path))
+
+
 def resolve_mesh_path(uri: str, *, package_roots: Sequence[PathLike] = (),
                       base_dir: PathLike | None = None) -> Path | None:
     """The existing file ``uri`` names, or None; never reads the file and never uses the network.
@@ -46,7 +53,7 @@ def resolve_mesh_path(uri: str, *, package_roots: Sequence[PathLike] = (),
         parts = urlsplit(uri)
         if parts.netloc not in ("", "localhost"):
             return None
-        return _in_any(Path(unquote(parts.path)), allowed)
+        return _in_any(_file_path(parts.path), allowed)
     if "://" in uri:
         return None
     path = Path(uri)
@@ -132,7 +139,7 @@ def missing_mesh_message(uri: str, *, package_roots: Sequence[PathLike] = (),
         parts = urlsplit(uri)
         if uri.startswith("file://") and parts.netloc not in ("", "localhost"):
             return f"{what} is on host {parts.netloc!r}: only local files are read"
-        path = Path(unquote(parts.path)) if uri.startswith("file://") else Path(uri)
+        path = _file_path(parts.path) if uri.startswith("file://") else Path(uri)
         if path.is_file():
             inside = _listed(allowed) if allowed else "none given"
             return (f"{what} lies outside the package roots and the description's folder ({inside}); "
