@@ -83,4 +83,6 @@ def test_benchmark_ik_table(monkeypatch):
     path = run.corpus_path(run.ROBOTS["UR5"][0])
     _ik.ik_rows("UR5", path, kinetree.load(path), run.ROBOTS["UR5"][1], 8, True, rows, notes)
     table = "\n".join(_ik.ik_table(rows))
-    assert "| UR5 | kinetree Solver.solve, batched (8 seeds) | 8 |" in table and "%" in table
+    from kinetree.ik._solve import DEFAULT_SEEDS
+
+    assert f"| UR5 | kinetree Solver.solve, batched ({DEFAULT_SEEDS} seeds) | 8 |" in table and "%" in table
