@@ -206,3 +206,14 @@ def test_unknown_bundled_robot_suggests_the_close_one(capsys):
     assert code == 2 and err.rstrip().endswith("did you mean 'tool'?")
     code, _, err = run(capsys, "fk", "scara", "--q", "theta11=0.2")
     assert code == 2 and err.rstrip().endswith("did you mean 'theta1'?")
+
+
+def test_check_json_of_a_file_that_cannot_be_read_is_still_json(capsys, tmp_path):
+    for model in (str(tmp_path / "missing.urdf"), str(tmp_path)):
+        code, out, err = run(capsys, "check", model, "--json")
+        doc = json.loads(out)
+        assert code == 2 and err == "" and doc["errors"] == 1 and doc["model"] == model
+        (d,) = doc["diagnostics"]
+        assert d["severity"] == "error" and d["line"] is None and d["message"]
+    code, out, err = run(capsys, "check", str(tmp_path / "missing.urdf"))  # without --json: the one line
+    assert code == 2 and out == "" and err.startswith("kinetree: error:")

@@ -201,3 +201,13 @@ def test_the_cli_never_prints_a_huge_message_whole(tmp_path, capsys):
     code, out, err = run(capsys, "fk", str(path), "--link", "y" * 100_000)
     assert code == 2 and out == ""
     assert len(err) < MESSAGE_LIMIT + 100 and "characters]" in err
+
+
+def test_links_out_of_order_are_reported_as_such_before_what_they_reach():
+    far = np.eye(4)
+    far[0, 3] = 1e200
+    joints = (Joint("f2", JointType.FIXED, "b", "c", far), Joint("f1", JointType.FIXED, "a", "b"))
+    with pytest.raises(ModelError, match="expects link_names in topological order"):
+        Robot("r", ("a", "b", "c"), joints)
+    with pytest.raises(ModelError, match="link 'c' can lie 1e\\+200 m"):  # once ordered: what it reaches
+        Robot.from_joints("r", ["a", "b", "c"], joints)

@@ -183,7 +183,7 @@ def _product(robot) -> str | None:  # noqa: ANN001
               help="What a mesh file that view/render would not find is (searched in --package-root, "
               "$ROS_PACKAGE_PATH, the file's folder).")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"model", "errors", "warnings", "diagnostics": '
-              '[{"file", "line", "column", "severity", "message"}]}.')
+              '[{"file", "line", "column", "severity", "message"}]} (also for a file that cannot be read: exit 2).')
 def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...], lenient: bool, meshes: str,
           as_json: bool) -> None:
     """Print every diagnostic as file:line: error: …; exit 1 if there is any error (warnings: 0)."""
@@ -191,11 +191,19 @@ def check(model: str, xacro_args: tuple[str, ...], package_roots: tuple[str, ...
     from kinetree.cli._format import diagnostics_json
     from kinetree.cli._source import is_mechanism, pairs
 
-    if is_mechanism(model):  # what `kinetree dof` reads: does it read?
-        diagnostics = _check_mechanism(model)
-    else:
-        diagnostics = check_description(model, args=pairs("--arg", xacro_args, False),
-                                        package_roots=package_roots, strict=not lenient, meshes=meshes)
+    try:
+        if is_mechanism(model):  # what `kinetree dof` reads: does it read?
+            diagnostics = _check_mechanism(model)
+        else:
+            diagnostics = check_description(model, args=pairs("--arg", xacro_args, False),
+                                            package_roots=package_roots, strict=not lenient, meshes=meshes)
+    except (KinetreeError, OSError) as e:
+        if not as_json or isinstance(e, URDFError):
+            raise
+        message = str(e) if isinstance(e, KinetreeError) else f"{e.strerror or e}"  # no file to read at all
+        click.echo(json.dumps({"model": model, "errors": 1, "warnings": 0, "diagnostics": [
+            {"file": model, "line": None, "column": None, "severity": "error", "message": message}]}, indent=2))
+        sys.exit(2)
     errors = sum(d.severity == "error" for d in diagnostics)
     warnings = len(diagnostics) - errors
     if as_json:

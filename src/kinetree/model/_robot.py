@@ -89,8 +89,8 @@ class Robot:
         ordered = (len(self.joints) == len(self.link_names) - 1 and len(index) == len(self.link_names)
                    and all(j.child == link and index.get(j.parent, i + 1) <= i
                            for i, (j, link) in enumerate(zip(self.joints, self.link_names[1:]))))
-        if not ordered:
-            problems = structure_problems(self.link_names, self.joints)
+        if not ordered:  # (the tree's own problems, else the order: not what it would reach once ordered)
+            problems = structure_problems(self.link_names, self.joints, reach=False)
             raise ModelError("; ".join(p.message for p in problems) if problems else
                              "Robot(...) expects link_names in topological order with joints[i] moving "
                              "link_names[i + 1]; use Robot.from_joints to order an arbitrary tree")

@@ -14,12 +14,14 @@ from kinetree.model._topology import TreeProblem, TreeProblemKind, mimic_problem
 __all__ = ["mimic_type_problems", "structure_problems"]
 
 
-def structure_problems(link_names: Sequence[str], joints: Sequence[Joint]) -> list[TreeProblem]:
-    """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed, representable mimics
-    and reach (``kinetree.model._reach``; checked once the tree and the mimics are sound)."""
+def structure_problems(link_names: Sequence[str], joints: Sequence[Joint], *, reach: bool = True
+                       ) -> list[TreeProblem]:
+    """Every reason ``joints`` do not join ``link_names`` into one tree with well-formed mimics and, with
+    ``reach``, what float64 can represent (``kinetree.model._reach``; checked once the tree and the mimics are
+    sound)."""
     topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
     problems += mimic_type_problems(joints)
-    if topology is None or problems:
+    if topology is None or problems or not reach:
         return problems
     return reach_problems(spans(joints), topology.root)
 
