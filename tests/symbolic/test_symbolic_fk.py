@@ -136,6 +136,15 @@ def test_exact_rotations_and_numbers_as_written():
     _check_fk(robot)
 
 
+def test_a_small_tilt_of_a_turned_origin_is_kept():
+    # R[2, 2] = cos(4e-6) is 1 within 1e-11: a turn about z by 0.3 alone would drop the 4e-6 rad roll
+    text = ('<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+            '<joint name="f" type="fixed"><parent link="a"/><child link="b"/><origin rpy="4e-6 0 0.3"/></joint>'
+            '<joint name="j" type="revolute"><parent link="b"/><child link="c"/><origin xyz="1 0 1"/>'
+            '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
+    _check_fk(Robot.from_urdf(text))
+
+
 def test_a_constant_turn_about_the_joint_axis_joins_its_angle():
     path = next(p for p in __import__("tests.conftest", fromlist=["CORPUS"]).CORPUS
                 if p.as_posix().endswith("panda_description/urdf/panda.urdf"))

@@ -152,7 +152,10 @@ def _turn(T: np.ndarray) -> tuple[int, Any] | None:
         return (-1, sympy.Integer(0))
     for k in range(3):
         i, j = (k + 1) % 3, (k + 2) % 3
-        if abs(R[k, k] - 1.0) <= EXACT_TOLERANCE:
+        # row and column k must both be e_k: R[k, k] alone is 1 − ε²/2 for a tilt ε, within the tolerance
+        # up to ε ≈ 4.5e-6 rad, which would be dropped
+        if abs(R[k, k] - 1.0) <= EXACT_TOLERANCE and max(abs(R[k, i]), abs(R[k, j]), abs(R[i, k]),
+                                                         abs(R[j, k])) <= EXACT_TOLERANCE:
             return (k, angle(math.atan2(R[j, i], R[i, i])))
     return None
 
