@@ -44,6 +44,15 @@ def test_an_inline_chain_keeps_its_constant(capsys, monkeypatch):
     assert "x = " not in out  # the chain turns about x and y too: no planar read-out
 
 
+def test_the_constants_are_printed_as_given(capsys):
+    code, out, err = run(capsys, "fk", "--expr", "Rz(θ1) Tx(L) Rz(θ2) Tx(L2)", "--param", "L=0.123456789",
+                         "--param", "L2=2", "--symbolic")
+    assert code == 0, err  # an Integer value (L2 = 2) was an internal error: format(Integer, "g")
+    assert out.splitlines()[0].endswith("q = (θ₁, θ₂); L = 0.123456789, L₂ = 2")
+    code, out, err = run(capsys, "fk", "--expr", "Rz(θ1) Tx(L)", "--param", "L=0.5", "--latex")
+    assert code == 0 and out.splitlines()[0].endswith("q = (\\theta_{1}); L = 0.5"), out  # not 0.500000000000000
+
+
 def test_jacobian_labels_rows_and_columns(capsys, monkeypatch):
     monkeypatch.setenv("COLUMNS", "40")
     code, out, _ = run(capsys, "jacobian", "planar_3r", "--symbolic", "--frame", "world")

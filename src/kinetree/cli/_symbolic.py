@@ -54,10 +54,17 @@ def _header(robot: Any, what: str, latex: bool) -> None:
     import sympy
 
     q = ", ".join(sympy.latex(s) if latex else sympy.pretty(s) for s in symbolic.joint_symbols(robot))
-    constants = ", ".join(f"{sympy.latex(k) if latex else sympy.pretty(k)} = {v:g}"
+    constants = ", ".join(f"{sympy.latex(k) if latex else sympy.pretty(k)} = {_decimal(v)}"
                           for k, v in symbolic.parameters(robot).items())
     mark = "% " if latex else ""
     click.echo(f"{mark}{robot.name}: {what}, q = ({q})" + (f"; {constants}" if constants else ""))
+
+
+def _decimal(value: Any) -> str:
+    """A named constant's value (a sympy Integer or Float) as the shortest decimal of its float (``2``,
+    ``0.5``, ``0.123456789``): not sympy's 15 digits, and ``format(Integer, "g")`` is a TypeError."""
+    v = float(value)
+    return str(int(v)) if v.is_integer() and abs(v) < 2.0 ** 53 else repr(v)
 
 
 def _matrix(name: str, M: Any, latex: bool, labels: Callable[[int, int], str], skip: Callable[[int, int], bool]
