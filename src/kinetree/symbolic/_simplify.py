@@ -3,7 +3,8 @@
 Every product is expanded (so that equal terms cancel), then pairs of terms that differ only in
 ``cos a cos b`` ↔ ``∓ sin a sin b`` or ``sin a cos b`` ↔ ``± cos a sin b`` are collected into
 ``cos(a ± b)`` and ``sin(a ± b)``, again until none is left (``cos θ1 cos θ2 − sin θ1 sin θ2`` →
-``cos(θ1 + θ2)``, then with θ3 → ``cos(θ1 + θ2 + θ3)``). Only sums of two different arguments are
+``cos(θ1 + θ2)``, then with θ3 → ``cos(θ1 + θ2 + θ3)``), and pairs ``r sin²a`` ↔ ``r cos²a`` into ``r`` (a
+local Jacobian's ``L₂ sin²θ₂ + L₂ cos²θ₂`` is ``L₂``). Only sums of two different arguments are
 formed: ``L sin θ + L cos θ`` stays as it is (sympy's ``TR10i`` would write ``√2 L sin(θ + π/4)``).
 ``expand`` never expands ``cos(θ1 + θ2)`` back. An entry of more than ``budget`` terms after expansion
 is left expanded, and the caller is told (:class:`SimplificationSkipped`). (The expansion itself is what
@@ -101,6 +102,22 @@ def _combine(rest_1: Any, u: Any, w: Any, rest_2: Any) -> Any:
     return sign * rest_1 * sympy.sin(u.args[0] + sign * w.args[0])  # cos a sin b ± sin a cos b = ±sin(a ± b)
 
 
+def _pythagoras(terms: list[Any], k: int, squares: dict[Any, int]) -> bool:
+    """Replace ``terms[k] = r·sin(a)²`` and an earlier ``r·cos(a)²`` (or the other way round) by ``r``;
+    else record ``terms[k]``'s squares in ``squares`` and return False."""
+    term = terms[k]
+    for f in sympy.Mul.make_args(term):
+        if not (f.is_Pow and isinstance(f.base, (sympy.sin, sympy.cos)) and f.exp.is_Integer and f.exp >= 2):
+            continue
+        rest, kind = term / f.base**2, type(f.base)
+        other = squares.get((rest, sympy.cos if kind is sympy.sin else sympy.sin, f.base.args[0]))
+        if other is not None and terms[other] is not None:
+            terms[k], terms[other] = rest, None
+            return True
+        squares.setdefault((rest, kind, f.base.args[0]), k)
+    return False
+
+
 def collect_angle_sums(expr: Any) -> Any:
     """An expanded sum with its pairs ``cos a cos b ∓ sin a sin b`` and ``sin a cos b ± cos a sin b`` collected
     into ``cos(a ± b)``, ``sin(a ± b)``, repeatedly (module docstring); other expressions unchanged."""
@@ -111,9 +128,13 @@ def collect_angle_sums(expr: Any) -> Any:
     while changed:
         changed = False
         seen: dict[Any, int] = {}  # (|coefficient|, rest, {f(a), g(b)}) -> index of the term that has it
+        squares: dict[Any, int] = {}  # (r, kind, a) -> index of the term r·kind(a)²
         for k, term in enumerate(terms):
             if term is None:
                 continue
+            if _pythagoras(terms, k, squares):
+                changed = True
+                break
             for rest, u, w in _trig_pairs(term):
                 coeff, body = rest.as_coeff_Mul()
                 partner = tuple(f(x.args[0]) for f, x in zip(_PARTNER[(type(u), type(w))], (u, w)))
