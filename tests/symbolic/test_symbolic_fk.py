@@ -164,6 +164,14 @@ def test_a_stale_expression_falls_back_to_numbers():
     _check_fk(swapped)
 
 
+@pytest.mark.parametrize("text, params", [("Rz(θ1) Tx(theta1)", {"theta1": 0.5}), ("Rz(theta1) Tx(θ1)", {"θ1": 0.5})])
+def test_a_constant_named_as_a_joint_symbol_is_a_number(text, params):
+    robot = Robot.from_expression(text, params)  # the joint θ1 is the symbol theta1, shown θ₁
+    T = symbolic.fk(robot, "flange")
+    assert symbolic.parameters(robot) == {} and T[0, 3] == sympy.Float(0.5) * sympy.cos(symbolic.joint_symbols(robot)[0])
+    _check_fk(robot)
+
+
 def test_too_large_to_simplify_warns_and_stays_correct():
     robot = kinetree.load("lecture_chain")
     with pytest.warns(symbolic.SimplificationSkipped, match=r"'flange'.*skipped for size.*budget=5"):

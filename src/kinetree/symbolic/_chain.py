@@ -161,8 +161,9 @@ def _turn(T: np.ndarray) -> tuple[int, Any] | None:
 
 
 def origins(robot: Robot) -> Origins:
-    """The origins of ``robot``'s joints: its expression's constants when it was read from one and they
-    still give its joints' origins (to 1e-9), else the numbers of ``joint.T_parent_joint``."""
+    """The origins of ``robot``'s joints: its expression's constants when it was read from one, they
+    still give its joints' origins (to 1e-9) and none is named as a joint symbol, else the numbers of
+    ``joint.T_parent_joint``."""
     src = robot.source_expression
     if src is not None:
         found = _expression_origins(robot, src)
@@ -173,6 +174,9 @@ def origins(robot: Robot) -> Origins:
 
 
 def _expression_origins(robot: Robot, src: Any) -> Origins | None:
+    taken = {n for j in robot.joints for n in coordinate_names(j)}
+    if any(name in taken or "theta" + name[1:] in taken and name.startswith("θ") for name, _ in src.params):
+        return None  # a constant named theta1 (or θ1, printed alike) beside the joint θ1: one symbol for two
     symbols = {name: parameter_symbol(name) for name, _ in src.params}
     values = tuple((symbols[name], number(v)) for name, v in src.params)
     groups: list[list[Any]] = [[]]
