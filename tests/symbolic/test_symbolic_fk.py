@@ -185,6 +185,17 @@ def test_too_large_to_simplify_warns_and_stays_correct():
         symbolic.fk(robot, "flange", budget=-1)
 
 
+def test_planar_pose_of_a_spatial_path_fails_before_deriving(monkeypatch):
+    from kinetree.symbolic import _fk
+
+    def derive(*args, **kwargs):  # kinetree fk/info --symbolic try planar_pose after fk: not a second derivation
+        raise AssertionError("derived before the checks")
+
+    monkeypatch.setattr(_fk, "path_poses", derive)
+    with pytest.raises(ModelError, match="joint 'theta2' turns about"):
+        symbolic.planar_pose(kinetree.load("lecture_chain"), "flange")
+
+
 def test_planar_chains_in_se2():
     chain = PlanarChain.from_structure("RPR", [1.0, 0.4, 0.3], base=(0.1, -0.2, 0.3), gripper=0.25)
     T = symbolic.fk(chain)

@@ -85,8 +85,6 @@ def planar_pose(robot: Robot | PlanarChain, link: str | int | None = None, *, si
         return PlanarPose(pose.T[0, 2], pose.T[1, 2], pose.phi)
     link = check_link(robot, link)
     origin = origins(robot)
-    T = path_poses(robot, link, simplifier, origin).T_root_link
-    simplifier.warn(f"the pose of {link!r}")
     values = joint_values(robot)
     phi = sympy.Integer(0)
     for i in robot.path_to(link):
@@ -103,4 +101,6 @@ def planar_pose(robot: Robot | PlanarChain, link: str | int | None = None, *, si
         elif j.type is JointType.FLOATING:
             raise ModelError(f"{robot.name}: joint {j.name!r} is floating; planar_pose needs a path that turns "
                              "about z only (fixed, revolute/continuous about ±z, prismatic, planar of normal ±z)")
+    T = path_poses(robot, link, simplifier, origin).T_root_link  # after the checks: a spatial path fails fast
+    simplifier.warn(f"the pose of {link!r}")
     return PlanarPose(T[0, 3], T[1, 3], phi)
