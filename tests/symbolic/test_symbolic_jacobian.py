@@ -77,7 +77,7 @@ def test_the_lecture_planar_arm_column_by_column():
 
 def test_the_local_jacobian_of_the_lecture_arm_is_compact():
     robot = Robot.from_expression("Rz(θ1) Tx(L1) Rz(θ2) Tx(L2)", {"L1": 1.0, "L2": 0.5})
-    t1, t2, L1, L2 = sympy.symbols("theta1 theta2 L1 L2", real=True)
+    t2, L1, L2 = sympy.symbols("theta2 L1 L2", real=True)
     J = symbolic.jacobian(robot, "flange", frame="local")  # the README's example: not L2 sin²θ2 + L2 cos²θ2
     assert J[:2, :] == sympy.Matrix([[L1 * sympy.sin(t2), 0], [L1 * sympy.cos(t2) + L2, L2]])
     q = robot.random_configuration(np.random.default_rng(0))
