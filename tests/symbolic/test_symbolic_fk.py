@@ -136,6 +136,15 @@ def test_exact_rotations_and_numbers_as_written():
     _check_fk(robot)
 
 
+def test_a_small_tilt_of_a_turned_origin_is_kept():
+    # R[2, 2] = cos(4e-6) is 1 within 1e-11: a turn about z by 0.3 alone would drop the 4e-6 rad roll
+    text = ('<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+            '<joint name="f" type="fixed"><parent link="a"/><child link="b"/><origin rpy="4e-6 0 0.3"/></joint>'
+            '<joint name="j" type="revolute"><parent link="b"/><child link="c"/><origin xyz="1 0 1"/>'
+            '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
+    _check_fk(Robot.from_urdf(text))
+
+
 def test_a_constant_turn_about_the_joint_axis_joins_its_angle():
     path = next(p for p in __import__("tests.conftest", fromlist=["CORPUS"]).CORPUS
                 if p.as_posix().endswith("panda_description/urdf/panda.urdf"))
@@ -155,6 +164,14 @@ def test_a_stale_expression_falls_back_to_numbers():
     _check_fk(swapped)
 
 
+@pytest.mark.parametrize("text, params", [("Rz(θ1) Tx(theta1)", {"theta1": 0.5}), ("Rz(theta1) Tx(θ1)", {"θ1": 0.5})])
+def test_a_constant_named_as_a_joint_symbol_is_a_number(text, params):
+    robot = Robot.from_expression(text, params)  # the joint θ1 is the symbol theta1, shown θ₁
+    T = symbolic.fk(robot, "flange")
+    assert symbolic.parameters(robot) == {} and T[0, 3] == sympy.Float(0.5) * sympy.cos(symbolic.joint_symbols(robot)[0])
+    _check_fk(robot)
+
+
 def test_too_large_to_simplify_warns_and_stays_correct():
     robot = kinetree.load("lecture_chain")
     with pytest.warns(symbolic.SimplificationSkipped, match=r"'flange'.*skipped for size.*budget=5"):
@@ -166,6 +183,17 @@ def test_too_large_to_simplify_warns_and_stays_correct():
         symbolic.fk(robot, "flange")  # the default budget: no warning
     with pytest.raises(ConfigurationError, match="budget must be a non-negative int"):
         symbolic.fk(robot, "flange", budget=-1)
+
+
+def test_planar_pose_of_a_spatial_path_fails_before_deriving(monkeypatch):
+    from kinetree.symbolic import _fk
+
+    def derive(*args, **kwargs):  # kinetree fk/info --symbolic try planar_pose after fk: not a second derivation
+        raise AssertionError("derived before the checks")
+
+    monkeypatch.setattr(_fk, "path_poses", derive)
+    with pytest.raises(ModelError, match="joint 'theta2' turns about"):
+        symbolic.planar_pose(kinetree.load("lecture_chain"), "flange")
 
 
 def test_planar_chains_in_se2():

@@ -152,14 +152,18 @@ def _turn(T: np.ndarray) -> tuple[int, Any] | None:
         return (-1, sympy.Integer(0))
     for k in range(3):
         i, j = (k + 1) % 3, (k + 2) % 3
-        if abs(R[k, k] - 1.0) <= EXACT_TOLERANCE:
+        # row and column k must both be e_k: R[k, k] alone is 1 − ε²/2 for a tilt ε, within the tolerance
+        # up to ε ≈ 4.5e-6 rad, which would be dropped
+        if abs(R[k, k] - 1.0) <= EXACT_TOLERANCE and max(abs(R[k, i]), abs(R[k, j]), abs(R[i, k]),
+                                                         abs(R[j, k])) <= EXACT_TOLERANCE:
             return (k, angle(math.atan2(R[j, i], R[i, i])))
     return None
 
 
 def origins(robot: Robot) -> Origins:
-    """The origins of ``robot``'s joints: its expression's constants when it was read from one and they
-    still give its joints' origins (to 1e-9), else the numbers of ``joint.T_parent_joint``."""
+    """The origins of ``robot``'s joints: its expression's constants when it was read from one, they
+    still give its joints' origins (to 1e-9) and none is named as a joint symbol, else the numbers of
+    ``joint.T_parent_joint``."""
     src = robot.source_expression
     if src is not None:
         found = _expression_origins(robot, src)
@@ -170,6 +174,9 @@ def origins(robot: Robot) -> Origins:
 
 
 def _expression_origins(robot: Robot, src: Any) -> Origins | None:
+    taken = {n for j in robot.joints for n in coordinate_names(j)}
+    if any(name in taken or "theta" + name[1:] in taken and name.startswith("θ") for name, _ in src.params):
+        return None  # a constant named theta1 (or θ1, printed alike) beside the joint θ1: one symbol for two
     symbols = {name: parameter_symbol(name) for name, _ in src.params}
     values = tuple((symbols[name], number(v)) for name, v in src.params)
     groups: list[list[Any]] = [[]]
