@@ -34,8 +34,9 @@ def every_joint_type() -> list[Any]:
     formula that grows fast): a floating base under a tilted origin; planar joints of a tilted normal and of
     −z; revolute and prismatic joints about general axes, continuous about −y, prismatic along −x, a fixed
     general origin, and mimic joints with multipliers and offsets."""
-    from kinetree.joints import Joint, JointType as J, Mimic
+    from kinetree.joints import Joint, JointType as J
     from kinetree.model import Robot
+    from tests.engine.test_generated import _robot_general_axes_and_mimic
 
     floating = Robot.from_joints("floating", ["world", "base", "arm"], [
         Joint("float", J.FLOATING, "world", "base", _origin((0.1, 0, 0.2), (0.3, 0.2, 0.1))),
@@ -44,15 +45,10 @@ def every_joint_type() -> list[Any]:
         Joint("plane", J.PLANAR, "base", "cart", _origin((0, 0.1, 0), (0, 0, 0)), axis=(0.2, 0.3, 1.0)),
         Joint("plane_z", J.PLANAR, "cart", "cart2", axis=(0, 0, -1)),
         Joint("r_z", J.REVOLUTE, "cart2", "l1", _origin((0.1, 0.2, 0), (0, 0, 0.4)), axis=(0, 0, 1))])
-    general = Robot.from_joints("general", ["base", "l1", "l2", "l3", "l4", "l5", "l6", "l7"], [
-        Joint("r_gen", J.REVOLUTE, "base", "l1", _origin((0.1, 0.2, 0.3), (1.0, -0.5, 2.0)), axis=(1.0, 2.0, -0.5)),
-        Joint("p_gen", J.PRISMATIC, "l1", "l2", _origin((0, 0, 0.3), (0, np.pi / 2, 0)), axis=(0.0, 1.0, 1.0)),
-        Joint("r_neg", J.CONTINUOUS, "l2", "l3", _origin((0.2, 0, 0), (np.pi / 2, 0, -np.pi / 2)), axis=(0, -1, 0)),
-        Joint("p_x", J.PRISMATIC, "l3", "l4", axis=(-1, 0, 0)),
-        Joint("fix", J.FIXED, "l4", "l5", _origin((0.1, 0.1, 0.1), (0.1, 0.2, 0.3))),
-        Joint("mim", J.REVOLUTE, "l5", "l6", _origin((0, 0, 0.1), (0, 0, np.pi)), axis=(1, 0, 0),
-              mimic=Mimic("r_neg", -1.5, 0.25)),
-        Joint("mim2", J.PRISMATIC, "l3", "l7", axis=(0, 0, 1), mimic=Mimic("p_x", 2.0, -0.1))])
+    # the engine tests' tree without its last mimic (a general axis four joints down: 10 s more of sympy)
+    engine_tree = _robot_general_axes_and_mimic()
+    general = Robot.from_joints("general", [link for link in engine_tree.link_names if link != "l8"],
+                                [j for j in engine_tree.joints if j.name != "mim3"])
     return [floating, planar, general]
 
 
@@ -60,3 +56,10 @@ def every_joint_type() -> list[Any]:
 LECTURE_CHAIN = "Rz(θ1) Tz(−L) Rx(θ2) Ty(L) Ty(θ3) Tz(L + θ4) Ty(L) Ry(θ5) Rz(−θ6) Tz(L) Rz(π/2) Rx(π)"
 SCARA = "Tz(l0) Rz(θ1) Ty(l1) Rz(θ2) Ty(l2) Rz(θ3) Tz(−θ4)"
 PLANAR_3R = "Rz(θ1) Tx(L1) Rz(θ2) Tx(L2) Rz(θ3) Tx(L3)"
+
+
+def rpr_chain() -> Any:
+    """A planar RPR chain with a moved base and a gripper offset (the SE(2) pose and Jacobian tests)."""
+    from kinetree.planar import PlanarChain
+
+    return PlanarChain.from_structure("RPR", [1.0, 0.4, 0.3], base=(0.1, -0.2, 0.3), gripper=0.25)

@@ -17,7 +17,7 @@ from kinetree.robots import BUNDLED
 sympy = pytest.importorskip("sympy")
 from kinetree import symbolic  # noqa: E402
 
-from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type  # noqa: E402
+from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402
 
 TOL = 1e-10
 
@@ -197,7 +197,7 @@ def test_planar_pose_of_a_spatial_path_fails_before_deriving(monkeypatch):
 
 
 def test_planar_chains_in_se2():
-    chain = PlanarChain.from_structure("RPR", [1.0, 0.4, 0.3], base=(0.1, -0.2, 0.3), gripper=0.25)
+    chain = rpr_chain()
     T = symbolic.fk(chain)
     assert T.shape == (3, 3)
     for seed in range(3):

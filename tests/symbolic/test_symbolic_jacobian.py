@@ -18,7 +18,7 @@ sympy = pytest.importorskip("sympy")
 from kinetree import symbolic  # noqa: E402
 
 from tests.conftest import CORPUS, corpus_id  # noqa: E402
-from tests.symbolic._helpers import LECTURE_CHAIN, SCARA, evaluate, every_joint_type  # noqa: E402
+from tests.symbolic._helpers import LECTURE_CHAIN, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402
 
 TOL = 1e-10
 FRAMES = ("world", "local_world_aligned", "local")
@@ -85,7 +85,7 @@ def test_the_local_jacobian_of_the_lecture_arm_is_compact():
 
 
 def test_planar_chains():
-    chain = PlanarChain.from_structure("RPR", [1.0, 0.4, 0.3], base=(0.1, -0.2, 0.3), gripper=0.25)
+    chain = rpr_chain()
     J = symbolic.jacobian(chain)
     assert J.shape == (3, 3)
     for seed in range(3):

@@ -11,20 +11,21 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import reduce
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from kinetree._errors import require
 from kinetree.io._expression_parse import is_joint_variable
 from kinetree.joints import Joint, JointType, planar_basis
+from kinetree.joints._types import aligned_axis
 from kinetree.model import Robot
 from kinetree.symbolic._numbers import EXACT_TOLERANCE, angle, exact, from_formula, number, parameter_symbol, transform
 from kinetree.symbolic._simplify import Simplifier
 
 sympy = require("symbolic kinematics", "sympy", extra="symbolic")
 
-__all__ = ["Origins", "PathPoses", "aligned_axis", "coordinate_names", "joint_symbols", "joint_values", "motion",
+__all__ = ["Origins", "PathPoses", "coordinate_names", "joint_symbols", "joint_values", "motion",
            "origins", "path_poses", "rotation"]
 
 _PLANAR_NAMES = ("u", "v", "theta")
@@ -68,12 +69,6 @@ def joint_values(robot: Robot) -> list[tuple[Any, ...]]:
         else:
             out.append((number(c.multiplier) * q[c.start] + number(c.offset),))
     return out
-
-
-def aligned_axis(axis: Sequence[float]) -> tuple[int, float] | None:
-    """``(k, ±1.0)`` for a unit axis exactly along ±e_k (joints normalise theirs once, exactly), else None."""
-    hits = [k for k in range(3) if axis[k] != 0]
-    return (hits[0], 1.0 if axis[hits[0]] > 0 else -1.0) if len(hits) == 1 else None
 
 
 def rotation(axis: tuple[float, float, float], angle: Any) -> Any:

@@ -82,15 +82,16 @@ _DUPLICATE = frozenset((TreeProblemKind.DUPLICATE_JOINT, TreeProblemKind.DUPLICA
 
 
 def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line: int,
-               report: Report, *, unnamed_links: int = 0) -> None:
-    """Report every problem ``tree_topology`` finds, at the line of the element it names (by its kind).
+               report: Report, *, unnamed_links: int = 0) -> str | None:
+    """Report every problem ``tree_topology`` finds, at the line of the element it names (by its kind); the
+    root link of the tree, or None when there is none.
 
     Links without a name (already reported) are left out of the tree.
     """
-    _, problems = tree_topology([link.name for link in links],
-                                [(r.joint.name, r.joint.parent, r.joint.child) for r in reads])
+    topology, problems = tree_topology([link.name for link in links],
+                                       [(r.joint.name, r.joint.parent, r.joint.child) for r in reads])
     if not problems:
-        return
+        return None if topology is None else topology.root
     link_lines: dict[str, list[int]] = defaultdict(list)
     for link in links:
         link_lines[link.name].append(link.line)
@@ -123,6 +124,7 @@ def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line
             line = robot_line
         report.error(line, problem.message)
 
+    return None
 
 def check_mimics(joints: list[UrdfJoint], report: Report) -> list[UrdfJoint]:
     """Report mimics of unknown or non-mimicable joints (repairable: the mimic is removed) and loops.

@@ -213,12 +213,6 @@ def _parse(data: bytes, report: Report, encoding: str | None, meshes: MeshCheck 
     return robot
 
 
-def _root(links, joints) -> str:  # noqa: ANN001
-    """The root link of a valid tree: the one link that is no joint's child."""
-    children = {j.child for j in joints}
-    return next(link.name for link in links if link.name not in children)
-
-
 def _read_robot(root, report: Report, meshes: MeshCheck | None = None) -> UrdfRobot | None:
     name = report.name(root, "name", "<robot>")
     version = root.get("version", "1.0")
@@ -253,10 +247,10 @@ def _read_robot(root, report: Report, meshes: MeshCheck | None = None) -> UrdfRo
                 materials.append(material)
         elif type(tag) is str:
             extras.append(extra(child))
-    check_tree(links, reads, root.sourceline or 0, report, unnamed_links=unnamed_links)
+    tree_root = check_tree(links, reads, root.sourceline or 0, report, unnamed_links=unnamed_links)
     joints = check_mimics([read.joint for read in reads], report)
-    if not report.has_errors:  # a valid tree with valid mimics: is it representable?
-        check_reach(joints, _root(links, joints), report)
+    if tree_root is not None and not report.has_errors:  # a valid tree, valid mimics: representable?
+        check_reach(joints, tree_root, report)
     resolved, links = resolve_materials(materials, links, report)
     if meshes is not None:  # check_urdf only: reading never looks at mesh files
         check_meshes(links, meshes, report)
