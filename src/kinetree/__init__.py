@@ -41,7 +41,7 @@ __all__ = [
 
 _LAZY = {
     "load": "kinetree._load",
-    "compile": "kinetree.engine._engine",
+    "compile": "kinetree.engine._compiled",
     "Robot": "kinetree.model",
     "Joint": "kinetree.joints",
     "JointType": "kinetree.joints",
@@ -50,7 +50,7 @@ _LAZY = {
 
 if TYPE_CHECKING:
     from kinetree._load import load
-    from kinetree.engine._engine import compile
+    from kinetree.engine._compiled import compile
     from kinetree.joints import Joint, JointType
     from kinetree.model import Robot
     from kinetree.viewer import view

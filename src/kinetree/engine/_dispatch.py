@@ -1,6 +1,7 @@
-"""``Robot.fk``'s one rule: with numba installed, ``method="auto"`` runs the compiled kernels for every
-call; without it, the numpy reference. Nothing else (batch size, earlier calls, import order, the disk
-cache) decides which code runs, so the same arguments give the same bits in any process state.
+"""``Robot.fk``'s one rule: ``method="auto"`` runs the native core for every call when it is built (as
+``pip install`` builds it), else the numpy reference (after one warning saying why). Nothing else (batch
+size, earlier calls, import order) decides which code runs, so the same arguments give the same bits in
+any process state.
 
 The engines ``Robot.fk`` uses are kept here, per robot and link, for as long as the robot lives: an
 engine is a pure function of the robot's array form, so keeping it changes no result, only the time a
@@ -10,22 +11,23 @@ call takes. A loop that wants to hold its own engine calls ``kinetree.compile``.
 from __future__ import annotations
 
 import enum
-import warnings
 import weakref
 from typing import Any
 
 import numpy as np
 
-from kinetree._errors import ConfigurationError, MissingDependencyError
-from kinetree.engine._engine import Engine, _require_numba, compiled_kernels, numba_available
-from kinetree.engine._reference import check_out, reference_fk
+from kinetree._errors import ConfigurationError
+from kinetree.engine._compiled import Engine
+from kinetree.engine._native import native, require_native
+from kinetree.engine._reference import reference_fk
+from kinetree.engine._validate import check_out
 
 __all__ = ["FKMethod", "default_engine", "forward_kinematics", "use_compiled"]
 
 
 class FKMethod(enum.Enum):
-    """Which FK code runs: ``AUTO`` (compiled when numba is installed, else the reference),
-    ``REFERENCE`` (the exact numpy pass) or ``FAST`` (the compiled kernels; needs numba)."""
+    """Which FK code runs: ``AUTO`` (the native core when it is built, else the reference),
+    ``REFERENCE`` (the exact numpy pass) or ``FAST`` (the native core; an error without it)."""
 
     AUTO = "auto"
     REFERENCE = "reference"
@@ -89,7 +91,7 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.n
     """Base-frame poses: ``q (*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
     ``(*batch, 4, 4)`` for one ``link``; ``out=`` (a writeable, C-contiguous float64 array of the result's
     shape) is filled and returned. ``method`` (:class:`FKMethod` or its name): "auto" runs the compiled
-    kernels when numba is installed, else the numpy reference; "reference"; "fast" (compiled, needs numba).
+    native core (the numpy reference when it is not built, after one warning); "reference"; "fast" (native).
     The rule and the paths: docs/conventions.md, "FK paths and the compiled engine". This function is
     ``Robot.fk``."""
     if (_COMPILED if method is _AUTO and _COMPILED is not None else use_compiled(method)):
@@ -106,32 +108,24 @@ def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.n
     return out
 
 
-_COMPILED: bool | None = None  # "auto" runs compiled code: numba is installed (decided on first use)
+_COMPILED: bool | None = None  # "auto" runs compiled code: the native core loads (decided on first use)
 
 
 def use_compiled(method: FKMethod | str) -> bool:
-    """Whether ``method`` runs the compiled kernels (the same rule as ``Robot.fk``); "fast" without numba
-    is the error naming the extra."""
+    """Whether ``method`` runs the compiled kernels (the same rule as ``Robot.fk``); "fast" without the
+    native core is the error saying why it is missing."""
     if method is not _AUTO:
         method = FKMethod.parse(method)
     if method is _AUTO:
         return bool(_COMPILED or (_COMPILED is None and _decide()))
     if method is _FAST:
-        _require_numba("method='fast'")
+        require_native("method='fast'")
         return True
     return False
 
 
 def _decide() -> bool:
-    """numba installed, and importable: a numba that cannot be imported (e.g. one older than the
-    installed numpy) leaves ``auto`` on the reference, with a warning saying why."""
+    """The native core loads (else ``auto`` stays on the reference; :func:`native` warned once why)."""
     global _COMPILED
-    compiled = numba_available()
-    if compiled:
-        try:
-            compiled_kernels()
-        except MissingDependencyError as e:
-            warnings.warn(f"{e}; robot.fk runs the numpy reference", RuntimeWarning, stacklevel=3)
-            compiled = False
-    _COMPILED = compiled
-    return compiled
+    _COMPILED = native() is not None
+    return _COMPILED

@@ -23,7 +23,8 @@ import enum
 from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._dispatch import FKMethod, default_engine, parse_choice, use_compiled
-from kinetree.engine._reference import check_configuration, check_out, reference_fk
+from kinetree.engine._reference import reference_fk
+from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
 
 __all__ = ["JacobianFrame", "jacobian", "spatial_jacobian", "velocity_columns"]

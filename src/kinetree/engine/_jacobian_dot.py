@@ -18,7 +18,8 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._jacobian import JacobianFrame, _joint_twists, _skew, check_point
-from kinetree.engine._reference import check_configuration, check_out, reference_fk
+from kinetree.engine._reference import reference_fk
+from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
 
 __all__ = ["jacobian_derivative"]

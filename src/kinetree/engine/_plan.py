@@ -5,20 +5,27 @@ M(v)``, with ``O`` the joint origin (3×4 affine) and ``M`` the joint motion, ``
 + offset`` (mimic resolved). Specialised at build time: an origin whose rotation is a signed permutation
 (within 1e-14 of one, e.g. URDF rpy ±π/2) is applied by moving columns; an axis along ±x, ±y, ±z touches
 two columns (revolute) or one (prismatic); for a single link, fixed joints are folded into the next
-origin. Built from :class:`~kinetree.engine.KinematicArrays` only; numpy only (never imports numba).
+origin. A pose is kept in a slot only while a later step still reads it (a chain needs two, a tree
+about as many as it branches). Built from :class:`~kinetree.engine.KinematicArrays` only; the native
+core receives the records as they are (``src/native/plan.hpp`` has the same layout, checked on load).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
 import numpy as np
 
 from kinetree.engine._arrays import KinematicArrays
+from kinetree.engine._constants import Motion
 from kinetree.joints import MotionKind
 
-__all__ = ["STEP", "plan_steps"]
+__all__ = ["Plan", "STEP", "build_plan"]
 
-#: step motion codes (field ``motion``): the joint's MotionKind, split by whether its axis is aligned
-FIXED, REV_ALIGNED, REV_GENERAL, PRISM_ALIGNED, PRISM_GENERAL, PLANAR, FLOATING = range(7)
+FIXED, REV_ALIGNED, REV_GENERAL = Motion.FIXED, Motion.REV_ALIGNED, Motion.REV_GENERAL
+PRISM_ALIGNED, PRISM_GENERAL, PLANAR, FLOATING = Motion.PRISM_ALIGNED, Motion.PRISM_GENERAL, Motion.PLANAR, Motion.FLOATING
 
 #: one step of a plan
 STEP = np.dtype([
@@ -45,30 +52,85 @@ SNAP = 1e-14
 _MOTION = {MotionKind.FIXED: FIXED, MotionKind.PLANAR: PLANAR, MotionKind.FLOATING: FLOATING}
 
 
-def plan_steps(arrays: KinematicArrays, target: int | tuple[int, ...] | None) -> tuple[np.ndarray, int, int]:
-    """``(steps, n_slots, root_pos)``: the steps computing ``target`` and the output position of the
-    root's identity (−1: none). ``target`` None: every link (slot and output = link index); a link
-    index: its root path, fixed joints folded, slots ping-ponging 0/1, output 0; a tuple of link
-    indices: the joints on their root paths (slot = link index), output k for ``target[k]``."""
-    if target is None:
-        rows = [_joint_row(arrays, i) for i in range(arrays.n_joints)]
-        for i, r in enumerate(rows):
-            parent = int(arrays.parent_indices[i])
-            r["parent"], r["child"], r["out_index"] = (parent if parent > 0 else -1), i + 1, i + 1
-        return _pack(rows), arrays.n_links, 0
-    if isinstance(target, tuple):
-        wanted = {link: k for k, link in enumerate(target)}
-        rows = []
-        for i in sorted({j for link in target for j in arrays.path_to(link)}):
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """The steps that compute one target of a robot, and how their poses are kept and written."""
+
+    #: ``(n_steps,)`` :data:`STEP` records, read-only
+    steps: np.ndarray
+    #: poses kept at once (slots)
+    n_slots: int
+    #: output position of the root's identity (−1: none)
+    root_pos: int
+    #: poses written per configuration (1 for one link)
+    n_out: int
+    nq: int
+    nv: int
+
+    def __post_init__(self) -> None:
+        self.steps.setflags(write=False)
+
+    def __reduce__(self) -> tuple:
+        return (Plan, (self.steps, self.n_slots, self.root_pos, self.n_out, self.nq, self.nv))
+
+    @cached_property
+    def native(self) -> Any:
+        """The plan as the native core holds it (built on first use; ``NativeCoreMissing`` without it)."""
+        from kinetree.engine._native import require_native
+
+        return require_native("compiled kinematics (kinetree.compile)").Plan(
+            self.steps.view(np.uint8), self.n_slots, self.root_pos, self.n_out, self.nq, self.nv)
+
+
+def build_plan(arrays: KinematicArrays, target: int | tuple[int, ...] | None) -> Plan:
+    """The plan of ``target``: None, every link (output = link index, the root's identity at 0); a link
+    index, its root path with fixed joints folded (slots ping-ponging 0/1, output 0); a tuple of link
+    indices, the joints on their root paths (output k for ``target[k]``)."""
+    steps, n_slots, root_pos = _steps(arrays, target)
+    n_out = arrays.n_links if target is None else len(target) if isinstance(target, tuple) else 1
+    return Plan(steps, n_slots, root_pos, n_out, arrays.nq, arrays.nv)
+
+
+def _assign_slots(rows: list[np.ndarray], parents: list[int], children: list[int]) -> int:
+    """Slots for the rows' poses (link ``children[k]`` from link ``parents[k]``, 0: the root): a pose's
+    slot is freed after the last step that reads it, and a step never writes its parent's slot."""
+    last_read = {p: k for k, p in enumerate(parents) if p > 0}
+    slot_of: dict[int, int] = {}
+    free: list[int] = []
+    n_slots = 0
+    for k, (p, c) in enumerate(zip(parents, children)):
+        if free:
+            slot = free.pop()
+        else:
+            slot, n_slots = n_slots, n_slots + 1
+        rows[k]["parent"] = slot_of[p] if p > 0 else -1
+        rows[k]["child"] = slot_of[c] = slot
+        if p > 0 and last_read[p] == k:
+            free.append(slot_of.pop(p))
+        if c not in last_read:  # nothing reads it: only its output
+            free.append(slot_of.pop(c))
+    return max(n_slots, 1)
+
+
+def _steps(arrays: KinematicArrays, target: int | tuple[int, ...] | None) -> tuple[np.ndarray, int, int]:
+    if target is None or isinstance(target, tuple):
+        wanted = ({i: i for i in range(arrays.n_links)} if target is None else
+                  {link: k for k, link in enumerate(target)})
+        joints = (range(arrays.n_joints) if target is None else
+                  sorted({j for link in target for j in arrays.path_to(link)}))
+        rows, parents, children = [], [], []
+        for i in joints:
             r = _joint_row(arrays, i)
-            parent = int(arrays.parent_indices[i])
-            r["parent"], r["child"], r["out_index"] = (parent if parent > 0 else -1), i + 1, wanted.get(i + 1, -1)
+            r["out_index"] = wanted.get(i + 1, -1)
             rows.append(r)
+            parents.append(int(arrays.parent_indices[i]))
+            children.append(i + 1)
         if not rows:  # only the root
             r = _fixed_row(np.eye(4))
             r["parent"], r["child"], r["out_index"] = -1, 0, -1
-            rows.append(r)
-        return _pack(rows), arrays.n_links, wanted.get(0, -1)
+            return _pack([r]), 1, wanted.get(0, -1)
+        n_slots = _assign_slots(rows, parents, children)
+        return _pack(rows), n_slots, wanted.get(0, -1)
     rows, pending = [], None  # pending: accumulated fixed origin (4×4)
     for j in arrays.path_to(target):
         T = arrays.T_parent_joint[j]

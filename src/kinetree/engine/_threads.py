@@ -1,6 +1,6 @@
 """Batches on several threads without collapsing on a busy machine.
 
-numba's ``parallel=True`` (OpenMP, TBB or its workqueue) splits a batch statically and its threads
+A parallel-for (OpenMP, TBB, numba's ``parallel=True``) splits a batch statically and its threads
 spin-wait at the end: when other processes keep every core busy, one descheduled thread holds up the
 whole call for a time slice. Here every thread working on a batch (the caller's included) runs ONE
 compiled call that claims chunks of the batch one at a time from a shared counter (an atomic add), with
@@ -21,8 +21,12 @@ from typing import Any, Callable
 
 import numpy as np
 
+from kinetree.engine._constants import StateSlot
+
 __all__ = ["available_cores", "idle_cores", "run_claimed"]
 
+DONE, N_CHUNKS, ERRORS = StateSlot.DONE, StateSlot.N_CHUNKS, StateSlot.ERRORS
+DONE, N_CHUNKS, ERRORS = StateSlot.DONE, StateSlot.N_CHUNKS, StateSlot.ERRORS
 _POOL: list[ThreadPoolExecutor] = []
 _POOL_LOCK = threading.Lock()
 
@@ -69,8 +73,8 @@ def _pool() -> ThreadPoolExecutor:
 class _Batch:
     """One batch's helpers: each runs ``claim(state)`` once; the last to finish wakes the caller."""
 
-    def __init__(self, claim: Callable[[np.ndarray], int], state: np.ndarray, kernels: Any) -> None:
-        self.claim, self.state, self.kernels = claim, state, kernels
+    def __init__(self, claim: Callable[[np.ndarray], int], state: np.ndarray, atomic_load: Any) -> None:
+        self.claim, self.state, self.atomic_load = claim, state, atomic_load
         self.finished = threading.Event()
         self.error: BaseException | None = None
 
@@ -80,28 +84,30 @@ class _Batch:
         except BaseException as e:  # noqa: BLE001 - handed to the caller, raised there
             self.error = e
         finally:
-            k = self.kernels
-            if k.atomic_load(self.state, k.DONE) >= self.state[k.N_CHUNKS] or self.error is not None:
+            if self.atomic_load(self.state, DONE) >= self.state[N_CHUNKS] or self.error is not None:
                 self.finished.set()
 
 
-def run_claimed(claim: Callable[[np.ndarray], int], n_chunks: int, threads: int, kernels: Any) -> int:
-    """Run ``claim(state)`` (a GIL-free compiled loop over chunks claimed from ``state``; see
-    :func:`kinetree.engine._kernels.fk_claim`) on up to ``threads`` threads, the caller's included, until
-    all ``n_chunks`` are done; the OR of the chunks' error codes."""
-    state = np.zeros(4, dtype=np.int64)
-    state[kernels.N_CHUNKS] = n_chunks
+def run_claimed(claim: Callable[[np.ndarray], int], n_chunks: int, threads: int) -> int:
+    """Run ``claim(state)`` (a GIL-free native loop over chunks claimed from ``state``, e.g. a plan's
+    ``fk_claim``) on up to ``threads`` threads, the caller's included, until all ``n_chunks`` are done;
+    the OR of the chunks' error codes."""
+    from kinetree.engine._native import require_native
+
+    atomic_load = require_native("compiled kinematics").atomic_load
+    state = np.zeros(StateSlot.SIZE, dtype=np.int64)
+    state[N_CHUNKS] = n_chunks
     if threads <= 1 or n_chunks <= 1:
         claim(state)
-        return int(state[kernels.ERRORS])
-    batch = _Batch(claim, state, kernels)
+        return int(state[ERRORS])
+    batch = _Batch(claim, state, atomic_load)
     pool = _pool()
     for _ in range(min(threads, n_chunks) - 1):
         pool.submit(batch.work)
     claim(state)
-    while kernels.atomic_load(state, kernels.DONE) < n_chunks and batch.error is None:
+    while atomic_load(state, DONE) < n_chunks and batch.error is None:
         batch.finished.wait()  # a helper still computes a chunk it claimed; it sets the event when done
         batch.finished.clear()
     if batch.error is not None:
         raise batch.error
-    return int(kernels.atomic_load(state, kernels.ERRORS))
+    return int(atomic_load(state, ERRORS))

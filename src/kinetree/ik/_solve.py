@@ -1,20 +1,23 @@
 """``kinetree.ik.solve``: which configuration puts a link at a pose, for any robot, batched over targets.
 
-The problem is set up here (the link's path and its velocity columns, bounds, seeds, the targets
-checked); the iterations run in :mod:`kinetree.ik._kernels` (numba, every target and its seeds in
-compiled code, on the idle cores). Conventions: docs/conventions.md, "Inverse kinematics".
+The problem is set up here once per :class:`Solver` (the link's path and its velocity columns, bounds,
+seeds) as the native core's problem record; each call checks its targets and hands a work record (the
+targets, the base configuration, the result columns) to the native Levenberg–Marquardt, every target and
+its seeds in native code, on the idle cores (``src/native/ik.cpp``). Conventions: docs/conventions.md,
+"Inverse kinematics".
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._plan import FIXED, FLOATING, PLANAR
+from kinetree.engine._constants import IK_CHUNK, Motion
 from kinetree.joints import JointType
 
 __all__ = ["IKResult", "Solver", "solve"]
@@ -57,12 +60,12 @@ def _columns(steps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The velocity columns that move the link (its path's joints, mimic joints as their leaders),
     each one's q coordinate and, for a floating joint's rotation, its axis (else −1)."""
     found: dict[int, tuple[int, int]] = {}
-    for s in steps[steps["motion"] != FIXED]:
+    for s in steps[steps["motion"] != Motion.FIXED]:
         v, q = int(s["v_start"]), int(s["q_start"])
-        if s["motion"] == FLOATING:
+        if s["motion"] == Motion.FLOATING:
             for k in range(3):
                 found[v + k], found[v + 3 + k] = (q + k, -1), (q + 3, k)
-        elif s["motion"] == PLANAR:
+        elif s["motion"] == Motion.PLANAR:
             for k in range(3):
                 found[v + k] = (q + k, -1)
         else:
@@ -110,9 +113,9 @@ def _targets(target: Any, position_only: bool) -> tuple[np.ndarray, tuple[int, .
                                      "(a position (*batch, 3) needs position_only=True)")
         batch, T = t.shape[:-2], t
     T = np.ascontiguousarray(T.reshape((-1, 4, 4)), dtype=np.float64)
-    from kinetree.ik._kernels import first_not_rigid
+    from kinetree.engine._native import require_native
 
-    k = first_not_rigid(T, RIGID_TOL, not position_only)  # (compiled: a single target costs a µs, not 30)
+    k = require_native("kinetree.ik").first_not_rigid(T, RIGID_TOL, not position_only)  # (a µs, not 30)
     if k >= 0:
         i = list(np.unravel_index(k, batch)) if batch else ""
         if not np.isfinite(T[k]).all():
@@ -194,88 +197,124 @@ def _setup(robot: Any, lo: np.ndarray, hi: np.ndarray, moving: np.ndarray) -> di
             "quaternions": quats, "lo": lo, "hi": hi, "neutral": robot.neutral_configuration()}
 
 
+@dataclass(frozen=True, eq=False)
 class Solver:
-    """The IK of one robot's link, set up once (the link's path and its columns, the bounds, the options)
-    and compiled on first use: ``Solver(robot, link, …).solve(target, q0=None, rng=None)``. Immutable and
-    picklable; a result depends only on the solver and the call's arguments. See :func:`solve`."""
+    """The IK of one robot's link, set up once (the link's path and its columns, the bounds, the options):
+    ``Solver(robot, link, …).solve(target, q0=None, rng=None)``. Immutable and picklable; a result depends
+    only on the solver and the call's arguments. See :func:`solve`."""
 
-    def __init__(self, robot: Any, link: str, *, seeds: int = DEFAULT_SEEDS, position_only: bool = False,
-                 weights: Any = None, tol_position: float = 1e-6, tol_rotation: float = 1e-6,
-                 max_iterations: int = 100, threads: int | None = None) -> None:
-        from kinetree.engine._dispatch import default_engine
-        from kinetree.engine._engine import compiled_kernels
+    robot: Any
+    link: str
+    seeds: int = DEFAULT_SEEDS
+    position_only: bool = False
+    weights: Any = None
+    tol_position: float = 1e-6
+    tol_rotation: float = 1e-6
+    max_iterations: int = 100
+    threads: int | None = None
 
-        arrays = robot.arrays
-        arrays.link_index(link)  # (the error listing the links)
-        steps = default_engine(robot, link)._steps  # the link's FK plan, as robot.fk(q, link) runs it
-        cols, qidx, rot = _columns(steps)
-        if not len(cols):
-            raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
-                                     f"{robot.root_link!r}: no configuration moves it")
-        for name, value in (("seeds", seeds), ("max_iterations", max_iterations)):
+    def __post_init__(self) -> None:
+        robot, link = self.robot, self.link
+        robot.arrays.link_index(link)  # (the error listing the links)
+        for name in ("seeds", "max_iterations"):
+            value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
                 raise ConfigurationError(f"{name} must be a positive integer, got {value!r}")
-        for name, value in (("tol_position", tol_position), ("tol_rotation", tol_rotation)):
-            if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
+        for name in ("tol_position", "tol_rotation"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not (isinstance(value, (int, float, np.floating)) and math.isfinite(value)
+                                               and value > 0):
                 raise ConfigurationError(f"{name} must be a positive number, got {value!r}")
+        threads = self.threads
         if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
             raise ConfigurationError(f"threads must be a positive integer or None (every core), got {threads!r}")
-        lo, hi, wrap = _bounds(robot)
-        moving = np.zeros(robot.nq, dtype=bool)
-        moving[qidx] = True
-        moving[[q + k for q, r in zip(qidx, rot) if r == 0 for k in range(4)]] = True
-        compiled_kernels()  # numba, or the error naming the extra
-        vars(self).update(robot=robot, link=link, seeds=int(seeds), position_only=bool(position_only),
-                          weights=weights, tol_position=float(tol_position), tol_rotation=float(tol_rotation),
-                          max_iterations=int(max_iterations), threads=threads, _steps=steps, _cols=cols, _qidx=qidx,
-                          _rot=rot, _lo=lo, _hi=hi, _wrap=wrap, _moving=moving, _w=_weights(weights, position_only),
-                          _setup=_setup(robot, lo, hi, moving))
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError(f"Solver is immutable: cannot set {name!r}; make another one")
+        if not len(self._columns[0]):
+            raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
+                                     f"{robot.root_link!r}: no configuration moves it")
+        _ = self._problem  # the native core required, the problem record built: now, not at the first solve
 
     def __reduce__(self) -> tuple:
-        return (_rebuild, (self.robot, self.link, dict(seeds=self.seeds, position_only=self.position_only,
-                                                         weights=self.weights, tol_position=self.tol_position,
-                                                         tol_rotation=self.tol_rotation,
-                                                         max_iterations=self.max_iterations, threads=self.threads)))
+        return (Solver, (self.robot, self.link, self.seeds, self.position_only, self.weights, self.tol_position,
+                         self.tol_rotation, self.max_iterations, self.threads))
 
     def __repr__(self) -> str:
         return (f"Solver({self.robot.name!r}, {self.link!r}, seeds={self.seeds}, position_only={self.position_only}, "
                 f"tol=({self.tol_position:g} m, {self.tol_rotation:g} rad), joints moving={int(self._moving.sum())})")
 
+    @cached_property
+    def _plan(self) -> Any:
+        """The link's FK plan, as ``robot.fk(q, link)`` runs it."""
+        from kinetree.engine._dispatch import default_engine
+
+        return default_engine(self.robot, self.link).plan
+
+    @cached_property
+    def _columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return _columns(self._plan.steps)
+
+    @cached_property
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return _bounds(self.robot)
+
+    @cached_property
+    def _moving(self) -> np.ndarray:
+        _, qidx, rot = self._columns
+        moving = np.zeros(self.robot.nq, dtype=bool)
+        moving[qidx] = True
+        moving[[q + k for q, r in zip(qidx, rot) if r == 0 for k in range(4)]] = True
+        return moving
+
+    @cached_property
+    def _setup(self) -> dict:
+        lo, hi, _ = self._bounds
+        return _setup(self.robot, lo, hi, self._moving)
+
+    @cached_property
+    def _problem(self) -> Any:
+        """The native core's problem record (``src/native/ik.hpp``: what every call shares)."""
+        from kinetree.engine._native import require_native
+
+        native = require_native("kinetree.ik")
+        cols, qidx, rot = self._columns
+        if list(cols) != list(self._plan.native.columns):
+            raise AssertionError(f"IK columns {list(cols)} differ from the plan's {list(self._plan.native.columns)}")
+        lo, hi, wrap = self._bounds
+        st = self._setup
+        return native.IKProblem(
+            plan=self._plan.native, qidx=qidx, rot_axis=rot, lo=lo, hi=hi, wrap=wrap,
+            weights=_weights(self.weights, self.position_only), tol_position=float(self.tol_position),
+            tol_rotation=float(self.tol_rotation), max_iterations=int(self.max_iterations), seeds=int(self.seeds),
+            sample_lo=st["sampling"][0], sample_hi=st["sampling"][1], narrow=st["narrow"].astype(np.uint8),
+            moving=st["moving_draw"].astype(np.uint8), quaternions=st["quaternions"])
+
     def solve(self, target: Any, *, q0: Any = None, rng: Any = None) -> IKResult:
         """Configurations for ``target`` (``(*batch, 4, 4)``, or ``(*batch, 3)`` for a position-only solver),
         from ``q0`` then seeds keyed by each target and ``rng``; see :func:`solve`."""
-        from kinetree.engine._engine import compiled_kernels
+        from kinetree.engine._native import require_native
         from kinetree.engine._threads import available_cores, idle_cores, run_claimed
-        from kinetree.ik import _kernels as k
 
-        robot = self.robot
+        robot, nq = self.robot, self.robot.nq
         T, batch = _targets(target, self.position_only)
         B = len(T)
-        st = self._setup
-        seeding = (_base(robot, q0, B, batch, st), st["sampling"][0], st["sampling"][1], st["narrow"],
-                   st["moving_draw"],
-                   st["quaternions"], q0 is not None, _key(rng))
-        q_out = np.empty((B, robot.nq))
-        info = np.zeros((B, 5))
-        args = (q_out, self.seeds, T.reshape(B, 16).view(np.uint64), seeding, self._steps, robot.arrays.nv, T, self._w, self._lo, self._hi, self._wrap, self._cols,
-                self._qidx, self._rot, self.tol_position, self.tol_rotation, self.max_iterations, info)
+        base = _base(robot, q0, B, batch, self._setup)
+        q, converged = np.empty((B, nq)), np.zeros(B, dtype=np.uint8)
+        position_error, rotation_error = np.empty(B), np.empty(B)
+        iterations, seed = np.zeros(B, dtype=np.int64), np.zeros(B, dtype=np.int64)
+        work = require_native("kinetree.ik").IKBatch(
+            targets=T, base=np.ascontiguousarray(base, dtype=np.float64), q=q, converged=converged,
+            position_error=position_error, rotation_error=rotation_error, iterations=iterations, seed=seed,
+            first=q0 is not None, key=int(_key(rng)))
+        problem = self._problem
         if B:
-            n_chunks = (B + k.CHUNK - 1) // k.CHUNK
+            n_chunks = (B + IK_CHUNK - 1) // IK_CHUNK
             if n_chunks == 1:
-                k.ik_range(*args, 0, 1)
+                problem.solve_range(work, 0, 1)
             else:
                 n_threads = idle_cores(self.threads or available_cores())
-                run_claimed(lambda state: k.ik_claim(*args, state), n_chunks, n_threads, compiled_kernels()[0])
-        return IKResult(q_out.reshape(batch + (robot.nq,)), info[:, 0].astype(bool).reshape(batch),
-                        info[:, 1].reshape(batch), info[:, 2].reshape(batch),
-                        info[:, 3].astype(np.int64).reshape(batch), info[:, 4].astype(np.int64).reshape(batch))
-
-
-def _rebuild(robot: Any, link: str, options: dict) -> Solver:
-    return Solver(robot, link, **options)
+                run_claimed(lambda state: problem.solve_claim(work, state), n_chunks, n_threads)
+        return IKResult(q.reshape(batch + (nq,)), converged.astype(bool).reshape(batch),
+                        position_error.reshape(batch), rotation_error.reshape(batch), iterations.reshape(batch),
+                        seed.reshape(batch))
 
 
 def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = DEFAULT_SEEDS, rng: Any = None,
@@ -290,7 +329,7 @@ def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = DE
     draw), so its result depends on nothing else — not the other targets of the batch, nor the threads: position error ≤
     ``tol_position`` (m) and rotation error ≤ ``tol_rotation`` (rad). Only the joints on the path to
     ``link`` move; the others keep ``q0`` (or the neutral configuration). ``weights``: 6 (x y z, rx ry rz)
-    or 2 (position, rotation) non-negative weights of the error. Needs numba (``kinetree[fast]``). In a
+    or 2 (position, rotation) non-negative weights of the error. Runs in the native core. In a
     loop over targets, make a :class:`Solver` once and call its ``solve``.
     """
     return Solver(robot, link, seeds=seeds, position_only=position_only, weights=weights, tol_position=tol_position,

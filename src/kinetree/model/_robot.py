@@ -13,7 +13,7 @@ import numpy as np
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
 from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jacobian_derivative, jacobian_metrics,
                              singular)
-from kinetree.engine._reference import check_configuration
+from kinetree.engine._validate import check_configuration
 from kinetree.joints import Joint, JointType
 from kinetree.model._reach import reach_problems, resolve_mimics, spans
 from kinetree.model._structure import mimic_type_problems, structure_problems

@@ -1,0 +1,34 @@
+# kinetree's native core (src/native), built by `pip install .` through scikit-build-core and nanobind.
+cmake_minimum_required(VERSION 3.15...3.31)
+project(kinetree LANGUAGES NONE)
+
+include(CheckLanguage)
+check_language(CXX)
+if(NOT CMAKE_CXX_COMPILER)
+  message(FATAL_ERROR "kinetree needs a C++17 compiler to build its native core: install one (Debian/Ubuntu: "
+                      "apt install g++; Fedora: dnf install gcc-c++; macOS: xcode-select --install; Windows: "
+                      "Visual Studio Build Tools with C++) and run pip install again")
+endif()
+enable_language(CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+find_package(nanobind CONFIG REQUIRED)
+
+nanobind_add_module(_native NB_STATIC
+  src/native/module.cpp src/native/kernels.cpp src/native/ik.cpp)
+# Results must not depend on the lane, the chunk or the machine's vector width: no contraction into FMA, no
+# reassociation (IEEE arithmetic as written).
+if(MSVC)
+  target_compile_options(_native PRIVATE /fp:precise /O2)
+else()
+  target_compile_options(_native PRIVATE -O3 -ffp-contract=off -fno-math-errno)
+endif()
+install(TARGETS _native LIBRARY DESTINATION kinetree)

@@ -1,0 +1,64 @@
+// The batched and one-configuration entry points over run_chunk: FK into (B, n_out, 4, 4), Jacobians
+// into (B, 6, nv), chunks of a batch either as a range or claimed one at a time from a shared state by
+// every thread that works on the batch (an atomic add; nobody spins, see kinetree.engine._threads).
+#pragma once
+#include <algorithm>
+#include <cstdint>
+
+#include "chunk.hpp"
+#include "constants.hpp"
+#include "plan.hpp"
+
+namespace kt {
+
+inline int64_t atomic_fetch_add(int64_t* p, int64_t v) {
+#if defined(_MSC_VER)
+    return _InterlockedExchangeAdd64(reinterpret_cast<volatile long long*>(p), v);
+#else
+    return __atomic_fetch_add(p, v, __ATOMIC_SEQ_CST);
+#endif
+}
+
+inline int64_t atomic_fetch_or(int64_t* p, int64_t v) {
+#if defined(_MSC_VER)
+    return _InterlockedOr64(reinterpret_cast<volatile long long*>(p), v);
+#else
+    return __atomic_fetch_or(p, v, __ATOMIC_SEQ_CST);
+#endif
+}
+
+inline int64_t atomic_load(int64_t* p) { return atomic_fetch_add(p, 0); }
+
+// The arguments of a batched call, checked by the bindings against the plan before any is read.
+struct Batch {
+    const double* q = nullptr;  // (B, nq)
+    int64_t B = 0;
+    double* out = nullptr;      // FK: (B, n_out, 4, 4); Jacobian: (B, 6, nv)
+    int64_t frame = WORLD;      // Jacobian only
+    const double* points = nullptr;
+    int64_t point_rows = 0;
+    int64_t* errors = nullptr;  // Jacobian only: (B,) each row's error bits
+};
+
+int64_t fk_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1);
+int64_t jacobian_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1);
+
+// Chunks claimed from `state` until none is left; each one's error bits OR-ed into state[ERRORS] before
+// it counts as done.
+template <class Run>
+int64_t claim_chunks(int64_t* state, Run run) {
+    const int64_t n_chunks = state[N_CHUNKS];
+    for (;;) {
+        const int64_t c = atomic_fetch_add(state + NEXT, 1);
+        if (c >= n_chunks) return 0;
+        const int64_t err = run(c, c + 1);
+        if (err) atomic_fetch_or(state + ERRORS, err);
+        atomic_fetch_add(state + DONE, 1);
+    }
+}
+
+// The Jacobian of one configuration with its pose: `q (nq,)` contiguous; J (6, n_columns) of the path's
+// columns (Plan::columns) in the scratch `io.jac` afterwards, the link pose in slot steps.back().child.
+int64_t jacobian_scratch(const Plan& p, ChunkIO& io, const double* q, int64_t frame, const double* point);
+
+}  // namespace kt
