@@ -358,7 +358,7 @@ KT_INLINE int64_t run_chunk(const Plan& p, const ChunkIO& io) {
     for (const Step& s : p.steps) {
         apply_origin(io, s);
         double* A = io.st + s.child * 12 * w;
-        const int64_t ci = s.v_start >= 0 ? p.column_of[static_cast<size_t>(s.v_start)] : -1;
+        const int64_t ci = (Jac && s.motion != FIXED) ? p.column_of[static_cast<size_t>(s.v_start)] : -1;
         if (Jac && s.motion == PLANAR) {  // u e1 + v e2 along the joint frame
             add_translation(io, nc, ci, A, 1.0, s.e1);
             add_translation(io, nc, ci + 1, A, 1.0, s.e2);
