@@ -27,7 +27,6 @@ def test_quick_start_is_two_commands():
 @pytest.mark.parametrize("n", [150_000, 100_000, 1])
 def test_out_chunk_loop_fills_every_configuration(n):
     """The preallocated ``out=`` loop: 150,000 configurations are a chunk of 100,000 and one of 50,000."""
-    pytest.importorskip("numba")
     (snippet,) = [b for b in _blocks("python") if "out[: len(qs)]" in b]
     robot = kinetree.load("planar_3r")
     q = robot.random_configuration(np.random.default_rng(3), (n,))

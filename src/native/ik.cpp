@@ -305,7 +305,7 @@ void ik_targets(const IKProblem& p, const IKBatch& batch, int64_t b0, int64_t b1
     Work wk(p);
     const int64_t nq = p.plan.nq;
     std::vector<double> q(static_cast<size_t>(nq));
-    for (int64_t b = b0; b < std::min(b1, batch.B); ++b) {
+    for (int64_t b = std::max<int64_t>(b0, 0); b < std::min(b1, batch.B); ++b) {
         const double* tgt = batch.targets + b * 16;
         double best = std::numeric_limits<double>::infinity();
         int64_t total = 0;

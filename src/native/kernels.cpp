@@ -39,7 +39,7 @@ int64_t fk_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
     io.q = b.q, io.w = w, io.out = b.out;
     bind_scratch(p, io, thread_scratch().get(scratch_size(p, w, false)), w);
     int64_t err = OK;
-    for (int64_t c = c0; c < c1; ++c) {
+    for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {  // (chunks outside the batch: none)
         io.b0 = c * FK_CHUNK;
         io.n = std::min<int64_t>(FK_CHUNK, b.B - io.b0);
         if (io.n <= 0) break;
@@ -54,7 +54,7 @@ int64_t jacobian_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
     io.q = b.q, io.w = w, io.frame = b.frame, io.points = b.points, io.point_rows = b.point_rows;
     bind_scratch(p, io, thread_scratch().get(scratch_size(p, w, true)), w);
     int64_t err = OK;
-    for (int64_t c = c0; c < c1; ++c) {
+    for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {
         io.b0 = c * JACOBIAN_CHUNK;
         io.n = std::min<int64_t>(JACOBIAN_CHUNK, b.B - io.b0);
         if (io.n <= 0) break;

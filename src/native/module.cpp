@@ -1,7 +1,8 @@
 // kinetree._native: the compiled core (FK, Jacobians, IK) as nanobind bindings. Every array is checked
-// here, against the plan, before native code reads it: dtype, dimensions and layout by nanobind's
-// casters (a mismatch is a TypeError), shapes by the checks below (a mismatch returns BAD_SHAPE and
-// nothing is read or written). The long-running entry points release the GIL.
+// here, against the plan, before native code reads it: dtype, dimensions, layout and writeability by
+// nanobind's casters (a mismatch is a TypeError; every array argument is noconvert, so an output is
+// never a silent temporary copy), shapes by the checks below (a mismatch returns BAD_SHAPE or raises,
+// and nothing is read or written). The long-running entry points release the GIL.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/vector.h>
@@ -246,35 +247,35 @@ NB_MODULE(_native, m) {
         .def("__init__",
              [](kt::Plan* self, const Bytes& steps, int64_t n_slots, int64_t root_pos, int64_t n_out, int64_t nq,
                 int64_t nv) { new (self) kt::Plan(*make_plan(steps, n_slots, root_pos, n_out, nq, nv)); },
-             "steps"_a, "n_slots"_a, "root_pos"_a, "n_out"_a, "nq"_a, "nv"_a)
+             "steps"_a.noconvert(), "n_slots"_a, "root_pos"_a, "n_out"_a, "nq"_a, "nv"_a)
         .def_prop_ro("n_steps", [](const kt::Plan& p) { return p.steps.size(); })
         .def_prop_ro("n_out", [](const kt::Plan& p) { return p.n_out; })
         .def_prop_ro("chain", [](const kt::Plan& p) { return p.chain; })
         .def_prop_ro("columns", [](const kt::Plan& p) { return p.columns; })
-        .def("fk_one", &fk_one, "q"_a, "out"_a, "One configuration q (nq,) into out (n_out, 4, 4) or (4, 4).")
-        .def("fk_range", &fk_range, "q"_a, "out"_a, "c0"_a, "c1"_a, nb::call_guard<nb::gil_scoped_release>(),
+        .def("fk_one", &fk_one, "q"_a.noconvert(), "out"_a.noconvert(), "One configuration q (nq,) into out (n_out, 4, 4) or (4, 4).")
+        .def("fk_range", &fk_range, "q"_a.noconvert(), "out"_a.noconvert(), "c0"_a, "c1"_a, nb::call_guard<nb::gil_scoped_release>(),
              "Chunks c0 … c1 − 1 of q (B, nq) into out (B, n_out, 4, 4); the OR of their error bits.")
-        .def("fk_claim", &fk_claim, "q"_a, "out"_a, "state"_a, nb::call_guard<nb::gil_scoped_release>(),
+        .def("fk_claim", &fk_claim, "q"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(), nb::call_guard<nb::gil_scoped_release>(),
              "Chunks of q claimed from the shared state until none is left.")
-        .def("jacobian_one", &jacobian_one, "q"_a, "J"_a, "frame"_a, "point"_a.none(),
+        .def("jacobian_one", &jacobian_one, "q"_a.noconvert(), "J"_a.noconvert(), "frame"_a, "point"_a.none().noconvert(),
              "The Jacobian (6, nv) of one configuration in `frame` at `point` (link frame; None: its origin).")
-        .def("jacobian_range", &jacobian_range, "q"_a, "J"_a, "frame"_a, "points"_a, "errors"_a, "c0"_a, "c1"_a,
+        .def("jacobian_range", &jacobian_range, "q"_a.noconvert(), "J"_a.noconvert(), "frame"_a, "points"_a.noconvert(), "errors"_a.noconvert(), "c0"_a, "c1"_a,
              nb::call_guard<nb::gil_scoped_release>())
-        .def("jacobian_claim", &jacobian_claim, "q"_a, "J"_a, "frame"_a, "points"_a, "errors"_a, "state"_a,
+        .def("jacobian_claim", &jacobian_claim, "q"_a.noconvert(), "J"_a.noconvert(), "frame"_a, "points"_a.noconvert(), "errors"_a.noconvert(), "state"_a.noconvert(),
              nb::call_guard<nb::gil_scoped_release>());
 
     m.def("atomic_load", [](State& state, int64_t i) -> int64_t {
         if (i < 0 || i >= static_cast<int64_t>(state.shape(0))) throw nb::index_error("state slot out of range");
         return kt::atomic_load(state.data() + i);
-    });
+    }, "state"_a.noconvert(), "i"_a);
     m.def("sincos", [](const CVec& x, OutVec& s, OutVec& c) {
         if (s.shape(0) != x.shape(0) || c.shape(0) != x.shape(0)) throw std::invalid_argument("sincos: shapes differ");
         kt::sincos_chunk(x.data(), static_cast<int64_t>(x.shape(0)), s.data(), c.data());
-    }, "x"_a, "s"_a, "c"_a, "s, c = sin(x), cos(x) by the kernels' polynomial (libm beyond BIG_ANGLE).");
+    }, "x"_a.noconvert(), "s"_a.noconvert(), "c"_a.noconvert(), "s, c = sin(x), cos(x) by the kernels' polynomial (libm beyond BIG_ANGLE).");
     m.def("first_not_rigid", [](const Targets& T, double tol, bool rotation) -> int64_t {
         if (T.shape(1) != 4 || T.shape(2) != 4) throw std::invalid_argument("first_not_rigid: T must be (B, 4, 4)");
         return kt::first_not_rigid(T.data(), static_cast<int64_t>(T.shape(0)), tol, rotation);
-    }, "T"_a, "tol"_a, "rotation"_a);
+    }, "T"_a.noconvert(), "tol"_a, "rotation"_a);
 
     nb::class_<kt::IKProblem>(m, "IKProblem", "What every IK call of one Solver shares (immutable).")
         .def("__init__",
@@ -319,7 +320,7 @@ NB_MODULE(_native, m) {
                  nb::gil_scoped_release release;
                  kt::ik_targets(p, raw, c0 * kt::IK_CHUNK, c1 * kt::IK_CHUNK);
              },
-             "batch"_a, "c0"_a, "c1"_a, "Targets of chunks c0 … c1 − 1 (IK_CHUNK each).")
+             "batch"_a.noconvert(), "c0"_a, "c1"_a, "Targets of chunks c0 … c1 − 1 (IK_CHUNK each).")
         .def("solve_claim",
              [](const kt::IKProblem& p, PyIKBatch& b, State& state) -> int64_t {
                  if (!b.fits(p) || !state_ok(state))
@@ -331,10 +332,10 @@ NB_MODULE(_native, m) {
                      return int64_t{0};
                  });
              },
-             "batch"_a, "state"_a, "Chunks of targets claimed from the shared state until none is left.");
+             "batch"_a.noconvert(), "state"_a.noconvert(), "Chunks of targets claimed from the shared state until none is left.");
 
     nb::class_<PyIKBatch>(m, "IKBatch", "The arrays of one IK call: the targets, the base, the key, the results.")
-        .def(nb::init<Targets, Rows, OutRows, OutU8, OutVec, OutVec, Errors, Errors, bool, uint64_t>(), "targets"_a,
-             "base"_a, "q"_a, "converged"_a, "position_error"_a, "rotation_error"_a, "iterations"_a, "seed"_a,
+        .def(nb::init<Targets, Rows, OutRows, OutU8, OutVec, OutVec, Errors, Errors, bool, uint64_t>(), "targets"_a.noconvert(),
+             "base"_a.noconvert(), "q"_a.noconvert(), "converged"_a.noconvert(), "position_error"_a.noconvert(), "rotation_error"_a.noconvert(), "iterations"_a.noconvert(), "seed"_a.noconvert(),
              "first"_a, "key"_a);
 }

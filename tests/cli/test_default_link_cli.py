@@ -40,7 +40,6 @@ def test_workspace_says_which(capsys):
 
 
 def test_ik_and_cspace_say_which(capsys, tmp_path):
-    pytest.importorskip("numba")
     code, out, err = run(capsys, "ik", "planar_3r", "--xyz", "1.5 0.8 0", "--position-only", "--json")
     assert code == 0 and err == LINE.format("gripper", "fixed to link3, the end of the longest actuated chain")
     assert json.loads(out)["link"] == "gripper"

@@ -12,7 +12,6 @@ from kinetree.spatial import rpy_to_matrix
 
 from tests.cli._helpers import run
 
-pytest.importorskip("numba")
 
 
 def test_json_pose_reached(capsys):

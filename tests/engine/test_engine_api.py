@@ -14,14 +14,12 @@ from kinetree.engine import FKMethod, KinematicArrays
 from kinetree.model import Robot
 from kinetree.robots import bundled_path
 
-from tests.engine.test_compiled import TOL, _random_q, _robot_all_types
-
-pytest.importorskip("numba")
+from tests.engine._robots import TOL, random_q, robot_all_types
 
 
 def test_a_list_of_links_in_the_given_order():
-    robot = _robot_all_types()
-    q = _random_q(robot, 21, 3000)  # threaded batch
+    robot = robot_all_types()
+    q = random_q(robot, 21, 3000)  # threaded batch
     links = ["l6", robot.root_link, "cart", "l7"]
     ref = robot.fk(q, method="reference")[:, [robot.link_index(x) for x in links]]
     engine = kinetree.compile(robot, links=links)
@@ -38,29 +36,28 @@ def test_a_list_of_links_in_the_given_order():
 def test_engine_is_immutable_and_pickles():
     robot = kinetree.load(bundled_path("lecture_chain"))
     engine = kinetree.compile(robot, "flange", threads=1)
-    with pytest.raises(AttributeError, match="immutable"):
+    with pytest.raises(AttributeError):  # a frozen dataclass
         engine.threads = 4
-    q = _random_q(robot, 22, 50)
+    q = random_q(robot, 22, 50)
     copy = pickle.loads(pickle.dumps(engine))
-    assert (copy.link, copy.threads, copy.generated) == ("flange", 1, False)
+    assert (copy.link, copy.threads) == ("flange", 1)
     assert np.array_equal(copy.fk(q), engine.fk(q)) and np.array_equal(copy.fk(q[0]), engine.fk(q[0]))
     assert not copy.arrays.T_parent_joint.flags.writeable  # the array form stays read-only
     assert "flange" in repr(engine)
 
 
-@pytest.mark.parametrize("generated", [False, True])
-def test_threads_do_not_change_bits(monkeypatch, generated):
-    from kinetree.engine import _batch, _engine
+def test_threads_do_not_change_bits(monkeypatch):
+    from kinetree.engine import _compiled, _compiled_batch
 
-    monkeypatch.setattr(_engine, "idle_cores", lambda cores: cores)  # as on an idle machine
+    monkeypatch.setattr(_compiled, "idle_cores", lambda cores: cores)  # as on an idle machine
     claims = []
-    run_claimed = _batch.run_claimed
-    monkeypatch.setattr(_batch, "run_claimed", lambda claim, n, threads, k: claims.append(threads) or run_claimed(
-        lambda state: claims.append(0) or claim(state), n, threads, k))
+    run_claimed = _compiled_batch.run_claimed
+    monkeypatch.setattr(_compiled_batch, "run_claimed", lambda claim, n, threads: claims.append(threads) or run_claimed(
+        lambda state: claims.append(0) or claim(state), n, threads))
     robot = kinetree.load(bundled_path("scara"))
-    q = _random_q(robot, 23, 20_000)
-    q[123, 0] = 3e5  # one chunk beyond the generated kernels' polynomial: the generic kernels
-    engines = [kinetree.compile(robot, threads=t, generated=generated) for t in (1, 2, 3, 8)]
+    q = random_q(robot, 23, 20_000)
+    q[123, 0] = 3e5  # one chunk with an angle beyond the polynomial's range (libm for that row)
+    engines = [kinetree.compile(robot, threads=t) for t in (1, 2, 3, 8)]
     results = [e.fk(q) for e in engines]
     assert all(np.array_equal(r, results[0]) for r in results[1:])
     assert {2, 3, 8} <= set(claims) and claims.count(0) >= 2 + 3 + 8  # every thread of each engine claimed
@@ -91,13 +88,13 @@ def test_errors_name_the_choices():
 
 def test_method_enum_and_names_are_the_same():
     robot = kinetree.load(bundled_path("planar_3r"))
-    q = _random_q(robot, 24, 10)
+    q = random_q(robot, 24, 10)
     for member in FKMethod:
         assert np.array_equal(robot.fk(q, method=member), robot.fk(q, method=member.value))
 
 
 def test_array_form():
-    robot = _robot_all_types()
+    robot = robot_all_types()
     a = robot.arrays
     assert isinstance(a, KinematicArrays) and robot.arrays is a  # built once
     n = len(robot.joints)
@@ -116,7 +113,7 @@ def test_named_constructors():
     urdf = kinetree.io.read_urdf(path)
     from_path, from_text, from_data = (Robot.from_urdf(path), Robot.from_urdf(path.read_text()),
                                        Robot.from_urdf(urdf))
-    q = _random_q(from_path, 25, 4)
+    q = random_q(from_path, 25, 4)
     for other in (from_text, from_data, kinetree.load(path)):
         assert other.link_names == from_path.link_names and np.array_equal(other.fk(q), from_path.fk(q))
     expr = Robot.from_expression("Tz(l0) Rz(q1) Ty(l1)", {"l0": 0.4, "l1": 0.35})
@@ -137,7 +134,7 @@ def test_single_configuration_edge_cases():
     assert np.array_equal(kinetree.compile(root_only).fk(np.zeros((3, 0))), np.broadcast_to(np.eye(4), (3, 1, 4, 4)))
     robot = kinetree.load(bundled_path("scara"))
     engine = kinetree.compile(robot)
-    q = _random_q(robot, 26, 1)[0]
+    q = random_q(robot, 26, 1)[0]
     frozen = np.empty((len(robot.link_names), 4, 4))
     frozen.setflags(write=False)
     with pytest.raises(ConfigurationError, match="read-only"):
@@ -151,12 +148,12 @@ def test_single_configuration_edge_cases():
 def test_threads_after_fork_and_engines_through_pickle(monkeypatch):
     import multiprocessing
 
-    from kinetree.engine import _engine
+    from kinetree.engine import _compiled
 
-    monkeypatch.setattr(_engine, "idle_cores", lambda cores: cores)
+    monkeypatch.setattr(_compiled, "idle_cores", lambda cores: cores)
     robot = kinetree.load(bundled_path("scara"))
     engine = kinetree.compile(robot, threads=2)
-    q = _random_q(robot, 27, 30_000)
+    q = random_q(robot, 27, 30_000)
     expected = engine.fk(q)  # the parent's thread pool now exists
     ctx = multiprocessing.get_context("fork")
     with ctx.Pool(1) as pool:  # a forked child has no pool threads: it makes its own

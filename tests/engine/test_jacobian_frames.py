@@ -11,7 +11,7 @@ from kinetree import ConfigurationError, NameNotFoundError
 from kinetree.fk import JacobianFrame, velocity_columns
 from kinetree.spatial import so3_log
 
-from tests.engine.test_compiled import _robot_all_types
+from tests.engine._robots import robot_all_types
 
 
 def _velocity_fd(robot, q, link, dq, point, h=1e-6):
@@ -50,7 +50,7 @@ def test_bundled(name):
 
 
 def test_every_joint_type_and_mimic():
-    robot = _robot_all_types()
+    robot = robot_all_types()
     for seed, link in enumerate(("l4", "l6", "l7")):
         _check(robot, link, seed, point=np.array([0.05, 0.1, -0.2]))
 
@@ -94,8 +94,7 @@ def test_errors_name_the_choices():
 
 
 def test_compiled_equals_reference_every_joint_type_and_bad_rows():
-    pytest.importorskip("numba")
-    robot = _robot_all_types()  # floating, planar (general normal), general axes, mimic
+    robot = robot_all_types()  # floating, planar (general normal), general axes, mimic
     q = robot.random_configuration(np.random.default_rng(8), (40,))
     q[5, 3:7] *= 1e-160  # an extreme quaternion: that row by the reference
     points = np.random.default_rng(9).uniform(-1, 1, (40, 3))
@@ -120,7 +119,7 @@ def test_compiled_equals_reference_every_joint_type_and_bad_rows():
 def test_central_difference_matches_the_analytic_jacobian(frame):
     from tests.conftest import CORPUS, corpus_id
 
-    robots = [_robot_all_types(), kinetree.load("lecture_chain")] + [
+    robots = [robot_all_types(), kinetree.load("lecture_chain")] + [
         kinetree.load(p) for p in CORPUS if corpus_id(p) in ("panda_description/urdf/panda.urdf",
                                                               "baxter_description/urdf/baxter.urdf")]
     for robot in robots:  # floating and planar joints, general axes, mimic joints
@@ -184,7 +183,7 @@ def _step(robot, q, v, h):
 
 @pytest.mark.parametrize("frame", ["world", "local", "local_world_aligned"])
 def test_jacobian_derivative_is_the_derivative_along_the_motion(frame):
-    for robot in (_robot_all_types(), kinetree.load("lecture_chain"), kinetree.load("scara")):
+    for robot in (robot_all_types(), kinetree.load("lecture_chain"), kinetree.load("scara")):
         rng = np.random.default_rng(13)
         q, v = robot.random_configuration(rng), rng.uniform(-1, 1, robot.dof)
         point = None if frame == "world" else np.array([0.1, 0.2, -0.1])
@@ -231,8 +230,3 @@ def test_a_point_batch_bigger_than_q_is_an_error():
         robot.jacobian_derivative(np.zeros(robot.nq), np.zeros(robot.dof), "tool", point=np.ones((5, 3)))
 
 
-def test_warm_up_compiles_the_batched_jacobian():
-    from kinetree.engine import _jac_kernels
-
-    kinetree.compile(kinetree.load("scara"), "tool").warm_up()
-    assert _jac_kernels.jacobian_batch.signatures and _jac_kernels.jacobian_one.signatures

@@ -47,8 +47,6 @@ def _columns(model, robot) -> np.ndarray:
 @pytest.mark.parametrize("method", ["fast", "reference"])
 @pytest.mark.parametrize("path", [p for p in CORPUS if corpus_id(p) not in NOT_A_ROBOT], ids=corpus_id)
 def test_jacobians_match_pinocchio(path, method):
-    if method == "fast":
-        pytest.importorskip("numba")
     robot = _load_kinetree(path)
     assert not any(j.type in (JointType.PLANAR, JointType.FLOATING) for j in robot.joints)
     model = pin.buildModelFromUrdf(str(path))

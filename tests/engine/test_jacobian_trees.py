@@ -5,7 +5,7 @@ every one-coordinate type following any one-coordinate joint — a mimic among t
 anywhere in the tree; built with ``Robot.from_joints`` or read from URDF text.
 
 For every link, in the three frames, with and without ``point``:
-- the analytic Jacobian (the default method, compiled with numba, and ``method="reference"``) against
+- the analytic Jacobian (the default method, the native core, and ``method="reference"``) against
   ``method="central_difference"``, and compiled against reference;
 - ``J v`` against the derivative of ``robot.fk`` along the configuration curve ``q(t)`` of velocity ``v``,
   derived here independently of the library's finite differences (a floating joint's quaternion turned
@@ -266,7 +266,7 @@ def test_analytic_jacobians_match_central_differences(robot, seed):
             what = f"{link} {frame}{' point' if with_point else ''}"
             fd = robot.jacobian(q, link, frame=frame, point=pt, method="central_difference")
             ref = robot.jacobian(q, link, frame=frame, point=pt, method="reference")
-            auto = robot.jacobian(q, link, frame=frame, point=pt)  # compiled when numba is installed
+            auto = robot.jacobian(q, link, frame=frame, point=pt)
             assert ref.shape == auto.shape == fd.shape == (6, robot.dof)
             _assert_close(ref, fd, FD_TOL * size, f"reference vs central difference, {what}")
             _assert_close(auto, ref, COMPILED_TOL * size, f"default (compiled) vs reference, {what}")
@@ -330,28 +330,26 @@ def test_a_batch_gives_each_row_its_single_configuration_result(robot, seed, bat
     vs = rng.uniform(-1.0, 1.0, batch + (robot.dof,))
     points = rng.uniform(-1.0, 1.0, batch + (3,))
     size = max(_size(robot, qs[b], points[b]) for b in np.ndindex(*batch))
-    compiled = _compiled_available()
     for link in robot.link_names:
         numpy_too = link == robot.link_names[-1]  # the numpy paths (finite differences, J̇) for one link
         for frame, with_point in CASES:
             pts = points if with_point else None
-            fast = robot.jacobian(qs, link, frame=frame, point=pts, method="fast") if compiled else None
+            fast = robot.jacobian(qs, link, frame=frame, point=pts, method="fast")
             ref = robot.jacobian(qs, link, frame=frame, point=pts, method="reference")
             if numpy_too:
                 fd = robot.jacobian(qs, link, frame=frame, point=pts, method="central_difference")
                 jd = robot.jacobian_derivative(qs, vs, link, frame=frame, point=pts)
             shared = None if not with_point else points.reshape(-1, 3)[0]  # one point for every row
-            if compiled and with_point:
+            if with_point:
                 one_point = robot.jacobian(qs, link, frame=frame, point=shared, method="fast")
             for b in np.ndindex(*batch):
                 pt = None if not with_point else points[b]
                 what = f"{link} {frame} point={with_point} row {b}"
-                if compiled:
-                    single = robot.jacobian(qs[b], link, frame=frame, point=pt, method="fast")
-                    assert np.array_equal(fast[b], single), f"compiled batch vs single, {what}"
-                    if with_point:
-                        alone = robot.jacobian(qs[b], link, frame=frame, point=shared, method="fast")
-                        assert np.array_equal(one_point[b], alone), f"compiled shared point, {what}"
+                single = robot.jacobian(qs[b], link, frame=frame, point=pt, method="fast")
+                assert np.array_equal(fast[b], single), f"compiled batch vs single, {what}"
+                if with_point:
+                    alone = robot.jacobian(qs[b], link, frame=frame, point=shared, method="fast")
+                    assert np.array_equal(one_point[b], alone), f"compiled shared point, {what}"
                 _assert_close(ref[b], robot.jacobian(qs[b], link, frame=frame, point=pt, method="reference"),
                               1e-14 * size, f"reference batch vs single, {what}")
                 if not numpy_too:
@@ -362,12 +360,6 @@ def test_a_batch_gives_each_row_its_single_configuration_result(robot, seed, bat
                               1e-14 * size * (1 + np.abs(vs[b]).sum()), f"J̇ batch vs single, {what}")
 
 
-def _compiled_available() -> bool:
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def test_the_strategy_covers_every_joint_type_mimic_chains_and_quarter_turns():

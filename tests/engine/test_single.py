@@ -1,4 +1,4 @@
-"""The compiled one-configuration path (:mod:`kinetree.engine._single`) against the exact reference:
+"""The native one-configuration path (``Plan.fk_one``, n = 1 of the batched kernels) against the exact reference:
 every bundled and corpus robot (all links, leaves, the root; angles within limits, large and huge),
 every joint type with mimic, what falls back to the general path, errors, pickling, auto dispatch."""
 
@@ -15,25 +15,23 @@ from kinetree.joints import JointType
 from kinetree.robots import BUNDLED, bundled_path
 
 from tests.conftest import CORPUS, corpus_id
-from tests.engine.test_compiled import SKIP, TOL, _random_q, _robot_all_types
-
-pytest.importorskip("numba")
+from tests.engine._robots import SKIP, TOL, random_q, robot_all_types
 
 
-@pytest.fixture(autouse=True)
-def _no_batched_kernels(monkeypatch):
-    """Every one-configuration call here must take the single kernels, never the batched ones."""
-    from kinetree.engine import _kernels
+@pytest.fixture
+def one_entry(monkeypatch):
+    """Every well-formed one-configuration call must take the one-configuration entry, never the batch
+    path (the inputs it cannot take, below, go the general way: the same kernel with n = 1)."""
+    from kinetree.engine import _compiled
 
     def refuse(*args):
-        raise AssertionError("a batched kernel ran for one configuration")
+        raise AssertionError("the batch path ran for one configuration")
 
-    monkeypatch.setattr(_kernels, "fk_serial", refuse)
-    monkeypatch.setattr(_kernels, "fk_range", refuse)
+    monkeypatch.setattr(_compiled, "run_fk_batch", refuse)
 
 
 def _configs(robot, seed: int) -> list[np.ndarray]:
-    qs = list(_random_q(robot, seed, 6))  # half of them with revolute angles in ±50 rad
+    qs = list(random_q(robot, seed, 6))  # half of them with revolute angles in ±50 rad
     huge = robot.neutral_configuration()
     for joint, c in zip(robot.joints, robot.coordinates):
         if joint.nq and joint.type in (JointType.CONTINUOUS, JointType.REVOLUTE):
@@ -53,12 +51,14 @@ def _check_single(robot, qs, links) -> None:
             assert np.max(np.abs(one - ref[robot.link_index(link)])) <= TOL, link
 
 
+@pytest.mark.usefixtures("one_entry")
 @pytest.mark.parametrize("name", list(BUNDLED))
 def test_bundled_robots_every_link(name):
     robot = kinetree.load(bundled_path(name))
     _check_single(robot, _configs(robot, 11), robot.link_names)
 
 
+@pytest.mark.usefixtures("one_entry")
 @pytest.mark.parametrize("path", [p for p in CORPUS if corpus_id(p) not in SKIP], ids=corpus_id)
 def test_corpus(path):
     robot = kinetree.load(path, strict=False)
@@ -66,8 +66,9 @@ def test_corpus(path):
     _check_single(robot, _configs(robot, zlib.crc32(corpus_id(path).encode())), leaves[:8] + [robot.root_link])
 
 
+@pytest.mark.usefixtures("one_entry")
 def test_every_joint_type_and_mimic():
-    robot = _robot_all_types()  # planar, floating (quaternion normalised on use), prismatic, mimic
+    robot = robot_all_types()  # planar, floating (quaternion normalised on use), prismatic, mimic
     qs = _configs(robot, 12)
     for q in qs:
         q[3:7] *= 2.5
@@ -76,7 +77,7 @@ def test_every_joint_type_and_mimic():
 
 def test_inputs_the_kernel_cannot_take_go_the_general_way():
     robot = kinetree.load(bundled_path("lecture_chain"))
-    q = _random_q(robot, 13, 1)[0]
+    q = random_q(robot, 13, 1)[0]
     ref = robot.fk(q, method="reference")
     for variant in (q.tolist(), q.astype(np.float32), q.astype(">f8"), np.repeat(q, 2)[::2]):
         assert np.max(np.abs(robot.fk(variant) - ref)) <= 1e-6  # float32 input rounds q
@@ -93,8 +94,8 @@ def test_inputs_the_kernel_cannot_take_go_the_general_way():
 
 
 def test_errors_are_the_references():
-    robot = _robot_all_types()
-    q = _random_q(robot, 14, 1)[0]
+    robot = robot_all_types()
+    q = random_q(robot, 14, 1)[0]
     robot.fk(q, method="fast")
     for bad_value in (np.nan, np.inf, -np.inf):
         bad = q.copy()
@@ -110,8 +111,8 @@ def test_errors_are_the_references():
 
 
 def test_extreme_quaternions_and_out_overlapping_q():
-    robot = _robot_all_types()
-    q = _random_q(robot, 16, 1)[0]
+    robot = robot_all_types()
+    q = random_q(robot, 16, 1)[0]
     for scale in (1e-160, 1e-120, 1e120, 1e155):  # 2 / |quat|² beyond range: the reference's own answer
         big = q.copy()
         big[3:7] = q[3:7] * scale

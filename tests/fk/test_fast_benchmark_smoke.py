@@ -5,7 +5,6 @@ from __future__ import annotations
 import pytest
 
 pytest.importorskip("pinocchio")
-pytest.importorskip("numba")
 
 
 def _noisy_peers(*args):

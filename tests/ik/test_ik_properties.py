@@ -5,7 +5,6 @@ path moves, and ``converged`` holds exactly when kinetree's FK at q is within th
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -16,7 +15,6 @@ from kinetree.spatial import so3_log
 
 from tests.engine.test_jacobian_trees import SETTINGS, trees
 
-pytest.importorskip("numba")
 
 
 @SETTINGS

@@ -12,10 +12,8 @@ from kinetree import ik
 from kinetree.spatial import so3_log
 
 from tests.conftest import CORPUS, corpus_id
-from tests.engine.test_compiled import _robot_all_types
-from tests.engine.test_jacobian_generated import _generatable_tree
+from tests.engine._robots import robot_all_types, robot_general_axes_and_mimic
 
-pytest.importorskip("numba")
 
 
 def _corpus(cid):
@@ -79,7 +77,7 @@ def test_unreachable_target_is_reported_with_its_best_residual():
 
 
 def test_tree_mimic_and_untouched_joints():
-    robot = _generatable_tree()
+    robot = robot_general_axes_and_mimic()
     q0 = robot.random_configuration(np.random.default_rng(1))
     T = robot.fk(robot.random_configuration(np.random.default_rng(3), (30,)), "l4")
     r = ik.solve(robot, T[:, :3, 3], "l4", position_only=True, q0=q0, seeds=8)
@@ -96,7 +94,7 @@ def test_tree_mimic_and_untouched_joints():
 
 
 def test_floating_and_planar_joints():
-    robot = _robot_all_types()
+    robot = robot_all_types()
     T = robot.fk(robot.random_configuration(np.random.default_rng(0), (20,)), "l6")
     r = ik.solve(robot, T, "l6", seeds=4)
     assert r.converged.all(), r
@@ -176,7 +174,7 @@ def test_solver_set_up_once_pickles_and_matches_solve():
     assert np.array_equal(a.q, ik.solve(robot, T, link, seeds=4).q)
     assert np.array_equal(solver.solve(T[3]).q, a.q[3])  # a target's result does not depend on the batch
     assert "lecture_chain" in repr(solver) and "converged" in repr(a)
-    with pytest.raises(AttributeError, match="immutable"):
+    with pytest.raises(AttributeError, match="cannot assign"):  # a frozen dataclass
         solver.seeds = 3
     with pytest.raises(ConfigurationError, match="threads"):
         ik.Solver(robot, link, threads=0)

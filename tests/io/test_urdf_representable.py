@@ -133,11 +133,10 @@ def test_what_is_accepted_has_finite_poses_over_its_limits_on_every_path():
                         np.array([robot.lower_limits, robot.upper_limits])])
     reference = robot.fk(q, method="reference")
     assert np.isfinite(reference).all()
-    for engine in (kinetree.compile(robot, "d"), kinetree.compile(robot, "d", generated=True)):
-        compiled = engine.fk(q)
-        assert np.isfinite(compiled).all()
-        J = engine.jacobian(q[0])
-        assert np.isfinite(J).all()
+    for engine in (kinetree.compile(robot, "d"), kinetree.compile(robot, links=["d"])):
+        assert np.isfinite(engine.fk(q)).all() and np.isfinite(engine.fk(q[0])).all()
+    assert np.isfinite(kinetree.compile(robot, "d").jacobian(q)).all()
+    assert np.isfinite(kinetree.compile(robot, "d").jacobian(q[0])).all()
     # (not compared bit for bit: an angle of 1e149 rad rounded one ulp apart is another angle altogether)
     assert np.isfinite(robot.fk(q, method="fast")).all()
 

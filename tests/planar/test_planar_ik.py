@@ -67,7 +67,6 @@ def test_within_limits_and_bad_input():
 
 
 def test_agrees_with_the_numeric_solver():
-    pytest.importorskip("numba")
     from kinetree import ik
     from kinetree.planar import se2_to_se3
 

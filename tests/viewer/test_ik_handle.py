@@ -13,7 +13,6 @@ from kinetree.viewer import Viewer
 from tests.viewer.test_server import _port
 
 pytest.importorskip("viser")
-pytest.importorskip("numba")
 
 
 def test_dragging_the_gizmo_moves_the_sliders_to_the_solution():

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from typing import Any, NoReturn
 
 import click
@@ -314,10 +315,18 @@ def _long_options_like(e: click.NoSuchOption) -> list[str]:
     return sorted(o for o in longs if o[2:].startswith(name[1:]))
 
 
+def _one_line_warning(message: Warning | str, category: type, filename: str, lineno: int, file: Any = None,
+                      line: str | None = None) -> None:
+    click.echo(f"kinetree: warning: {message}", err=True)
+
+
 def main(argv: list[str] | None = None) -> None:
-    """Entry point: run the CLI, turning every error into one line and a non-zero exit code."""
+    """Entry point: run the CLI, turning every error into one line and a non-zero exit code (and every
+    warning into one line, without the source line Python's default format adds)."""
     try:
-        cli.main(args=argv, prog_name="kinetree", standalone_mode=False)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            cli.main(args=argv, prog_name="kinetree", standalone_mode=False)
     except click.exceptions.Exit as e:
         sys.exit(e.exit_code)
     except click.NoSuchOption as e:

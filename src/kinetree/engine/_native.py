@@ -17,6 +17,7 @@ __all__ = ["NativeCoreMissing", "native", "require_native"]
 
 _LOADED: list[ModuleType | None] = []
 _WHY: list[str] = []
+_WARNED: list[bool] = []
 _HOW = ("reinstall kinetree from its source with `pip install .` (needs a C++17 compiler: Debian/Ubuntu "
         "`apt install g++`) or from a published wheel")
 
@@ -47,8 +48,7 @@ def _check(mod: ModuleType) -> None:
         raise ImportError(f"kinetree._native was built from other sources ({'; '.join(wrong)})")
 
 
-def native() -> ModuleType | None:
-    """The native core's module, or None (after one RuntimeWarning saying why) when it cannot be loaded."""
+def _load() -> ModuleType | None:
     if not _LOADED:
         try:
             from kinetree import _native as mod
@@ -56,17 +56,27 @@ def native() -> ModuleType | None:
             _check(mod)
         except ImportError as e:
             _WHY.append(str(e) or type(e).__name__)
-            warnings.warn(f"kinetree's native core is not available ({_WHY[0]}); robot.fk and robot.jacobian run "
-                          f"the numpy reference (same results, slower), kinetree.compile and kinetree.ik need it: "
-                          f"{_HOW}", RuntimeWarning, stacklevel=3)
             mod = None
         _LOADED.append(mod)
     return _LOADED[0]
 
 
+def native() -> ModuleType | None:
+    """The native core's module, or None (after one RuntimeWarning per process saying why) when it cannot
+    be loaded."""
+    mod = _load()
+    if mod is None and not _WARNED:
+        _WARNED.append(True)
+        warnings.warn(f"kinetree's native core is not available ({_WHY[0]}); robot.fk and robot.jacobian run "
+                      f"the numpy reference (same results, slower), kinetree.compile and kinetree.ik need it: "
+                      f"{_HOW}", RuntimeWarning, stacklevel=3)
+    return mod
+
+
 def require_native(feature: str) -> ModuleType:
-    """The native core's module, or :class:`NativeCoreMissing` naming ``feature``, why, and how to get it."""
-    mod = native()
+    """The native core's module, or :class:`NativeCoreMissing` naming ``feature``, why, and how to get it
+    (the error says it all: no warning besides)."""
+    mod = _load()
     if mod is None:
         raise NativeCoreMissing(feature, _WHY[0])
     return mod

@@ -26,7 +26,6 @@ from kinetree.engine._constants import StateSlot
 __all__ = ["available_cores", "idle_cores", "run_claimed"]
 
 DONE, N_CHUNKS, ERRORS = StateSlot.DONE, StateSlot.N_CHUNKS, StateSlot.ERRORS
-DONE, N_CHUNKS, ERRORS = StateSlot.DONE, StateSlot.N_CHUNKS, StateSlot.ERRORS
 _POOL: list[ThreadPoolExecutor] = []
 _POOL_LOCK = threading.Lock()
 

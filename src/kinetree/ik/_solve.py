@@ -228,6 +228,9 @@ class Solver:
         threads = self.threads
         if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
             raise ConfigurationError(f"threads must be a positive integer or None (every core), got {threads!r}")
+        from kinetree.engine._native import require_native
+
+        require_native("kinetree.ik")  # (before the engine's own, less specific, refusal)
         if not len(self._columns[0]):
             raise ConfigurationError(f"link {link!r} of {robot.name} has no actuated joint on its path from "
                                      f"{robot.root_link!r}: no configuration moves it")

@@ -1,7 +1,7 @@
-"""The generated Jacobian kernels (``kinetree.compile(robot, link, generated=True)``): every frame and a
-reference point against the reference, batched and one configuration; a row's Jacobian is its own
-(huge angles, non-finite q), whatever the threads; one configuration takes the same kernel whichever way
-the call goes; q overlapping out."""
+"""The native Jacobian kernels (``kinetree.compile(robot, link).jacobian``): every frame and a reference
+point against the reference, batched and one configuration; a row's Jacobian is its own (huge angles,
+non-finite q), whatever the threads; one configuration takes the same kernel whichever way the call goes;
+q overlapping out."""
 
 from __future__ import annotations
 
@@ -11,26 +11,17 @@ import pytest
 import kinetree
 from kinetree import ConfigurationError
 from kinetree.fk import JacobianFrame
-from kinetree.model import Robot
 
 
 from tests.conftest import CORPUS, corpus_id
-from tests.engine.test_compiled import TOL, _random_q
-from tests.engine.test_generated import _robot_general_axes_and_mimic
+from tests.engine._robots import TOL, random_q, robot_general_axes_and_mimic
 
-pytest.importorskip("numba")
 FRAMES = ("world", "local", "local_world_aligned")
 
 
-def _generatable_tree() -> Robot:
-    """Every joint type the generator takes (general and aligned axes, signed-permutation origins) and
-    mimic joints, on a tree (links base, l1 … l8)."""
-    return _robot_general_axes_and_mimic()
-
-
 def _cases():
-    """(robot, links): each engine is a numba compilation of its own (seconds on a cold cache)."""
-    yield _generatable_tree(), ("l4", "l6", "l8")
+    """(robot, links): general axes and mimic joints on a tree, a chain, two corpus arms."""
+    yield robot_general_axes_and_mimic(), ("l4", "l6", "l8")
     yield kinetree.load("lecture_chain"), ("flange",)
     for cid, link in (("panda_description/urdf/panda.urdf", "panda_hand"), ("ur_description/urdf/ur5_robot.urdf",
                                                                            "tool0")):
@@ -43,11 +34,10 @@ def _scale(robot):
 
 @pytest.mark.parametrize(("robot", "links"), list(_cases()), ids=lambda x: getattr(x, "name", ""))
 def test_every_frame_against_the_reference(robot, links):
-    q = _random_q(robot, 7, 300)
+    q = random_q(robot, 7, 300)
     point = np.random.default_rng(1).uniform(-0.3, 0.3, (300, 3))
     for link in links:
-        engine = kinetree.compile(robot, link, generated=True)
-        assert engine._jac_generated() is not None
+        engine = kinetree.compile(robot, link)
         for frame in FRAMES:
             ref = robot.jacobian(q, link, frame=frame, method="reference")
             got = engine.jacobian(q, frame=frame)
@@ -61,9 +51,9 @@ def test_every_frame_against_the_reference(robot, links):
 
 
 def test_a_row_is_its_own():
-    robot = _generatable_tree()
-    engine = kinetree.compile(robot, "l6", generated=True)
-    q = _random_q(robot, 3, 1000)
+    robot = robot_general_axes_and_mimic()
+    engine = kinetree.compile(robot, "l6")
+    q = random_q(robot, 3, 1000)
     clean = engine.jacobian(q)
     q[500, 0] = 3.3e6  # beyond the polynomial's range: that row elsewhere
     mixed = engine.jacobian(q)
@@ -79,21 +69,20 @@ def test_a_row_is_its_own():
 
 def test_threads_and_batch_size_do_not_change_a_row():
     robot = kinetree.load(next(p for p in CORPUS if corpus_id(p) == "panda_description/urdf/panda.urdf"))
-    q = _random_q(robot, 11, 40_000)
-    one = kinetree.compile(robot, "panda_hand", generated=True, threads=1).jacobian(q)
-    two = kinetree.compile(robot, "panda_hand", generated=True, threads=2).jacobian(q)
-    assert np.array_equal(one, two)
-    engine = kinetree.compile(robot, "panda_hand", generated=True)
+    q = random_q(robot, 11, 40_000)
+    one = kinetree.compile(robot, "panda_hand", threads=1).jacobian(q)
+    for threads in (2, 3, 8):
+        assert np.array_equal(kinetree.compile(robot, "panda_hand", threads=threads).jacobian(q), one)
+    engine = kinetree.compile(robot, "panda_hand")
     assert np.array_equal(engine.jacobian(q[:3]), one[:3])
-    generic = kinetree.compile(robot, "panda_hand", threads=2).jacobian(q)
-    assert np.array_equal(generic, kinetree.compile(robot, "panda_hand", threads=1).jacobian(q))
+    assert np.array_equal(engine.jacobian(q[39_999]), one[39_999])
+    assert np.array_equal(engine.jacobian(q[::-1])[::-1], one)  # a row's position in the batch
 
 
-@pytest.mark.parametrize("generated", [False, True])
-def test_one_configuration_takes_one_kernel_whichever_way(generated):
+def test_one_configuration_takes_one_kernel_whichever_way():
     robot = kinetree.load("lecture_chain")
-    engine = kinetree.compile(robot, robot.link_names[-1], generated=generated)
-    q = _random_q(robot, 2, 1)[0]
+    engine = kinetree.compile(robot, robot.link_names[-1])
+    q = random_q(robot, 2, 1)[0]
     fast = engine.jacobian(q)
     with pytest.raises(ConfigurationError, match="C-contiguous"):
         engine.jacobian(q, out=np.empty((6, 2 * robot.dof))[:, ::2])
