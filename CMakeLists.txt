@@ -29,6 +29,6 @@ nanobind_add_module(_native NB_STATIC
 if(MSVC)
   target_compile_options(_native PRIVATE /fp:precise /O2)
 else()
-  target_compile_options(_native PRIVATE -O3 -ffp-contract=off -fno-math-errno)
+  target_compile_options(_native PRIVATE -O3 -ffp-contract=off -fno-math-errno -Wno-psabi)
 endif()
 install(TARGETS _native LIBRARY DESTINATION kinetree)

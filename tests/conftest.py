@@ -1,5 +1,6 @@
-"""Shared fixtures: the example-robot-data corpus, located through its installed package files; every
-compiled kernel the suite builds goes to a temporary cache, never the user's (``~/.cache``)."""
+"""Shared fixtures: the example-robot-data corpus, located through its installed package files; what the
+suite's tools cache (matplotlib's font list, hypothesis' examples) goes to a temporary directory, never
+the user's (``~/.cache``, the checkout)."""
 
 from __future__ import annotations
 
@@ -9,13 +10,13 @@ from importlib import metadata
 from pathlib import Path
 
 import pytest
-
+from hypothesis import settings
+from hypothesis.database import DirectoryBasedExampleDatabase
 
 
 def _test_cache() -> Path:
-    """A temporary directory of this user's alone (mode 0700), kept between runs so that a second run does
-    not compile again; a fresh one when the usual one is not this user's (numba's cache index is a pickle:
-    nobody else may write there)."""
+    """A temporary directory of this user's alone (mode 0700), kept between runs; a fresh one when the
+    usual one is not this user's."""
     uid = os.getuid() if hasattr(os, "getuid") else None
     usual = Path(tempfile.gettempdir()) / f"kinetree-test-cache-{uid if uid is not None else 'user'}"
     try:
@@ -28,10 +29,11 @@ def _test_cache() -> Path:
         return Path(tempfile.mkdtemp(prefix="kinetree-test-cache-"))
 
 
-#: set before anything imports numba, and inherited by the subprocesses tests start
+#: set before anything imports matplotlib, and inherited by the subprocesses tests start
 TEST_CACHE = _test_cache()
-os.environ["KINETREE_CACHE_DIR"] = str(TEST_CACHE / "kernels")
-os.environ["NUMBA_CACHE_DIR"] = str(TEST_CACHE / "numba")
+os.environ.setdefault("MPLCONFIGDIR", str(TEST_CACHE / "matplotlib"))
+settings.register_profile("kinetree", database=DirectoryBasedExampleDatabase(TEST_CACHE / "hypothesis"))
+settings.load_profile("kinetree")
 
 
 def corpus_urdfs() -> list[Path]:

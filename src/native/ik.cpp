@@ -58,20 +58,18 @@ void log3(const double* A, const double* P, double out[3]) {
     out[0] = theta * a0, out[1] = theta * a1, out[2] = theta * a2;
 }
 
-// One evaluation: the pose and the local_world_aligned Jacobian (path columns) in `io`'s scratch, the
+// One evaluation: the pose and the local_world_aligned Jacobian (path columns) in `ev`, the
 // error in e; the weighted cost ½ Σ w e², or −1 for a configuration the kernels cannot take.
 struct Eval {
-    ChunkIO io;
-    Scratch scratch;
+    std::vector<double> scratch;
     double e[6];
-    const double* pose = nullptr;
-    const double* J = nullptr;  // (6, m), w = 1
+    double pose[12];
+    std::vector<double> J;  // (6, m)
 };
 
 double evaluate(const IKProblem& p, const double* q, const double* tgt, Eval& ev) {
-    if (jacobian_scratch(p.plan, ev.io, q, LOCAL_WORLD_ALIGNED, nullptr)) return -1.0;
-    const double* P = ev.io.st + p.plan.steps.back().child * 12;
-    ev.pose = P, ev.J = ev.io.jac;
+    if (jacobian_row(p.plan, q, LOCAL_WORLD_ALIGNED, nullptr, ev.pose, ev.J.data(), ev.scratch.data())) return -1.0;
+    const double* P = ev.pose;
     for (int r = 0; r < 3; ++r) ev.e[r] = tgt[4 * r + 3] - P[9 + r];
     log3(tgt, P, ev.e + 3);
     double F = 0.0;
@@ -147,7 +145,10 @@ struct Work {
     std::vector<uint8_t> held;
     explicit Work(const IKProblem& p) {
         const size_t m = p.qidx.size(), nq = static_cast<size_t>(p.plan.nq);
-        for (Eval* ev : {&a, &b}) bind_scratch(p.plan, ev->io, ev->scratch.get(scratch_size(p.plan, 1, true)), 1);
+        for (Eval* ev : {&a, &b}) {
+            ev->scratch.resize(scratch_size(p.plan, true));
+            ev->J.resize(6 * p.plan.columns.size());
+        }
         A.resize(m * m), L.resize(m * m), g.resize(m), dq.resize(m), rhs.resize(m), qn.resize(nq), held.resize(m);
     }
 };
@@ -188,7 +189,7 @@ Outcome lm(const IKProblem& p, double* q, const double* tgt, Work& wk) {
             F_ref = F, it_ref = it;
         }
         ++it;
-        const double* J = cur->J;
+        const double* J = cur->J.data();
         double dmax = 0.0;
         for (int64_t a = 0; a < m; ++a) {  // A = Jᵀ W J, g = Jᵀ W e over the path's columns
             double s = 0.0;

@@ -1,4 +1,4 @@
-// The batched and one-configuration entry points over run_chunk: FK into (B, n_out, 4, 4), Jacobians
+// The batched and one-configuration entry points over run_rows (chunk.hpp): FK into (B, n_out, 4, 4), Jacobians
 // into (B, 6, nv), chunks of a batch either as a range or claimed one at a time from a shared state by
 // every thread that works on the batch (an atomic add; nobody spins, see kinetree.engine._threads).
 #pragma once
@@ -57,8 +57,12 @@ int64_t claim_chunks(int64_t* state, Run run) {
     }
 }
 
-// The Jacobian of one configuration with its pose: `q (nq,)` contiguous; J (6, n_columns) of the path's
-// columns (Plan::columns) in the scratch `io.jac` afterwards, the link pose in slot steps.back().child.
-int64_t jacobian_scratch(const Plan& p, ChunkIO& io, const double* q, int64_t frame, const double* point);
+// One configuration `q (nq,)` (contiguous) into out (n_out, 4, 4); `scratch`: scratch_size(p, false) doubles.
+int64_t fk_row(const Plan& p, const double* q, double* out, double* scratch);
+
+// The Jacobian of one configuration: the link pose into pose1 (12: rotation row-major, translation), J
+// (6, n_columns) of the path's columns (Plan::columns) into jac1; `scratch`: scratch_size(p, true) doubles.
+int64_t jacobian_row(const Plan& p, const double* q, int64_t frame, const double* point, double* pose1, double* jac1,
+                     double* scratch);
 
 }  // namespace kt

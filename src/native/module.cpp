@@ -80,14 +80,11 @@ int64_t fk_one(const kt::Plan& p, const Vec& q, Out& out) {
         out.ndim() < 2 || out.shape(out.ndim() - 1) != 4 || out.shape(out.ndim() - 2) != 4)
         return kt::BAD_SHAPE;
     kt::Scratch& s = kt::thread_scratch();
-    const size_t need = kt::scratch_size(p, 1, false);
+    const size_t need = kt::scratch_size(p, false);
     double* base = s.get(need + static_cast<size_t>(p.nq));
     double* qc = base + need;
     gather(q, qc);
-    kt::ChunkIO io;
-    io.q = qc, io.b0 = 0, io.n = 1, io.w = 1, io.out = out.data();
-    kt::bind_scratch(p, io, base, 1);
-    return kt::run_chunk<false>(p, io);
+    return kt::fk_row(p, qc, out.data(), base);
 }
 
 bool fk_batch_ok(const kt::Plan& p, const Rows& q, const Out& out) {
@@ -128,18 +125,18 @@ int64_t jacobian_one(const kt::Plan& p, const Vec& q, Out& J, int64_t frame, nb:
         ppt = pt;
     }
     kt::Scratch& s = kt::thread_scratch();
-    const size_t need = kt::scratch_size(p, 1, true);
-    double* base = s.get(need + static_cast<size_t>(p.nq));
+    const size_t nc = p.columns.size();
+    const size_t need = kt::scratch_size(p, true);
+    double* base = s.get(need + static_cast<size_t>(p.nq) + 12 + 6 * nc);
     double* qc = base + need;
+    double* pose = qc + p.nq;
+    double* jac = pose + 12;
     gather(q, qc);
-    kt::ChunkIO io;
-    kt::bind_scratch(p, io, base, 1);
-    const int64_t err = kt::jacobian_scratch(p, io, qc, frame, ppt);
+    const int64_t err = kt::jacobian_row(p, qc, frame, ppt, pose, jac, base);
     double* out = J.data();
     std::memset(out, 0, sizeof(double) * static_cast<size_t>(6 * p.nv));
-    const size_t nc = p.columns.size();
     for (int r = 0; r < 6; ++r)
-        for (size_t c = 0; c < nc; ++c) out[r * p.nv + p.columns[c]] = io.jac[r * nc + c];
+        for (size_t c = 0; c < nc; ++c) out[r * p.nv + p.columns[c]] = jac[r * nc + c];
     return err;
 }
 

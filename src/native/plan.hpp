@@ -49,6 +49,7 @@ struct Plan {
     bool chain = false;    // every step continues the previous one (a one-link plan): Jacobians need this
     std::vector<int64_t> columns;  // the Jacobian columns the steps touch, ascending (a link's path)
     std::vector<int64_t> column_of;  // (nv,) index into `columns`, or −1
+    std::vector<char> keep;  // (n_steps,) 1: a later step other than the next one reads this step's pose
 
     Plan() = default;
     Plan(const Step* data, int64_t n_steps, int64_t n_slots_, int64_t root_pos_, int64_t n_out_, int64_t nq_,
@@ -80,6 +81,10 @@ struct Plan {
             if (k > 0 && s.parent != steps[k - 1].child) chain = false;
             if (k == 0 && s.parent != -1) chain = false;
         }
+        keep.assign(steps.size(), 0);
+        for (size_t k = 0; k < steps.size(); ++k)
+            for (size_t j = k + 2; j < steps.size(); ++j)
+                if (steps[j].parent == steps[k].child) keep[k] = 1;
         for (int64_t c = 0; c < nv; ++c)
             if (used[static_cast<size_t>(c)]) {
                 column_of[static_cast<size_t>(c)] = static_cast<int64_t>(columns.size());

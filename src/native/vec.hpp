@@ -1,0 +1,111 @@
+// Blocks of V = 4 lanes: the kernels compute four configurations at once with these types, so that each
+// lane's pose stays in registers through a chain's steps. GCC and Clang: their vector extensions (AVX2
+// registers in the AVX2 clones, pairs of SSE2 registers otherwise); other compilers: plain arrays with the
+// same element-wise operations. Either way each lane computes the same IEEE operations in the same order
+// (the build forbids contraction into FMA), so a value's bits do not depend on its lane or the machine.
+#pragma once
+#include <cstdint>
+#include <cstring>
+
+namespace kt {
+
+constexpr int V = 4;
+
+#if defined(__GNUC__) || defined(__clang__)
+typedef double vd __attribute__((vector_size(32)));
+typedef uint64_t vu __attribute__((vector_size(32)));
+typedef int64_t vi __attribute__((vector_size(32)));
+
+#define KT_VINLINE inline __attribute__((always_inline))
+
+KT_VINLINE vd splat(double x) { return vd{x, x, x, x}; }
+KT_VINLINE vu splat_u(uint64_t x) { return vu{x, x, x, x}; }
+KT_VINLINE vd load(const double* p) {
+    vd r;
+    __builtin_memcpy(&r, p, sizeof r);
+    return r;
+}
+KT_VINLINE void store(double* p, vd x) { __builtin_memcpy(p, &x, sizeof x); }
+KT_VINLINE vu as_bits(vd x) { return (vu)x; }
+KT_VINLINE vd as_double(vu x) { return (vd)x; }
+// all ones where a ≤ b (false for a NaN), else zero
+KT_VINLINE vu le_mask(vd a, vd b) { return (vu)(a <= b); }
+#else
+#define KT_VINLINE inline
+
+template <class T>
+struct Lanes {
+    T v[V];
+    T& operator[](int i) { return v[i]; }
+    T operator[](int i) const { return v[i]; }
+};
+
+#define KT_LANES_OP(T, op)                                                     \
+    inline Lanes<T> operator op(Lanes<T> a, Lanes<T> b) {                      \
+        Lanes<T> r;                                                            \
+        for (int i = 0; i < V; ++i) r.v[i] = a.v[i] op b.v[i];                 \
+        return r;                                                              \
+    }                                                                          \
+    inline Lanes<T>& operator op##=(Lanes<T>& a, Lanes<T> b) { return a = a op b; }
+KT_LANES_OP(double, +)
+KT_LANES_OP(double, -)
+KT_LANES_OP(double, *)
+KT_LANES_OP(double, /)
+KT_LANES_OP(uint64_t, &)
+KT_LANES_OP(uint64_t, |)
+KT_LANES_OP(uint64_t, ^)
+KT_LANES_OP(uint64_t, +)
+KT_LANES_OP(uint64_t, -)
+#undef KT_LANES_OP
+inline Lanes<double> operator-(Lanes<double> a) {
+    for (int i = 0; i < V; ++i) a.v[i] = -a.v[i];
+    return a;
+}
+inline Lanes<uint64_t> operator~(Lanes<uint64_t> a) {
+    for (int i = 0; i < V; ++i) a.v[i] = ~a.v[i];
+    return a;
+}
+inline Lanes<uint64_t> operator>>(Lanes<uint64_t> a, int k) {
+    for (int i = 0; i < V; ++i) a.v[i] >>= k;
+    return a;
+}
+inline Lanes<uint64_t> operator<<(Lanes<uint64_t> a, int k) {
+    for (int i = 0; i < V; ++i) a.v[i] <<= k;
+    return a;
+}
+typedef Lanes<double> vd;
+typedef Lanes<uint64_t> vu;
+
+inline vd splat(double x) { return vd{{x, x, x, x}}; }
+inline vu splat_u(uint64_t x) { return vu{{x, x, x, x}}; }
+inline vd load(const double* p) {
+    vd r;
+    std::memcpy(r.v, p, sizeof r.v);
+    return r;
+}
+inline void store(double* p, vd x) { std::memcpy(p, x.v, sizeof x.v); }
+inline vu as_bits(vd x) {
+    vu r;
+    std::memcpy(r.v, x.v, sizeof r.v);
+    return r;
+}
+inline vd as_double(vu x) {
+    vd r;
+    std::memcpy(r.v, x.v, sizeof r.v);
+    return r;
+}
+inline vu le_mask(vd a, vd b) {
+    vu r;
+    for (int i = 0; i < V; ++i) r.v[i] = a.v[i] <= b.v[i] ? ~uint64_t(0) : 0;
+    return r;
+}
+#endif
+
+// Whether any lane of a mask is set.
+KT_VINLINE bool any(vu m) {
+    uint64_t a = 0;
+    for (int i = 0; i < V; ++i) a |= m[i];
+    return a != 0;
+}
+
+}  // namespace kt
