@@ -82,19 +82,56 @@ inline bool all_finite(const double* __restrict x, int64_t n) {
     return bad == 0;
 }
 
-// T = P · O.
-KT_VINLINE void apply_origin(const Pose& P, const Step& s, Pose& T) {
-    const double* O = s.origin;
+// T's translation += T's rotation · o (o: the origin's translation).
+KT_VINLINE void add_origin_translation(Pose& T, const double* O) {
+    for (int rr = 0; rr < 3; ++rr)
+        T.t[rr] = T.r[3 * rr] * splat(O[3]) + T.r[3 * rr + 1] * splat(O[7]) + T.r[3 * rr + 2] * splat(O[11]) + T.t[rr];
+}
+
+// T's rotation · a signed permutation: column j becomes column Sj with the sign bit of col_sign[j] (what a
+// multiplication by ±1 gives), so only the signs cost an operation.
+template <int S0, int S1, int S2>
+KT_VINLINE void permute_columns(Pose& T, const Step& s) {
+    const vu g0 = as_bits(splat(s.col_sign[0])) & splat_u(~ABS_BITS);
+    const vu g1 = as_bits(splat(s.col_sign[1])) & splat_u(~ABS_BITS);
+    const vu g2 = as_bits(splat(s.col_sign[2])) & splat_u(~ABS_BITS);
     for (int rr = 0; rr < 3; ++rr) {
-        const vd x = P.r[3 * rr], y = P.r[3 * rr + 1], z = P.r[3 * rr + 2];
-        T.t[rr] = x * splat(O[3]) + y * splat(O[7]) + z * splat(O[11]) + P.t[rr];
-        if (s.perm) {  // column j of P · O is col_sign[j] · column src[j] of P
-            for (int j = 0; j < 3; ++j) T.r[3 * rr + j] = splat(s.col_sign[j]) * P.r[3 * rr + s.src[j]];
-        } else {
-            for (int j = 0; j < 3; ++j)
-                T.r[3 * rr + j] = x * splat(O[j]) + y * splat(O[4 + j]) + z * splat(O[8 + j]);
+        const vd c[3] = {T.r[3 * rr], T.r[3 * rr + 1], T.r[3 * rr + 2]};
+        T.r[3 * rr] = as_double(as_bits(c[S0]) ^ g0);
+        T.r[3 * rr + 1] = as_double(as_bits(c[S1]) ^ g1);
+        T.r[3 * rr + 2] = as_double(as_bits(c[S2]) ^ g2);
+    }
+}
+
+// T = T · O, row by row (row rr of the product reads row rr of T only).
+KT_VINLINE void apply_origin(Pose& T, const Step& s) {
+    const double* O = s.origin;
+    add_origin_translation(T, O);
+    if (s.perm) {
+        switch (s.src[0] * 3 + s.src[1]) {
+            case 1: permute_columns<0, 1, 2>(T, s); return;
+            case 2: permute_columns<0, 2, 1>(T, s); return;
+            case 3: permute_columns<1, 0, 2>(T, s); return;
+            case 5: permute_columns<1, 2, 0>(T, s); return;
+            case 6: permute_columns<2, 0, 1>(T, s); return;
+            default: permute_columns<2, 1, 0>(T, s); return;
         }
     }
+    for (int rr = 0; rr < 3; ++rr) {
+        const vd x = T.r[3 * rr], y = T.r[3 * rr + 1], z = T.r[3 * rr + 2];
+        for (int j = 0; j < 3; ++j) T.r[3 * rr + j] = x * splat(O[j]) + y * splat(O[4 + j]) + z * splat(O[8 + j]);
+    }
+}
+
+// A pose to or from a slot of the scratch (element by element: the compiler keeps them in registers).
+KT_VINLINE void load_pose(Pose& T, const vd* slot) {
+    for (int k = 0; k < 9; ++k) T.r[k] = slot[k];
+    for (int k = 0; k < 3; ++k) T.t[k] = slot[9 + k];
+}
+
+KT_VINLINE void store_pose(vd* slot, const Pose& T) {
+    for (int k = 0; k < 9; ++k) slot[k] = T.r[k];
+    for (int k = 0; k < 3; ++k) slot[9 + k] = T.t[k];
 }
 
 KT_VINLINE void origin_pose(const Step& s, Pose& T) {
@@ -254,12 +291,15 @@ KT_VINLINE void to_frame(const ChunkIO& io, vd* jac, size_t nc, const Pose& L, i
     }
 }
 
-// Lane l of T as a 4×4 row-major pose.
-KT_VINLINE void write_pose(double* o, const Pose& T, int l) {
-    o[0] = T.r[0][l], o[1] = T.r[1][l], o[2] = T.r[2][l], o[3] = T.t[0][l];
-    o[4] = T.r[3][l], o[5] = T.r[4][l], o[6] = T.r[5][l], o[7] = T.t[1][l];
-    o[8] = T.r[6][l], o[9] = T.r[7][l], o[10] = T.r[8][l], o[11] = T.t[2][l];
-    o[12] = 0.0, o[13] = 0.0, o[14] = 0.0, o[15] = 1.0;
+// Lanes 0..nl−1 of T as 4×4 row-major poses at o, o + stride, …
+KT_VINLINE void write_poses(double* o, int64_t stride, const Pose& T, int64_t nl) {
+    vd rows[3][V];
+    for (int rr = 0; rr < 3; ++rr) transpose(T.r[3 * rr], T.r[3 * rr + 1], T.r[3 * rr + 2], T.t[rr], rows[rr]);
+    const vd last = {0.0, 0.0, 0.0, 1.0};
+    for (int64_t l = 0; l < nl; ++l) {
+        double* ol = o + l * stride;
+        store(ol, rows[0][l]), store(ol + 4, rows[1][l]), store(ol + 8, rows[2][l]), store(ol + 12, last);
+    }
 }
 
 // The rows [r0, r0 + nl) (nl ≤ V; the other lanes repeat row r0) through every step; poses written to
@@ -281,13 +321,9 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
         const Step& s = p.steps[k];
         if (s.parent < 0) {
             origin_pose(s, T);
-        } else if (k > 0 && s.parent == p.steps[k - 1].child) {
-            const Pose P = T;  // the previous step's pose, still in registers
-            apply_origin(P, s, T);
         } else {
-            Pose P;
-            std::memcpy(&P, bs.slot + s.parent * 12, sizeof P);
-            apply_origin(P, s, T);
+            if (k == 0 || s.parent != p.steps[k - 1].child) load_pose(T, bs.slot + s.parent * 12);
+            apply_origin(T, s);  // (else: the previous step's pose, still in registers)
         }
         const int64_t ci = (Jac && s.motion != FIXED) ? p.column_of[static_cast<size_t>(s.v_start)] : -1;
         if (Jac && s.motion == PLANAR) {  // u e1 + v e2 along the joint frame
@@ -306,9 +342,8 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
                 add_rotation(jac, nc, s.motion == PLANAR ? ci + 2 : ci, T, s.multiplier, s.axis);
             }
         }
-        if (p.keep[k]) std::memcpy(bs.slot + s.child * 12, &T, sizeof T);
-        if (io.out && s.out_index >= 0)
-            for (int l = 0; l < nl; ++l) write_pose(io.out + ((r0 + l) * p.n_out + s.out_index) * 16, T, l);
+        if (p.keep[k]) store_pose(bs.slot + s.child * 12, T);
+        if (io.out && s.out_index >= 0) write_poses(io.out + (r0 * p.n_out + s.out_index) * 16, p.n_out * 16, T, nl);
     }
     if (io.out && p.root_pos >= 0)
         for (int64_t l = 0; l < nl; ++l) {

@@ -83,8 +83,13 @@ struct Plan {
         }
         keep.assign(steps.size(), 0);
         for (size_t k = 0; k < steps.size(); ++k)
-            for (size_t j = k + 2; j < steps.size(); ++j)
-                if (steps[j].parent == steps[k].child) keep[k] = 1;
+            for (size_t j = k + 1; j < steps.size(); ++j) {  // until a later step rewrites the slot
+                if (j > k + 1 && steps[j].parent == steps[k].child) {
+                    keep[k] = 1;
+                    break;
+                }
+                if (steps[j].child == steps[k].child) break;
+            }
         for (int64_t c = 0; c < nv; ++c)
             if (used[static_cast<size_t>(c)]) {
                 column_of[static_cast<size_t>(c)] = static_cast<int64_t>(columns.size());

@@ -30,6 +30,19 @@ KT_VINLINE vu as_bits(vd x) { return (vu)x; }
 KT_VINLINE vd as_double(vu x) { return (vd)x; }
 // all ones where a ≤ b (false for a NaN), else zero
 KT_VINLINE vu le_mask(vd a, vd b) { return (vu)(a <= b); }
+#if defined(__clang__)
+#define KT_SHUFFLE(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
+#else
+#define KT_SHUFFLE(a, b, i, j, k, l) __builtin_shuffle(a, b, vi{i, j, k, l})
+#endif
+// out[l] = (a[l], b[l], c[l], d[l]): four lanes' rows from four columns (a 4×4 transpose).
+KT_VINLINE void transpose(vd a, vd b, vd c, vd d, vd out[V]) {
+    const vd t0 = KT_SHUFFLE(a, b, 0, 4, 2, 6), t1 = KT_SHUFFLE(a, b, 1, 5, 3, 7);
+    const vd t2 = KT_SHUFFLE(c, d, 0, 4, 2, 6), t3 = KT_SHUFFLE(c, d, 1, 5, 3, 7);
+    out[0] = KT_SHUFFLE(t0, t2, 0, 1, 4, 5), out[1] = KT_SHUFFLE(t1, t3, 0, 1, 4, 5);
+    out[2] = KT_SHUFFLE(t0, t2, 2, 3, 6, 7), out[3] = KT_SHUFFLE(t1, t3, 2, 3, 6, 7);
+}
+#undef KT_SHUFFLE
 #else
 #define KT_VINLINE inline
 
@@ -98,6 +111,9 @@ inline vu le_mask(vd a, vd b) {
     vu r;
     for (int i = 0; i < V; ++i) r.v[i] = a.v[i] <= b.v[i] ? ~uint64_t(0) : 0;
     return r;
+}
+inline void transpose(vd a, vd b, vd c, vd d, vd out[V]) {
+    for (int l = 0; l < V; ++l) out[l] = vd{{a.v[l], b.v[l], c.v[l], d.v[l]}};
 }
 #endif
 
