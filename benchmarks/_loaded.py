@@ -2,7 +2,8 @@
 
 Backgrounds: idle; one busy-loop process per core; two Dask workers (separate processes) each running a
 busy task. For each, at B = 2048, 1e4, 1e5 (Panda, one link): the engine on every core (what robot.fk
-uses), the same engine on one thread, the numpy reference and a Pinocchio loop, interleaved.
+uses), the same engine on one thread, the numpy reference and a Pinocchio loop, interleaved; and the
+link's Jacobian at the largest B, the same engine on every core against one thread.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import logging
 import subprocess
 import sys
 import time
-from typing import Iterator
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -59,12 +60,10 @@ def dask_workers(n: int) -> Iterator[None]:
 
 
 def loaded_rows(robot_name: str, robot, link: str, pin_one, to_pin, quick: bool, interleave, rows: list,
-                notes: list) -> None:  # noqa: ANN001
+                notes: list) -> None:
     cores = available_cores()
-    engine = kinetree.compile(robot, link).warm_up()  # the generic kernels, as robot.fk
-    one_thread = kinetree.compile(robot, link, threads=1).warm_up()
-    jac_all = kinetree.compile(robot, link, generated=True).warm_up()  # the Jacobian's generated kernels
-    jac_one = kinetree.compile(robot, link, generated=True, threads=1).warm_up()
+    engine = kinetree.compile(robot, link)  # every core, as robot.fk
+    one_thread = kinetree.compile(robot, link, threads=1)
     J = np.empty((100_000, 6, robot.dof))
     rng = np.random.default_rng(5)
     sizes = (2048, 10_000) if quick else (2048, 10_000, 100_000)
@@ -78,9 +77,9 @@ def loaded_rows(robot_name: str, robot, link: str, pin_one, to_pin, quick: bool,
             with background():
                 for B in sizes:
                     q, out = qs[B], outs[B]
-                    fns = {"threads": lambda: engine.fk(q, out), "one": lambda: one_thread.fk(q, out),
-                           "ref": lambda: robot.fk(q, link, method="reference"),
-                           "pin": lambda: [pin_one(x) for x in pins[B]]}
+                    fns = {"threads": lambda q=q, o=out: engine.fk(q, o), "one": lambda q=q, o=out: one_thread.fk(q, o),
+                           "ref": lambda q=q: robot.fk(q, link, method="reference"),
+                           "pin": lambda qps=pins[B]: [pin_one(x) for x in qps]}
                     t = interleave(fns, 5 if quick else 15, 1 if B >= 10_000 else 5)
                     what = f"B={B}, one link, {label}"
                     rows.append((robot_name, what + ": engine (all cores) vs 1 thread", t["threads"] / B,
@@ -90,9 +89,10 @@ def loaded_rows(robot_name: str, robot, link: str, pin_one, to_pin, quick: bool,
                     rows.append((robot_name, what + ": engine vs Pinocchio loop", t["threads"] / B,
                                  t["pin"] / len(pins[B]), "pin loop fk+1 frame"))
                 q = qs[sizes[-1]][:len(J)]
-                t = interleave({"threads": lambda: jac_all.jacobian(q, out=J[:len(q)]),
-                                "one": lambda: jac_one.jacobian(q, out=J[:len(q)])}, 5 if quick else 15, 1)
-                rows.append((robot_name, f"Jacobian B={len(q)}, {label}: generated engine (all cores) vs 1 thread",
+                J_q = J[:len(q)]
+                t = interleave({"threads": lambda q=q, o=J_q: engine.jacobian(q, out=o),
+                                "one": lambda q=q, o=J_q: one_thread.jacobian(q, out=o)}, 5 if quick else 15, 1)
+                rows.append((robot_name, f"Jacobian B={len(q)}, {label}: engine (all cores) vs 1 thread",
                              t["threads"] / len(q), t["one"] / len(q), "kinetree threads=1"))
         except Exception as e:  # noqa: BLE001 - e.g. Dask not installed
             notes.append(f"{robot_name}: background {label!r} not measured: {type(e).__name__}: {str(e)[:120]}")

@@ -7,7 +7,12 @@ its table unless --out is given. The peers' warnings and stderr chatter are coun
 not shown (--peer-noise shows them).
 
 Every figure is the median over repeats, kinetree and peer runs interleaved (k, p, k, p, …) so both
-see the same machine load; ratios are peer time / kinetree time (> 1: kinetree faster).
+see the same machine load; ratios are peer time / kinetree time (> 1: kinetree faster). One row per batch
+has a floor for its peer: all links into out= on one thread against ``out.fill`` of the same bytes (its
+ratio, floor / engine, is 1 at the floor; the target is ≥ 0.8). Then the IK table (benchmarks/_ik.py),
+the rows under load (benchmarks/_loaded.py, Panda) and fresh-process wall times: import, whole CLI
+commands, and the first calls in one process after import and load (nothing is compiled at run time:
+the native core is built at install).
 """
 
 from __future__ import annotations
@@ -23,13 +28,15 @@ import time
 import tracemalloc
 from pathlib import Path
 
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))  # (sys.path: src, then the repository)
+
+import kinetree
+from benchmarks import _ik, _loaded, _peers
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT / "src"), str(ROOT)]
-
-import numpy as np  # noqa: E402
-
-import kinetree  # noqa: E402
-from benchmarks import _ik, _loaded, _peers  # noqa: E402
 
 ROBOTS = {"Panda": ("panda_description/urdf/panda.urdf", "panda_hand"),
           "UR5": ("ur_description/urdf/ur5_robot.urdf", "tool0"),
@@ -81,15 +88,13 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
     reps = 5 if quick else 11
     q1 = robot.random_configuration(rng)
     (qp1,) = to_pin([q1])
-    # single configurations: plain robot.fk (auto: the compiled one-configuration kernel), the engine a
-    # loop holds (kinetree.compile) into out=, and the numpy reference
-    engine_all = kinetree.compile(robot, generated=True).warm_up()  # built, or loaded from the disk cache
-    engine_one = kinetree.compile(robot, link, generated=True).warm_up()
+    # single configurations: plain robot.fk (auto: the native core), the engine a loop holds
+    # (kinetree.compile) into out=, and the numpy reference
+    engine_all = kinetree.compile(robot)
+    engine_one = kinetree.compile(robot, link)
+    engine_all_1 = kinetree.compile(robot, threads=1)  # for the memory-write floor row
     out1 = np.empty((len(robot.link_names), 4, 4))
     out1_one = np.empty((4, 4))
-    for _ in range(_WARM):
-        robot.fk(q1)
-        robot.fk(q1, link)
     t = interleave({"kt_all": lambda: robot.fk(q1), "pin_fk": lambda: pin_fk(qp1),
                     "pin_frames": lambda: pin_frames(qp1), "kt_one": lambda: robot.fk(q1, link),
                     "pin_one": lambda: pin_one(qp1), "kt_all_out": lambda: robot.fk(q1, out=out1),
@@ -114,27 +119,32 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
         qps = to_pin(q[:n_pin])
         out_all = np.empty((B, len(robot.link_names), 4, 4)) if B <= 100_000 else None
         out_one = np.empty((B, 4, 4))
-        fns = {"one_fresh": lambda: engine_one.fk(q), "one_out": lambda: engine_one.fk(q, out_one),
-               "one_plain": lambda: robot.fk(q, link),
-               "pin_one": lambda: [pin_one(x) for x in qps], "pin_frames": lambda: [pin_frames(x) for x in qps]}
+        fns = {"one_fresh": lambda q=q: engine_one.fk(q), "one_out": lambda q=q, o=out_one: engine_one.fk(q, o),
+               "one_plain": lambda q=q: robot.fk(q, link), "pin_one": lambda qps=qps: [pin_one(x) for x in qps],
+               "pin_frames": lambda qps=qps: [pin_frames(x) for x in qps]}
         if out_all is not None:
-            fns["all_out"] = lambda: engine_all.fk(q, out_all)
-            fns["all_fresh"] = lambda: engine_all.fk(q)
-            fns["all_plain_out"] = lambda: robot.fk(q, out=out_all)
+            fns["all_out"] = lambda q=q, o=out_all: engine_all.fk(q, o)
+            fns["all_fresh"] = lambda q=q: engine_all.fk(q)
+            fns["all_plain_out"] = lambda q=q, o=out_all: robot.fk(q, out=o)
+            fns["all_out_1"] = lambda q=q, o=out_all: engine_all_1.fk(q, o)
+            fns["floor"] = lambda o=out_all: o.fill(1.0)  # writing the same bytes, nothing computed
         t = interleave(fns, 3 if B >= 1_000_000 else reps, 1)
         pin1, pinf = t["pin_one"] / n_pin, t["pin_frames"] / n_pin
-        rows.append((name, f"B={B:.0e}, one link, generated engine, fresh", t["one_fresh"] / B, pin1,
+        rows.append((name, f"B={B:.0e}, one link, engine.fk(q), fresh", t["one_fresh"] / B, pin1,
                      "pin loop fk+1 frame"))
-        rows.append((name, f"B={B:.0e}, one link, generated engine, out=", t["one_out"] / B, pin1,
-                     "pin loop fk+1 frame"))
-        rows.append((name, f"B={B:.0e}, one link, robot.fk (generic)", t["one_plain"] / B, pin1, "pin loop fk+1 frame"))
+        rows.append((name, f"B={B:.0e}, one link, engine.fk(q, out)", t["one_out"] / B, pin1, "pin loop fk+1 frame"))
+        rows.append((name, f"B={B:.0e}, one link, robot.fk(q, link)", t["one_plain"] / B, pin1, "pin loop fk+1 frame"))
         if out_all is not None:
-            rows.append((name, f"B={B:.0e}, all links, generated engine, out=", t["all_out"] / B, pinf,
+            rows.append((name, f"B={B:.0e}, all links, engine.fk(q, out)", t["all_out"] / B, pinf,
                          "pin loop fk+frames"))
-            rows.append((name, f"B={B:.0e}, all links, generated engine, fresh", t["all_fresh"] / B, pinf,
+            rows.append((name, f"B={B:.0e}, all links, engine.fk(q), fresh", t["all_fresh"] / B, pinf,
                          "pin loop fk+frames"))
-            rows.append((name, f"B={B:.0e}, all links, robot.fk(out=) (generic)", t["all_plain_out"] / B, pinf,
+            rows.append((name, f"B={B:.0e}, all links, robot.fk(q, out=)", t["all_plain_out"] / B, pinf,
                          "pin loop fk+frames"))
+            # ratio = floor / engine: 1 is the floor, the target ≥ 0.80 (engine ≤ 1.25× the floor)
+            rows.append((name, (f"B={B:.0e}, all links into out=: engine threads=1 vs memory-write floor "
+                                "(out.fill, same bytes, 1 thread; target: ≤ 1.25× the floor, ratio ≥ 0.80)"),
+                         t["all_out_1"] / B, t["floor"] / B, "memory-write floor (out.fill)"))
     if loaded:
         _loaded.loaded_rows(name, robot, link, pin_one, to_pin, quick, interleave, rows, notes)
     if not quick:  # peak memory of the 1e6 batch (all links, fresh output) in chunks of 1e5 vs at once
@@ -159,38 +169,32 @@ def bench_robot(name: str, cid: str, link: str, quick: bool, rows: list, notes: 
 
 
 def jacobian_rows(name, path, robot, link, to_pin, quick, reps, rows) -> None:
-    """Jacobian of ``link`` (local_world_aligned): one configuration into out=, and batches, on the generic
-    engine (``kinetree.compile(robot, link)``) and the generated one (``generated=True``), against the faster
-    of Pinocchio's ``computeFrameJacobian`` and ``computeJointJacobians + getFrameJacobian`` (one call per
-    configuration)."""
+    """Jacobian of ``link`` (local_world_aligned): one configuration (the engine into out=, and plain
+    ``robot.jacobian``) and batches (the engine into out=), the engine being ``kinetree.compile(robot, link)``,
+    against the faster of Pinocchio's ``computeFrameJacobian`` and ``computeJointJacobians + getFrameJacobian``
+    (one call per configuration)."""
     pins = {"computeFrameJacobian": _peers.pinocchio_jacobian(path, link),
             "computeJointJacobians+getFrameJacobian": _peers.pinocchio_jacobian(path, link, two_calls=True)}
-    generic = kinetree.compile(robot, link).warm_up()
-    generated = kinetree.compile(robot, link, generated=True).warm_up()
+    engine = kinetree.compile(robot, link)
     rng = np.random.default_rng(3)
     q1 = robot.random_configuration(rng)
     (qp1,) = to_pin([q1])
     out1 = np.empty((6, robot.dof))
-    generated.jacobian(q1, out=out1)
-    fns = {"gen": lambda: generated.jacobian(q1, out=out1), "eng": lambda: generic.jacobian(q1, out=out1),
+    fns = {"eng": lambda: engine.jacobian(q1, out=out1),
            "plain": lambda: robot.jacobian(q1, link)} | {k: (lambda f=f: f(qp1)) for k, f in pins.items()}
     t = interleave(fns, reps, 2000 if not quick else 200)
     peer = min(pins, key=lambda k: t[k])
     label = f"pin {peer}"
-    rows.append((name, f"Jacobian 6×{robot.dof}, single config, generated engine.jacobian(q, out=)", t["gen"], t[peer],
-                 label))
     rows.append((name, f"Jacobian 6×{robot.dof}, single config, engine.jacobian(q, out=)", t["eng"], t[peer], label))
-    rows.append((name, f"Jacobian 6×{robot.dof}, single config, robot.jacobian(q)", t["plain"], t[peer], label))
+    rows.append((name, f"Jacobian 6×{robot.dof}, single config, robot.jacobian(q, link)", t["plain"], t[peer], label))
     for B in ((1000,) if quick else (1000, 100_000)):
         q = robot.random_configuration(rng, (B,))
         n_pin = min(B, 2000 if quick else 20_000)
         qps = to_pin(q[:n_pin])
         out = np.empty((B, 6, robot.dof))
         f = pins[peer]
-        t = interleave({"gen": lambda: generated.jacobian(q, out=out), "eng": lambda: generic.jacobian(q, out=out),
-                        "pin": lambda: [f(x) for x in qps]}, reps, 1)
-        rows.append((name, f"Jacobian B={B:.0e}, generated engine.jacobian(q, out=)", t["gen"] / B, t["pin"] / n_pin,
-                     f"pin loop {peer}"))
+        t = interleave({"eng": lambda q=q, o=out: engine.jacobian(q, out=o),
+                        "pin": lambda f=f, qps=qps: [f(x) for x in qps]}, reps, 1)
         rows.append((name, f"Jacobian B={B:.0e}, engine.jacobian(q, out=)", t["eng"] / B, t["pin"] / n_pin,
                      f"pin loop {peer}"))
 
@@ -202,25 +206,54 @@ def peer_rows(name, path, robot, link, q1, reps, rows, notes) -> None:
             continue
         single, batch = fns
         try:
-            t = interleave({"kt": lambda: robot.fk(q1), "peer": lambda: single(q1)}, 3, 20)
+            t = interleave({"kt": lambda: robot.fk(q1), "peer": lambda single=single: single(q1)}, 3, 20)
             rows.append((name, "single config, all links", t["kt"], t["peer"], peer))
             if batch is not None:
                 q = robot.random_configuration(np.random.default_rng(1), (1000,))
-                t = interleave({"kt": lambda: robot.fk(q, link), "peer": lambda: batch(q)}, 3, 1)
+                t = interleave({"kt": lambda q=q: robot.fk(q, link), "peer": lambda q=q, batch=batch: batch(q)}, 3, 1)
                 rows.append((name, "B=1e+03 batch (peer's own batch API)", t["kt"] / 1000, t["peer"] / 1000, peer))
         except Exception as e:  # noqa: BLE001
             notes.append(f"{name}: {peer} failed at run time: {type(e).__name__}: {str(e)[:120]}")
 
 
+# One fresh process: import, load the Panda, then each first call in turn, timed alone (the first also
+# loads the native core: nothing is compiled at run time). T: a random in-limit configuration's pose of
+# the link, by the numpy reference, so no native call precedes the timed ones.
+FIRST_CALLS = """
+import json, sys, time
+import numpy as np
+import kinetree, kinetree.ik
+path, link = sys.argv[1], sys.argv[2]
+robot = kinetree.load(path)
+rng = np.random.default_rng(0)
+q, Q = robot.random_configuration(rng), robot.random_configuration(rng, (1000,))
+T = robot.fk(robot.random_configuration(rng), link, method="reference")
+calls = {"robot.fk(q)": lambda: robot.fk(q), "robot.fk(Q[1000], link)": lambda: robot.fk(Q, link),
+         "robot.jacobian(q, link)": lambda: robot.jacobian(q, link),
+         "kinetree.ik.solve(robot, T, link)": lambda: kinetree.ik.solve(robot, T, link)}
+times = {}
+for k, f in calls.items():
+    t = time.perf_counter()
+    f()
+    times[k] = time.perf_counter() - t
+print(json.dumps(times))
+"""
+
+
 def cold(quick: bool) -> list:
-    """Fresh-process wall times: import kinetree, the CLI, the first batched call (numba from disk cache)."""
+    """Fresh-process wall times: python itself, import kinetree, whole CLI processes, and the first calls
+    in one process after import and load (the Panda)."""
+    import json
+
     env = dict(os.environ, PYTHONPATH=f"{ROOT / 'src'}{os.pathsep}{ROOT}")
     py = sys.executable
-    first = ("import time, numpy as np, kinetree; from kinetree.robots import bundled_path; "
-             "r = kinetree.load(bundled_path('lecture_chain')); q = np.zeros((1000, r.nq)); "
-             "t = time.perf_counter(); r.fk(q); print(time.perf_counter() - t)")
+    cid, link = ROBOTS["Panda"]
+    panda = str(corpus_path(cid))
     cases = {"import kinetree": [py, "-c", "import kinetree"],
              "cold CLI `kinetree fk planar_3r`": [py, "-m", "kinetree", "fk", "planar_3r"],
+             "cold CLI `kinetree ik panda.urdf --xyz \"0.4 0.1 0.5\"`": [py, "-m", "kinetree", "ik", panda, "--xyz",
+                                                                        "0.4 0.1 0.5"],
+             "cold CLI `kinetree jacobian panda.urdf`": [py, "-m", "kinetree", "jacobian", panda],
              "python startup (baseline)": [py, "-c", "pass"]}
     out = []
     for label, cmd in cases.items():
@@ -230,24 +263,19 @@ def cold(quick: bool) -> list:
             subprocess.run(cmd, env=env, check=True, capture_output=True)
             ts.append(time.perf_counter() - t)
         out.append((label, statistics.median(ts)))
-    single = first.replace("np.zeros((1000, r.nq)); ", "np.zeros(r.nq); ")
-    for label, code in (("first batched call in a fresh process (numba import + disk-cache load)", first),
-                        ("first compiled single call in a fresh process (numba import + disk-cache load)", single)):
-        ts = [float(subprocess.run([py, "-c", code], env=env, check=True, capture_output=True, text=True).stdout)
-              for _ in range(3)]
-        out.append((label, statistics.median(ts)))
+    runs = [json.loads(subprocess.run([py, "-c", FIRST_CALLS, panda, link], env=env, check=True, capture_output=True,
+                                      text=True).stdout) for _ in range(3)]
+    for k in runs[0]:
+        out.append((f"Panda, first call in one process after import and load, in this order: {k}",
+                    statistics.median(r[k] for r in runs)))
     return out
-
-
-_WARM = 20
 
 
 def machine() -> str:
     lines = Path("/proc/cpuinfo").read_text().splitlines() if os.path.exists("/proc/cpuinfo") else []
     cpu = next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")),
                platform.processor())
-    import numba
-
+    from kinetree.engine._native import native
     from kinetree.engine._threads import available_cores
 
     try:
@@ -255,9 +283,10 @@ def machine() -> str:
         pv = pin.__version__
     except ImportError:
         pv = "not installed"
+    core = "its native C++ core" if native() is not None else "no native core (the numpy reference)"
     return (f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}; Python "
-            f"{platform.python_version()}, numpy {np.__version__}, numba {numba.__version__} "
-            f"(kinetree's own threads: {available_cores()}), Pinocchio {pv}")
+            f"{platform.python_version()}, numpy {np.__version__}; kinetree {kinetree.__version__} with {core} "
+            f"(its own threads: {available_cores()}); Pinocchio {pv}")
 
 
 def main(argv=None) -> int:
@@ -320,16 +349,17 @@ def ik_cases(quick, ik, notes) -> None:
 
 def report(rows, notes, colds, quick, ik=()) -> str:
     lines = ["# kinetree benchmarks", "", f"Machine: {machine()}.", "",
-             f"`python benchmarks/run.py{' --quick' if quick else ''}`, {time.strftime('%Y-%m-%d %H:%M')}. "
-             "Medians; per-configuration times for batches; ratio = peer / kinetree (> 1: kinetree faster). "
-             "Pinocchio batches are a Python loop over configurations.", "",
+             (f"`python benchmarks/run.py{' --quick' if quick else ''}`, {time.strftime('%Y-%m-%d %H:%M')}. "
+              "Medians; per-configuration times for batches; ratio = peer / kinetree (> 1: kinetree faster). "
+              "Pinocchio batches are a Python loop over configurations."), "",
              "| robot | measure | kinetree | peer | peer time | ratio |", "|---|---|---|---|---|---|"]
     for robot, what, kt, peer_t, peer in rows:
         lines.append(f"| {robot} | {what} | {fmt(kt)} | {peer} | {fmt(peer_t)} | {peer_t / kt:.2f}× |")
     if ik:
-        lines += ["", "## Inverse kinematics", "", "Targets: poses of random in-limit configurations, the same for "
-                  "every solver; success: position and rotation error ≤ 1e-6 (m, rad) by kinetree's FK at the "
-                  "returned q; per-target times one call per target unless the row says batched (2 threads).",
+        lines += ["", "## Inverse kinematics", "",
+                  ("Targets: poses of random in-limit configurations, the same for every solver; success: position "
+                   "and rotation error ≤ 1e-6 (m, rad) by kinetree's FK at the returned q; per-target times one "
+                   "call per target unless the row says batched (2 threads)."),
                   ""] + _ik.ik_table(ik)
     if colds:
         lines += ["", "| fresh process | wall time (median) |", "|---|---|"]
