@@ -37,6 +37,7 @@ struct ChunkIO {
     const double* q = nullptr;  // (B, nq) row-major
     int64_t b0 = 0, n = 0;      // the rows [b0, b0 + n)
     double* out = nullptr;      // FK: (B, n_out, 4, 4); null: poses not written
+    bool stream = false;        // poses to out by non-temporal stores (out 16-byte aligned, bigger than the caches)
     double* J = nullptr;        // Jacobians: (B, 6, nv); null: not written
     double* pose1 = nullptr;    // row b0's last pose (12: rotation row-major, translation); null: not written
     double* jac1 = nullptr;     // row b0's Jacobian, path columns (6, n_columns); null: not written
@@ -48,19 +49,23 @@ struct ChunkIO {
 
 inline size_t scratch_size(const Plan& p, bool jac) {
     return static_cast<size_t>(V) * (static_cast<size_t>(p.n_slots) * 12 + static_cast<size_t>(p.nq) +
-                                     (jac ? 6 * p.columns.size() : 0) + 8);  // (+ alignment)
+                                     16 * static_cast<size_t>(p.n_out) + (jac ? 6 * p.columns.size() : 0) + 8);
+    // (+ alignment)
 }
 
-// The scratch as blocks of lanes: slots (n_slots × 12), q (nq), Jacobian columns (6 × n_columns).
+// The scratch as blocks of lanes: slots (n_slots × 12), q (nq), the staged poses (16 n_out), Jacobian
+// columns (6 × n_columns).
 struct BlockScratch {
     vd* slot;
     vd* q;
     vd* jac;
+    double* stage;  // a block's poses (V, n_out, 4, 4) before they are streamed out
     BlockScratch(const Plan& p, double* base) {
         auto a = (reinterpret_cast<uintptr_t>(base) + 63) & ~static_cast<uintptr_t>(63);
         slot = reinterpret_cast<vd*>(a);
         q = slot + p.n_slots * 12;
-        jac = q + p.nq;
+        stage = reinterpret_cast<double*>(q + p.nq);  // V · n_out · 16 doubles
+        jac = q + p.nq + 16 * p.n_out;
     }
 };
 
@@ -315,6 +320,8 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
     if (Jac)
         for (size_t k = 0; k < 6 * nc; ++k) jac[k] = splat(0.0);
     int64_t err = OK;
+    // the poses go to io.out, or first to the scratch when they are streamed out whole
+    double* out = !io.out ? nullptr : io.stream ? bs.stage : io.out + r0 * p.n_out * 16;
     Pose T;
     const size_t n_steps = p.steps.size();
     for (size_t k = 0; k < n_steps; ++k) {
@@ -343,13 +350,17 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
             }
         }
         if (p.keep[k]) store_pose(bs.slot + s.child * 12, T);
-        if (io.out && s.out_index >= 0) write_poses(io.out + (r0 * p.n_out + s.out_index) * 16, p.n_out * 16, T, nl);
+        if (out && s.out_index >= 0) write_poses(out + s.out_index * 16, p.n_out * 16, T, nl);
     }
-    if (io.out && p.root_pos >= 0)
+    if (out && p.root_pos >= 0)
         for (int64_t l = 0; l < nl; ++l) {
-            double* o = io.out + ((r0 + l) * p.n_out + p.root_pos) * 16;
+            double* o = out + (l * p.n_out + p.root_pos) * 16;
             for (int k = 0; k < 16; ++k) o[k] = (k % 5 == 0) ? 1.0 : 0.0;
         }
+    if (out && io.stream) {  // the block's rows are contiguous in io.out: one pass of whole lines around the caches
+        double* dst = io.out + r0 * p.n_out * 16;
+        for (int64_t k = 0; k < nl * p.n_out * 16; k += V) store_stream(dst + k, load(out + k));
+    }
     if (io.pose1) {
         for (int k = 0; k < 9; ++k) io.pose1[k] = T.r[k][0];
         for (int k = 0; k < 3; ++k) io.pose1[9 + k] = T.t[k][0];

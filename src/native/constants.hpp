@@ -25,10 +25,13 @@ enum Motion : int64_t {
 // done, the number of chunks, the OR of the chunks' error bits.
 enum StateSlot : int64_t { NEXT = 0, DONE = 1, N_CHUNKS = 2, ERRORS = 3, STATE_SIZE = 4 };
 
-// Configurations per chunk of a batched FK or Jacobian call (the width of the structure-of-arrays scratch),
+// Configurations per claimed chunk of a batched FK or Jacobian call (blocks of V = 4 lanes inside it),
 // and targets per claimed chunk of an IK call (their cost varies: small chunks balance the threads).
 constexpr int64_t FK_CHUNK = 64;
 constexpr int64_t JACOBIAN_CHUNK = 32;
+// An FK batch whose poses take at least this many bytes writes them around the caches (chunk.hpp).
+constexpr double STREAM_BYTES = 8.0 * 1024 * 1024;
+constexpr int64_t STREAM_MIN_POSES = 4;  // … and has at least this many poses a row
 constexpr int64_t IK_CHUNK = 4;
 
 // |angle| beyond which sin/cos come from libm instead of the polynomial (whose error is ≤ ~2e-16 below it).

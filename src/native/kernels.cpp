@@ -1,5 +1,6 @@
 #include "kernels.hpp"
 
+#include <cstdint>
 #include <cstring>
 
 // Vector clones of the hot loops where the toolchain can select them at load time (GCC, x86-64 Linux):
@@ -23,6 +24,10 @@ KT_CLONES int64_t jacobian_rows(const Plan& p, const ChunkIO& io) { return run_r
 int64_t fk_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
     ChunkIO io;
     io.q = b.q, io.out = b.out;
+    // several poses a row and more bytes than the caches hold: around the caches (one pose a row: the plain
+    // stores measured faster)
+    io.stream = p.n_out >= STREAM_MIN_POSES && static_cast<double>(b.B) * static_cast<double>(p.n_out) * 128.0 >= STREAM_BYTES &&
+                reinterpret_cast<uintptr_t>(b.out) % 16 == 0;
     io.scratch = thread_scratch().get(scratch_size(p, false));
     int64_t err = OK;
     for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {  // (chunks outside the batch: none)
@@ -31,6 +36,7 @@ int64_t fk_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
         if (io.n <= 0) break;
         err |= fk_rows(p, io);
     }
+    if (io.stream) stream_fence();
     return err;
 }
 

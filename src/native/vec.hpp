@@ -6,6 +6,9 @@
 #pragma once
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace kt {
 
@@ -115,6 +118,23 @@ inline vu le_mask(vd a, vd b) {
 inline void transpose(vd a, vd b, vd c, vd d, vd out[V]) {
     for (int l = 0; l < V; ++l) out[l] = vd{{a.v[l], b.v[l], c.v[l], d.v[l]}};
 }
+#endif
+
+// x at p (16-byte aligned) by non-temporal stores where the target has them (x86-64: SSE2), around the
+// caches: for outputs bigger than the caches, no read of the lines before they are written. Elsewhere a
+// plain store. The same values either way; `stream_fence` orders them before the call returns.
+#if defined(__SSE2__)
+KT_VINLINE void store_stream(double* p, vd x) {
+    __m128d lo, hi;
+    std::memcpy(&lo, &x, sizeof lo);
+    std::memcpy(&hi, reinterpret_cast<const char*>(&x) + sizeof lo, sizeof hi);
+    _mm_stream_pd(p, lo);
+    _mm_stream_pd(p + 2, hi);
+}
+inline void stream_fence() { _mm_sfence(); }
+#else
+KT_VINLINE void store_stream(double* p, vd x) { store(p, x); }
+inline void stream_fence() {}
 #endif
 
 // Whether any lane of a mask is set.

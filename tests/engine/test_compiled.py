@@ -179,3 +179,23 @@ def test_out_parameter_big_batch_and_several_links():
     want = ref[:, [robot.link_index(name) for name in links]]
     assert got.shape == (3000, 3, 4, 4) and np.max(np.abs(got - want)) <= TOL
     assert np.array_equal(engine.fk(q[7]), got[7])
+
+
+def test_batches_bigger_than_the_caches_keep_every_bit():
+    """All links of a batch of more than STREAM_BYTES of poses (written around the caches when out is
+    16-byte aligned, plainly when it is not): the reference's values, and each row's bits alone."""
+    robot = kinetree.load(bundled_path("scara"))
+    n_links = len(robot.link_names)
+    B = 8 * 2**20 // (n_links * 128) + 37  # more than 8 MiB of poses, the last block partial
+    q = random_q(robot, 11, B)
+    engine = kinetree.compile(robot)
+    ref = robot.fk(q[::997], method="reference")
+    aligned = engine.fk(q)
+    assert np.max(np.abs(aligned[::997] - ref)) <= TOL
+    raw = np.empty(B * n_links * 16 + 1)
+    shifted = raw[1:].reshape(B, n_links, 4, 4)  # 8 bytes off the allocation's alignment
+    assert shifted.ctypes.data % 16 != aligned.ctypes.data % 16
+    assert engine.fk(q, out=shifted) is shifted
+    assert np.array_equal(shifted, aligned)
+    for b in (0, 1, B // 2, B - 1):
+        assert np.array_equal(engine.fk(q[b]), aligned[b])
