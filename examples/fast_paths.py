@@ -1,7 +1,8 @@
-"""The compiled engine: compile once, warm up, then single configurations in a loop and big batches in chunks.
+"""The compiled engine: compile once (nothing is compiled at run time: the native core was built by
+pip install), then single configurations in a loop and big batches in chunks.
 
-Needs numba (pip install "kinetree[fast]"); without it `kinetree.compile` says so and `robot.fk` takes the
-exact numpy reference for every call.
+Where the native core is missing (a source tree never built), `kinetree.compile` says so and `robot.fk`
+takes the exact numpy reference for every call.
 """
 
 import sys
@@ -14,10 +15,9 @@ import kinetree
 robot = kinetree.load("scara")
 try:
     t = time.perf_counter()
-    tool = kinetree.compile(robot, "tool").warm_up()  # the object a control loop holds
-    every_link = kinetree.compile(robot, generated=True).warm_up()  # the fastest batches: a generated kernel
-    print(f"{tool}\n{every_link}\ncompiled in {time.perf_counter() - t:.2f} s "
-          "(the first time on a machine; later processes load the kernels from the disk cache)")
+    tool = kinetree.compile(robot, "tool")  # the object a control loop holds
+    every_link = kinetree.compile(robot)
+    print(f"{tool}\n{every_link}\nready in {(time.perf_counter() - t) * 1e3:.2f} ms (no compilation at run time)")
 except kinetree.KinetreeError as e:
     print(f"{e}: robot.fk takes the numpy reference for every call")
     sys.exit(0)

@@ -38,5 +38,5 @@ def dof(link: str | None, q_text: str | None, tol: float, as_json: bool, **sourc
         robot = robot_from_options(**source)
         link = end_link(robot, link)
         result = robot_dof(robot, link=link, q=None if q_text is None else _parse_q(robot, q_text), tol=tol,
-                           method="reference")  # one answer: numba's import would cost more than the FK
+                           method="reference")  # one answer: the exact reference
     click.echo(json.dumps(result.to_dict(), indent=2) if as_json else str(result))

@@ -61,7 +61,7 @@ def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_jso
         print_symbolic_jacobian(robot, link, frame, _column_labels(robot), latex)
         return
     q = _parse_q(robot, q_text, deg)
-    # one answer: the reference (numba's import would cost more than the computation)
+    # one answer: the exact reference (microseconds either way)
     J = robot.jacobian(q, link, frame=frame, method="reference")
     m = robot.jacobian_metrics(q, link, method="reference")
     columns = _column_labels(robot)

@@ -253,7 +253,7 @@ def fk(q_text: str | None, deg: bool, link: str | None, as_json: bool, symbolic:
     robot = robot_from_options(**source)
     q = _parse_q(robot, q_text, deg)
     names = list(robot.link_names) if link is None else [robot.link_names[robot.link_index(link)]]
-    # one configuration, printed: the exact reference (the compiled path would cost numba's import)
+    # one configuration, printed: the exact reference (microseconds either way)
     poses = robot.fk(q, method="reference") if link is None else robot.fk(q, link, method="reference")[None]
     q_named = {}
     for name in robot.joint_names:

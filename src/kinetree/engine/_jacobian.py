@@ -152,7 +152,7 @@ def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = Jaco
     """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
     (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
     ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned.
-    ``method`` as :meth:`Robot.fk` (with numba, the compiled kernels of ``kinetree.compile(robot, link)``),
+    ``method`` as :meth:`Robot.fk` (the native core's kernels of ``kinetree.compile(robot, link)``),
     or ``"central_difference"``: finite differences of the reference FK, to check derivations against."""
     if method == "central_difference":
         frame = JacobianFrame.parse(frame)

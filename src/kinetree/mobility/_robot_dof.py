@@ -72,8 +72,7 @@ class RobotDof:
 def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: float = 1e-9,
               method: str = "auto") -> RobotDof:
     """DoF of ``robot`` and the task-space rank of ``link`` (default: :func:`~kinetree.model.default_end_link`)
-    at ``q``; ``method`` the FK path (``Robot.fk``; the CLI, for one answer, takes the reference and so never
-    imports numba).
+    at ``q``; ``method`` the FK path (``Robot.fk``; the CLI, for one answer, takes the exact reference).
 
     Without ``q`` the rank is the generic one: the largest over 8 seeded random configurations (a
     particular configuration may be singular, e.g. a stretched arm). Rank: singular values above

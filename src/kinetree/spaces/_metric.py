@@ -1,7 +1,7 @@
 """How well the link moves at each sampled configuration: the Jacobian metric a workspace is coloured by.
 
-Every metric is of the ``local_world_aligned`` Jacobian J of the link (``robot.jacobian``: the compiled
-kernels when numba is installed) at the sample's own configuration, is ≥ 0, larger is better and 0 at a
+Every metric is of the ``local_world_aligned`` Jacobian J of the link (``robot.jacobian``: the native
+core when it is built) at the sample's own configuration, is ≥ 0, larger is better and 0 at a
 singularity (docs/conventions.md, "Jacobians and velocity coordinates", "Workspace metrics"):
 
 - ``manipulability``: Yoshikawa's ``sqrt(det(J Jᵀ))`` of all six rows (exactly 0 when fewer than six joints

@@ -141,8 +141,8 @@ def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool 
     with ``metric``, the link's Jacobian metric ``(n,)`` at each configuration, ``_metric``).
 
     Every configuration is computed by the same FK code whatever ``n`` (``robot.fk``'s batched path: the
-    compiled generic kernel when numba is installed, else the numpy reference), so that a sample stream gives bit-identical
-    poses under any chunking or number of workers; the Jacobian follows the same rule (``robot.jacobian``).
+    native core when it is built, else the numpy reference), so that a sample stream gives bit-identical poses
+    under any chunking or number of workers; the Jacobian follows the same rule (``robot.jacobian``).
     """
     link = default_end_link(robot) if link is None else link
     Ts_root_link = _fk_same_for_any_batch(robot, q, link)

@@ -3,8 +3,8 @@
 The target is the gizmo's pose in the robot's base frame; each move solves from the configuration the
 sliders show (``q0``, so the arm moves continuously, one seed then random restarts within the limits) with
 a :class:`kinetree.ik.Solver` made once per robot and link; the sliders take the solution (converged or
-the best found) and the page says which. Needs numba for the solver (``kinetree[fast]``); without it the
-checkbox says so.
+the best found) and the page says which. The solver runs in the native core; where it is missing (a source tree
+never built) the checkbox says so.
 """
 
 from __future__ import annotations
