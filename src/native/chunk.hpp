@@ -32,6 +32,12 @@ inline Scratch& thread_scratch() {
     return s;
 }
 
+// A pose of V lanes: rotation r (row-major) and translation t.
+struct Pose {
+    vd r[9];
+    vd t[3];
+};
+
 // What a run reads and writes: pointers into the caller's checked arrays and a scratch.
 struct ChunkIO {
     const double* q = nullptr;  // (B, nq) row-major
@@ -45,6 +51,8 @@ struct ChunkIO {
     const double* points = nullptr;  // (rows, 3) in the link frame; null: the link origin
     int64_t point_rows = 0;          // 1: one point for every configuration, else B
     double* scratch = nullptr;       // scratch_size(p, Jac) doubles
+    Pose* pose_lanes = nullptr;      // the block's last pose, every lane; null: not written
+    vd* jac_lanes = nullptr;         // … its Jacobian, path columns (6 × n_columns), every lane; null: not written
 };
 
 inline size_t scratch_size(const Plan& p, bool jac) {
@@ -67,12 +75,6 @@ struct BlockScratch {
         stage = reinterpret_cast<double*>(q + p.nq);  // V · n_out · 16 doubles
         jac = q + p.nq + 16 * p.n_out;
     }
-};
-
-// A pose of V lanes: rotation r (row-major) and translation t.
-struct Pose {
-    vd r[9];
-    vd t[3];
 };
 
 // Whether every x[i] is finite: |x|'s bits below infinity's (adding 2^52 carries into the top bit from
@@ -361,6 +363,7 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
         double* dst = io.out + r0 * p.n_out * 16;
         for (int64_t k = 0; k < nl * p.n_out * 16; k += V) store_stream(dst + k, load(out + k));
     }
+    if (io.pose_lanes) *io.pose_lanes = T;
     if (io.pose1) {
         for (int k = 0; k < 9; ++k) io.pose1[k] = T.r[k][0];
         for (int k = 0; k < 3; ++k) io.pose1[9 + k] = T.t[k][0];
@@ -369,6 +372,8 @@ KT_VINLINE int64_t run_block(const Plan& p, const ChunkIO& io, const BlockScratc
         to_frame(io, jac, nc, T, r0, nl);
         if (io.jac1)
             for (size_t k = 0; k < 6 * nc; ++k) io.jac1[k] = jac[k][0];
+        if (io.jac_lanes)
+            for (size_t k = 0; k < 6 * nc; ++k) io.jac_lanes[k] = jac[k];
         if (io.J) {
             const int64_t nv = p.nv;
             for (int64_t l = 0; l < nl; ++l) {

@@ -45,6 +45,10 @@ struct IKBatch {
 // Targets b0 … b1 − 1 (each alone: its result depends on nothing else in the batch).
 void ik_targets(const IKProblem& p, const IKBatch& batch, int64_t b0, int64_t b1);
 
+// Targets of the chunks (IK_CHUNK each) claimed from `state` until none is left, the claimed chunks
+// counted as done at the end (the shared state of kinetree.engine._threads); 0.
+int64_t ik_claim(const IKProblem& p, const IKBatch& batch, int64_t* state);
+
 // The index of the first of T (B, 4, 4) that is not finite or (rotation) not a rigid transform within
 // tol (|RᵀR − I|, the last row (0 0 0 1), det R > 0); −1 when all are.
 int64_t first_not_rigid(const double* T, int64_t B, double tol, bool rotation);

@@ -3,14 +3,6 @@
 #include <cstdint>
 #include <cstring>
 
-// Vector clones of the hot loops where the toolchain can select them at load time (GCC, x86-64 Linux):
-// the AVX2 clone computes the same bits as the baseline one (no FMA: the build turns contraction off).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define KT_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define KT_CLONES
-#endif
-
 namespace kt {
 
 namespace {
@@ -62,6 +54,22 @@ int64_t jacobian_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
             }
         }
         err |= e;
+    }
+    return err;
+}
+
+int64_t jacobian_lanes(const Plan& p, const double* q, int64_t frame, Pose* pose, vd* jac, int64_t* lane_err,
+                       double* scratch) {
+    ChunkIO io;
+    io.q = q, io.b0 = 0, io.n = V, io.frame = frame, io.pose_lanes = pose, io.jac_lanes = jac, io.scratch = scratch;
+    const int64_t err = jacobian_rows(p, io);
+    for (int l = 0; l < V; ++l) {
+        lane_err[l] = OK;
+        if (err) {  // which lanes: each alone (the same tests)
+            ChunkIO one;
+            one.q = q, one.b0 = l, one.n = 1, one.frame = frame, one.scratch = scratch;
+            lane_err[l] = jacobian_rows(p, one);
+        }
     }
     return err;
 }

@@ -62,6 +62,11 @@ int64_t fk_row(const Plan& p, const double* q, double* out, double* scratch);
 
 // The Jacobian of one configuration: the link pose into pose1 (12: rotation row-major, translation), J
 // (6, n_columns) of the path's columns (Plan::columns) into jac1; `scratch`: scratch_size(p, true) doubles.
+// Four configurations q (V, nq) at once, lane l row l: the link's poses into pose, its Jacobians (path
+// columns, 6 × n_columns) into jac, each lane's error bits into lane_err; the OR of them.
+int64_t jacobian_lanes(const Plan& p, const double* q, int64_t frame, Pose* pose, vd* jac, int64_t* lane_err,
+                       double* scratch);
+
 int64_t jacobian_row(const Plan& p, const double* q, int64_t frame, const double* point, double* pose1, double* jac1,
                      double* scratch);
 

@@ -324,10 +324,7 @@ NB_MODULE(_native, m) {
                      throw std::invalid_argument("IKBatch: arrays of other shapes than the problem's");
                  kt::IKBatch raw = b.raw();
                  nb::gil_scoped_release release;
-                 return kt::claim_chunks(state.data(), [&](int64_t c0, int64_t c1) {
-                     kt::ik_targets(p, raw, c0 * kt::IK_CHUNK, c1 * kt::IK_CHUNK);
-                     return int64_t{0};
-                 });
+                 return kt::ik_claim(p, raw, state.data());
              },
              "batch"_a.noconvert(), "state"_a.noconvert(), "Chunks of targets claimed from the shared state until none is left.");
 

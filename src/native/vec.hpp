@@ -14,6 +14,14 @@ namespace kt {
 
 constexpr int V = 4;
 
+// Vector clones of the hot loops where the toolchain can select them at load time (GCC, x86-64 Linux):
+// the AVX2 clone computes the same bits as the baseline one (no FMA: the build turns contraction off).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define KT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KT_CLONES
+#endif
+
 #if defined(__GNUC__) || defined(__clang__)
 typedef double vd __attribute__((vector_size(32)));
 typedef uint64_t vu __attribute__((vector_size(32)));

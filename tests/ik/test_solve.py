@@ -130,6 +130,23 @@ def test_reproducible_and_independent_of_threads():
     assert one.q.shape == (robot.nq,) and one.converged.shape == ()
 
 
+def test_a_target_gets_the_same_bits_alone_or_in_any_batch():
+    """Targets run four at a time, one per lane, each lane taking the next target when its own is done:
+    a target's result depends on neither its lane nor its neighbours."""
+    robot = _corpus("panda_description/urdf/panda.urdf")
+    T = robot.fk(robot.random_configuration(np.random.default_rng(9), (23,)), "panda_hand")
+    T[4, :3, 3] += 5.0  # unreachable: every seed tried, the lane busy longest
+    batch = ik.solve(robot, T, "panda_hand", seeds=6)
+    order = np.random.default_rng(2).permutation(len(T))
+    shuffled = ik.solve(robot, T[order], "panda_hand", seeds=6)
+    for name in ("q", "converged", "position_error", "rotation_error", "iterations", "seed"):
+        assert np.array_equal(getattr(shuffled, name), getattr(batch, name)[order]), name
+    for k in (0, 4, 22):
+        alone = ik.solve(robot, T[k], "panda_hand", seeds=6)
+        assert np.array_equal(alone.q, batch.q[k]) and alone.iterations == batch.iterations[k]
+    assert not batch.converged[4] and batch.converged[[0, 22]].all()
+
+
 def test_bad_input_names_the_problem():
     robot = kinetree.load("lecture_chain")
     link = robot.link_names[-1]
