@@ -30,7 +30,7 @@ def _numbers(text: str, n: int, option: str) -> list[float]:
 @click.option("--quat-xyzw", "quat", metavar="'x y z w'", help="Target orientation as a quaternion (x y z w).")
 @click.option("--position-only", is_flag=True, help="Reach the position, any orientation.")
 @click.option("--q0", "q0_text", metavar="'v1 v2 …'", help="Start (seed 0): nq numbers or name=value pairs.")
-@click.option("--seeds", type=click.IntRange(min=1), default=32, show_default=True,  # kinetree.ik DEFAULT_SEEDS
+@click.option("--seeds", type=click.IntRange(min=1), default=64, show_default=True,  # kinetree.ik DEFAULT_SEEDS
               help="Starts tried in turn until one converges (after --q0: random within the limits).")
 @click.option("--json", "as_json", is_flag=True, help='JSON {"robot", "link", "converged", "q" (by joint), '
               '"position_error", "rotation_error", "iterations", "seed"}.')

@@ -24,9 +24,10 @@ __all__ = ["IKResult", "Solver", "solve"]
 
 #: starts tried per target until one converges: a target that converges stops at its first (most do at seed 0
 #: or 1), so more seeds cost only the rare hard targets (a Panda's tight limits trap ~0.8 % of single starts
-#: twice in a row: 8 seeds solve 99.2–99.7 %, 32 seeds 100 % of 5,000 random targets, 4 % more iterations);
-#: an unreachable target stalls out of each start after ~10 iterations
-DEFAULT_SEEDS = 32
+#: twice in a row: 8 seeds solve 99.2–99.7 %, 32 seeds 99.9–100 % of random targets — one of 6,000 needed its
+#: 34th start —, 64 seeds all of them, at the same mean iterations); an unreachable target stalls out of each
+#: start after ~10 iterations
+DEFAULT_SEEDS = 64
 
 #: how far a target's rotation may be from orthonormal (‖RᵀR − I‖ max entry) and its last row from (0 0 0 1)
 RIGID_TOL = 1e-6
