@@ -21,6 +21,12 @@ find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
 execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                 OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
 find_package(nanobind CONFIG REQUIRED)
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get_include())"
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE numpy_INCLUDE RESULT_VARIABLE numpy_FOUND)
+if(NOT numpy_FOUND EQUAL 0)
+  message(FATAL_ERROR "kinetree's native core is built against numpy's headers: pip install numpy (pip install . "
+                      "brings it into the build environment itself)")
+endif()
 
 nanobind_add_module(_native NB_STATIC
   src/native/module.cpp src/native/kernels.cpp src/native/ik.cpp)
@@ -31,4 +37,5 @@ if(MSVC)
 else()
   target_compile_options(_native PRIVATE -O3 -ffp-contract=off -fno-math-errno -Wno-psabi)
 endif()
+target_include_directories(_native PRIVATE "${numpy_INCLUDE}")
 install(TARGETS _native LIBRARY DESTINATION kinetree)

@@ -7,6 +7,12 @@
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/vector.h>
 
+// numpy's C API, for the two one-configuration entry points only (see one_vec): headers of numpy ≥ 2 at
+// build time, any numpy ≥ 1.19 at run time.
+#define NPY_NO_DEPRECATED_API NPY_1_19_API_VERSION
+#define NPY_TARGET_VERSION NPY_1_19_API_VERSION
+#include <numpy/arrayobject.h>
+
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -52,12 +58,6 @@ const double* apart(const Rows& q, const void* out, size_t out_bytes, std::vecto
 
 bool state_ok(const State& s) { return s.shape(0) >= kt::STATE_SIZE; }
 
-// A 1-D q of any stride into a contiguous buffer (also apart from any output).
-void gather(const Vec& q, double* dst) {
-    const int64_t n = static_cast<int64_t>(q.shape(0)), stride = q.stride(0);
-    const double* src = q.data();
-    for (int64_t i = 0; i < n; ++i) dst[i] = src[i * stride];
-}
 
 struct PyPlan {
     kt::Plan plan;
@@ -75,16 +75,69 @@ std::unique_ptr<kt::Plan> make_plan(const Bytes& steps, int64_t n_slots, int64_t
                                       nq, nv);
 }
 
-int64_t fk_one(const kt::Plan& p, const Vec& q, Out& out) {
-    if (static_cast<int64_t>(q.shape(0)) != p.nq || static_cast<int64_t>(out.size()) != p.n_out * 16 ||
-        out.ndim() < 2 || out.shape(out.ndim() - 1) != 4 || out.shape(out.ndim() - 2) != 4)
+// The arrays of a one-configuration call: q (n,) of any stride, and a C-contiguous writeable output. A
+// control loop makes such calls millions of times, so a numpy float64 array (aligned, native byte order)
+// is read straight from numpy's object; anything else goes through nanobind's casters (noconvert: another
+// dtype, layout or a read-only output is the same TypeError as for every other entry point).
+struct OneArgs {
+    const double* q;
+    int64_t nq, stride;
+    double* out;
+    size_t size;
+    int64_t ndim;
+    int64_t shape[2];  // the output's last two dimensions (or its only one)
+    Vec q_held;        // the casters' views, held for the call (other array types than numpy's)
+    Out out_held;
+};
+
+bool np_double(PyObject* o) {
+    if (!PyArray_Check(o)) return false;
+    auto* a = reinterpret_cast<PyArrayObject*>(o);
+    return PyArray_TYPE(a) == NPY_DOUBLE && PyArray_ISALIGNED(a) && PyArray_ISNOTSWAPPED(a);
+}
+
+OneArgs one_args(nb::handle q, nb::handle out) {
+    OneArgs r{};
+    if (np_double(q.ptr()) && np_double(out.ptr())) {
+        auto* a = reinterpret_cast<PyArrayObject*>(q.ptr());
+        auto* o = reinterpret_cast<PyArrayObject*>(out.ptr());
+        if (PyArray_NDIM(a) == 1 && PyArray_STRIDE(a, 0) % static_cast<npy_intp>(sizeof(double)) == 0 &&
+            PyArray_IS_C_CONTIGUOUS(o) && PyArray_ISWRITEABLE(o) && PyArray_NDIM(o) >= 1) {
+            r.q = static_cast<const double*>(PyArray_DATA(a));
+            r.nq = PyArray_DIM(a, 0), r.stride = PyArray_STRIDE(a, 0) / static_cast<npy_intp>(sizeof(double));
+            r.out = static_cast<double*>(PyArray_DATA(o));
+            r.size = static_cast<size_t>(PyArray_SIZE(o)), r.ndim = PyArray_NDIM(o);
+            r.shape[0] = r.ndim >= 2 ? PyArray_DIM(o, r.ndim - 2) : 0, r.shape[1] = PyArray_DIM(o, r.ndim - 1);
+            return r;
+        }
+    }
+    Vec& qv = r.q_held;
+    Out& ov = r.out_held;
+    if (!nb::try_cast<Vec>(q, qv, false) || !nb::try_cast<Out>(out, ov, false))
+        throw nb::type_error("q must be a float64 array (nq,) and out a writeable, C-contiguous float64 array");
+    r.q = qv.data(), r.nq = static_cast<int64_t>(qv.shape(0)), r.stride = qv.stride(0);
+    r.out = ov.data(), r.size = ov.size(), r.ndim = static_cast<int64_t>(ov.ndim());
+    r.shape[0] = r.ndim >= 2 ? static_cast<int64_t>(ov.shape(ov.ndim() - 2)) : 0;
+    r.shape[1] = r.ndim >= 1 ? static_cast<int64_t>(ov.shape(ov.ndim() - 1)) : 0;
+    return r;
+}
+
+// q of any stride into a contiguous buffer (also apart from any output).
+void gather(const OneArgs& a, double* dst) {
+    for (int64_t i = 0; i < a.nq; ++i) dst[i] = a.q[i * a.stride];
+}
+
+int64_t fk_one(const kt::Plan& p, nb::handle q_, nb::handle out_) {
+    const OneArgs a = one_args(q_, out_);
+    if (a.nq != p.nq || static_cast<int64_t>(a.size) != p.n_out * 16 || a.ndim < 2 || a.shape[0] != 4 ||
+        a.shape[1] != 4)
         return kt::BAD_SHAPE;
     kt::Scratch& s = kt::thread_scratch();
     const size_t need = kt::scratch_size(p, false);
     double* base = s.get(need + static_cast<size_t>(p.nq));
     double* qc = base + need;
-    gather(q, qc);
-    return kt::fk_row(p, qc, out.data(), base);
+    gather(a, qc);
+    return kt::fk_row(p, qc, a.out, base);
 }
 
 bool fk_batch_ok(const kt::Plan& p, const Rows& q, const Out& out) {
@@ -112,9 +165,9 @@ int64_t fk_claim(const kt::Plan& p, const Rows& q, Out& out, State& state) {
 
 bool frame_ok(int64_t frame) { return frame == kt::WORLD || frame == kt::LOCAL_WORLD_ALIGNED || frame == kt::LOCAL; }
 
-int64_t jacobian_one(const kt::Plan& p, const Vec& q, Out& J, int64_t frame, nb::object point) {
-    if (!p.chain || !frame_ok(frame) || static_cast<int64_t>(q.shape(0)) != p.nq || J.ndim() != 2 ||
-        J.shape(0) != 6 || static_cast<int64_t>(J.shape(1)) != p.nv)
+int64_t jacobian_one(const kt::Plan& p, nb::handle q_, nb::handle J_, int64_t frame, nb::object point) {
+    const OneArgs a = one_args(q_, J_);
+    if (!p.chain || !frame_ok(frame) || a.nq != p.nq || a.ndim != 2 || a.shape[0] != 6 || a.shape[1] != p.nv)
         return kt::BAD_SHAPE;
     double pt[3] = {0.0, 0.0, 0.0};
     const double* ppt = nullptr;
@@ -131,9 +184,9 @@ int64_t jacobian_one(const kt::Plan& p, const Vec& q, Out& J, int64_t frame, nb:
     double* qc = base + need;
     double* pose = qc + p.nq;
     double* jac = pose + 12;
-    gather(q, qc);
+    gather(a, qc);
     const int64_t err = kt::jacobian_row(p, qc, frame, ppt, pose, jac, base);
-    double* out = J.data();
+    double* out = a.out;
     std::memset(out, 0, sizeof(double) * static_cast<size_t>(6 * p.nv));
     for (int r = 0; r < 6; ++r)
         for (size_t c = 0; c < nc; ++c) out[r * p.nv + p.columns[c]] = jac[r * nc + c];
@@ -214,6 +267,7 @@ struct PyIKBatch {
 }  // namespace
 
 NB_MODULE(_native, m) {
+    if (_import_array() < 0) throw nb::python_error();  // numpy's C API (one_args)
     m.doc() = "kinetree's compiled core: FK, Jacobians and IK over a plan (see kinetree.engine._native).";
 
     m.attr("STEP_SIZE") = sizeof(kt::Step);
@@ -249,12 +303,12 @@ NB_MODULE(_native, m) {
         .def_prop_ro("n_out", [](const kt::Plan& p) { return p.n_out; })
         .def_prop_ro("chain", [](const kt::Plan& p) { return p.chain; })
         .def_prop_ro("columns", [](const kt::Plan& p) { return p.columns; })
-        .def("fk_one", &fk_one, "q"_a.noconvert(), "out"_a.noconvert(), "One configuration q (nq,) into out (n_out, 4, 4) or (4, 4).")
+        .def("fk_one", &fk_one, "q"_a, "out"_a, "One configuration q (nq,) into out (n_out, 4, 4) or (4, 4).")
         .def("fk_range", &fk_range, "q"_a.noconvert(), "out"_a.noconvert(), "c0"_a, "c1"_a, nb::call_guard<nb::gil_scoped_release>(),
              "Chunks c0 … c1 − 1 of q (B, nq) into out (B, n_out, 4, 4); the OR of their error bits.")
         .def("fk_claim", &fk_claim, "q"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(), nb::call_guard<nb::gil_scoped_release>(),
              "Chunks of q claimed from the shared state until none is left.")
-        .def("jacobian_one", &jacobian_one, "q"_a.noconvert(), "J"_a.noconvert(), "frame"_a, "point"_a.none().noconvert(),
+        .def("jacobian_one", &jacobian_one, "q"_a, "J"_a, "frame"_a, "point"_a.none().noconvert(),
              "The Jacobian (6, nv) of one configuration in `frame` at `point` (link frame; None: its origin).")
         .def("jacobian_range", &jacobian_range, "q"_a.noconvert(), "J"_a.noconvert(), "frame"_a, "points"_a.noconvert(), "errors"_a.noconvert(), "c0"_a, "c1"_a,
              nb::call_guard<nb::gil_scoped_release>())

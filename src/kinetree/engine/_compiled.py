@@ -33,7 +33,6 @@ __all__ = ["Engine", "PARALLEL_MIN_WORK", "compile"]
 #: than it saves. Threads never change a result.
 PARALLEL_MIN_WORK = 4096 * 64
 
-_F64 = np.dtype(np.float64)
 _ndarray, _empty = np.ndarray, np.empty
 _FRAMES = {"world": FrameCode.WORLD, "local_world_aligned": FrameCode.LOCAL_WORLD_ALIGNED, "local": FrameCode.LOCAL}
 
@@ -118,19 +117,18 @@ class Engine:
         """``fk(q, out=None)``: base-frame poses of the engine's target for ``q (*batch, nq)``; ``out`` (a
         writeable, C-contiguous float64 array of the result's shape) is filled and returned."""
         fk_one, tail, general = self.plan.native.fk_one, self.tail, self._fk_general
-        ndarray, f64, empty = _ndarray, _F64, _empty
+        ndarray, empty = _ndarray, _empty
 
         def fk(q: Any, out: np.ndarray | None = None) -> np.ndarray:
-            if type(q) is ndarray and q.ndim == 1 and q.dtype is f64:
-                if out is None:
-                    out = empty(tail)
-                elif type(out) is not ndarray or out.shape != tail:
-                    return general(q, out)
-                try:
-                    if not fk_one(q, out):  # (dtype, layout, writeable: the binding's checks; shape: the kernel's)
-                        return out
-                except TypeError:
-                    pass
+            if out is None:
+                if type(q) is not ndarray or q.ndim != 1:
+                    return general(q, None)
+                out = empty(tail)
+            try:  # one configuration: fk_one checks q's dtype and length, out's dtype, layout, shape and
+                if not fk_one(q, out):  # writeability (else TypeError or an error code: the general way)
+                    return out
+            except TypeError:
+                pass
             return general(q, out)
 
         fk.__doc__ = Engine.fk.__doc__
@@ -167,20 +165,20 @@ class Engine:
 
         one, general = self.plan.native.jacobian_one, self._jacobian_general
         codes = dict(_FRAMES) | {JacobianFrame(name): code for name, code in _FRAMES.items()}
-        shape, ndarray, f64, empty = (6, self.arrays.nv), _ndarray, _F64, _empty
+        shape, ndarray, empty = (6, self.arrays.nv), _ndarray, _empty
 
         def jacobian(q: Any, frame: Any = "local_world_aligned", point: Any = None,
                      out: np.ndarray | None = None) -> np.ndarray:
-            if type(q) is ndarray and q.ndim == 1 and q.dtype is f64 and point is None:
+            if point is None:
                 try:
                     code = codes[frame]
                 except (KeyError, TypeError):  # another frame: the general way (and its error)
                     return general(q, frame, point, out)
                 if out is None:
+                    if type(q) is not ndarray or q.ndim != 1:
+                        return general(q, frame, point, out)
                     out = empty(shape)
-                elif type(out) is not ndarray:
-                    return general(q, frame, point, out)
-                try:
+                try:  # one configuration: the binding checks the arrays (else TypeError or an error code)
                     if not one(q, out, code, None):
                         return out
                 except TypeError:
