@@ -77,8 +77,9 @@ std::unique_ptr<kt::Plan> make_plan(const Bytes& steps, int64_t n_slots, int64_t
 
 // The arrays of a one-configuration call: q (n,) of any stride, and a C-contiguous writeable output. A
 // control loop makes such calls millions of times, so a numpy float64 array (aligned, native byte order)
-// is read straight from numpy's object; anything else goes through nanobind's casters (noconvert: another
-// dtype, layout or a read-only output is the same TypeError as for every other entry point).
+// is read straight from numpy's object (numpy float64 arrays of another shape or layout: BAD_SHAPE, for
+// the caller's general path); anything else goes through nanobind's casters (noconvert: another dtype, a
+// list or a read-only output is the same TypeError as for every other entry point).
 struct OneArgs {
     const double* q;
     int64_t nq, stride;
@@ -86,6 +87,7 @@ struct OneArgs {
     size_t size;
     int64_t ndim;
     int64_t shape[2];  // the output's last two dimensions (or its only one)
+    bool ok;           // false: not such arrays (the call returns BAD_SHAPE)
     Vec q_held;        // the casters' views, held for the call (other array types than numpy's)
     Out out_held;
 };
@@ -98,6 +100,7 @@ bool np_double(PyObject* o) {
 
 OneArgs one_args(nb::handle q, nb::handle out) {
     OneArgs r{};
+    r.ok = true;
     if (np_double(q.ptr()) && np_double(out.ptr())) {
         auto* a = reinterpret_cast<PyArrayObject*>(q.ptr());
         auto* o = reinterpret_cast<PyArrayObject*>(out.ptr());
@@ -110,6 +113,8 @@ OneArgs one_args(nb::handle q, nb::handle out) {
             r.shape[0] = r.ndim >= 2 ? PyArray_DIM(o, r.ndim - 2) : 0, r.shape[1] = PyArray_DIM(o, r.ndim - 1);
             return r;
         }
+        r.ok = false;  // numpy arrays, but not one configuration and its output (a batch, say): no exception
+        return r;
     }
     Vec& qv = r.q_held;
     Out& ov = r.out_held;
@@ -129,7 +134,7 @@ void gather(const OneArgs& a, double* dst) {
 
 int64_t fk_one(const kt::Plan& p, nb::handle q_, nb::handle out_) {
     const OneArgs a = one_args(q_, out_);
-    if (a.nq != p.nq || static_cast<int64_t>(a.size) != p.n_out * 16 || a.ndim < 2 || a.shape[0] != 4 ||
+    if (!a.ok || a.nq != p.nq || static_cast<int64_t>(a.size) != p.n_out * 16 || a.ndim < 2 || a.shape[0] != 4 ||
         a.shape[1] != 4)
         return kt::BAD_SHAPE;
     kt::Scratch& s = kt::thread_scratch();
@@ -167,7 +172,7 @@ bool frame_ok(int64_t frame) { return frame == kt::WORLD || frame == kt::LOCAL_W
 
 int64_t jacobian_one(const kt::Plan& p, nb::handle q_, nb::handle J_, int64_t frame, nb::object point) {
     const OneArgs a = one_args(q_, J_);
-    if (!p.chain || !frame_ok(frame) || a.nq != p.nq || a.ndim != 2 || a.shape[0] != 6 || a.shape[1] != p.nv)
+    if (!a.ok || !p.chain || !frame_ok(frame) || a.nq != p.nq || a.ndim != 2 || a.shape[0] != 6 || a.shape[1] != p.nv)
         return kt::BAD_SHAPE;
     double pt[3] = {0.0, 0.0, 0.0};
     const double* ppt = nullptr;

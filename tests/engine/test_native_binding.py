@@ -32,13 +32,15 @@ def test_one_configuration_refuses_bad_arrays(plan):
     q = np.zeros(robot.nq)
     good = np.full((4, 4), 7.0)
     assert p.native.fk_one(q, good) == c.ErrorBit.OK
-    for bad_out in (np.zeros((4, 4), np.float32), np.zeros((4, 8))[:, ::2], np.asfortranarray(np.zeros((4, 4)))):
-        with pytest.raises(TypeError):
-            p.native.fk_one(q, bad_out)
+    with pytest.raises(TypeError):
+        p.native.fk_one(q, np.zeros((4, 4), np.float32))
     read_only = np.zeros((4, 4))
     read_only.setflags(write=False)
-    with pytest.raises(TypeError):
-        p.native.fk_one(q, read_only)
+    # numpy float64 arrays that are not a writeable C-contiguous output (or a batch for q): refused by code,
+    # nothing written (the engine then takes its general path, which names the problem)
+    for bad_out in (np.full((4, 8), 7.0)[:, ::2], np.asfortranarray(np.full((4, 5), 7.0)[:, :4]), read_only):
+        assert p.native.fk_one(q, bad_out) == c.ErrorBit.BAD_SHAPE and (bad_out != 1.0).all()
+    assert p.native.fk_one(np.zeros((2, robot.nq)), good) == c.ErrorBit.BAD_SHAPE
     with pytest.raises(TypeError):
         p.native.fk_one(q.astype(np.float32), good)
     with pytest.raises(TypeError):
