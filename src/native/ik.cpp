@@ -53,7 +53,7 @@ struct VBuf {
     const vd& operator[](size_t i) const { return v[i]; }
 };
 
-struct Lanes {
+struct LaneWork {
     const IKProblem& p;
     const IKBatch& batch;
     const int64_t nq, m;
@@ -70,7 +70,7 @@ struct Lanes {
     Pose pose;
     int64_t err[V];
 
-    Lanes(const IKProblem& p_, const IKBatch& b_)
+    LaneWork(const IKProblem& p_, const IKBatch& b_)
         : p(p_), batch(b_), nq(p_.plan.nq), m(static_cast<int64_t>(p_.qidx.size())),
           rotation(p_.weights[3] > 0.0 || p_.weights[4] > 0.0 || p_.weights[5] > 0.0) {
         const size_t n = static_cast<size_t>(V * nq), mm = static_cast<size_t>(m);
@@ -86,7 +86,7 @@ struct Lanes {
 
 // Lane l's error (e (6): position, then rotation vector) and weighted cost ½ Σ w e² at the evaluated pose;
 // −1 for a configuration the kernels cannot take.
-KT_VINLINE double lane_cost(const Lanes& w, int l, const double* tgt, double e[6]) {
+KT_VINLINE double lane_cost(const LaneWork& w, int l, const double* tgt, double e[6]) {
     if (w.err[l]) return -1.0;
     double P[12];
     for (int k = 0; k < 9; ++k) P[k] = w.pose.r[k][l];
@@ -99,16 +99,16 @@ KT_VINLINE double lane_cost(const Lanes& w, int l, const double* tgt, double e[6
 }
 
 // The evaluated Jacobian and error of lane l become its current ones.
-KT_VINLINE void take(Lanes& w, int l, const double e[6]) {
+KT_VINLINE void take(LaneWork& w, int l, const double e[6]) {
     for (size_t k = 0; k < w.J.size(); ++k) w.curJ[k][l] = w.J[k][l];
     for (int r = 0; r < 6; ++r) w.cure[r][l] = e[r];
 }
 
-const double* target_of(const Lanes& w, int l) { return w.batch.targets + w.lane[l].b * 16; }
+const double* target_of(const LaneWork& w, int l) { return w.batch.targets + w.lane[l].b * 16; }
 
 // Lane l takes its next target from `next` (−1: none left), seed 0.
 template <class Next>
-KT_VINLINE void next_target(Lanes& w, int l, Next& next) {
+KT_VINLINE void next_target(LaneWork& w, int l, Next& next) {
     Lane& ln = w.lane[l];
     ln.b = next();
     if (ln.b < 0) {
@@ -123,7 +123,7 @@ KT_VINLINE void next_target(Lanes& w, int l, Next& next) {
 // Lane l's seed ended with o: the target's result kept if it is the best so far; then its next seed, or
 // (converged, or the last seed) the next target.
 template <class Next>
-KT_VINLINE void finish_seed(Lanes& w, int l, const Outcome& o, Next& next) {
+KT_VINLINE void finish_seed(LaneWork& w, int l, const Outcome& o, Next& next) {
     Lane& ln = w.lane[l];
     const IKBatch& bt = w.batch;
     ln.total += o.iterations;
@@ -148,7 +148,7 @@ KT_VINLINE void finish_seed(Lanes& w, int l, const Outcome& o, Next& next) {
 // The top of an iteration for lane l (its current error in cure): converged, out of iterations, stalled
 // (the seed ends), or on to a step.
 template <class Next>
-KT_VINLINE void check(Lanes& w, int l, Next& next) {
+KT_VINLINE void check(LaneWork& w, int l, Next& next) {
     Lane& ln = w.lane[l];
     double e[6];
     for (int r = 0; r < 6; ++r) e[r] = w.cure[r][l];
@@ -167,7 +167,7 @@ KT_VINLINE void check(Lanes& w, int l, Next& next) {
 
 // dq = L⁻¹ rhs for every lane (L symmetric positive definite, overwritten by its factor); fail[l] set
 // where lane l's is not.
-KT_VINLINE void cholesky_lanes(Lanes& w, bool fail[V]) {
+KT_VINLINE void cholesky_lanes(LaneWork& w, bool fail[V]) {
     const int64_t m = w.m;
     vd* L = w.L.data();
     vd* x = w.dq.data();
@@ -201,7 +201,7 @@ KT_VINLINE void cholesky_lanes(Lanes& w, bool fail[V]) {
 
 // (JᵀWJ + λ I) with the held coordinates' rows and columns replaced by the identity's, and Jᵀ W e
 // zeroed there, into L and rhs.
-KT_VINLINE void damped_system(Lanes& w) {
+KT_VINLINE void damped_system(LaneWork& w) {
     const int64_t m = w.m;
     vd lam;
     bool any_held = false;
@@ -229,7 +229,7 @@ KT_VINLINE void damped_system(Lanes& w) {
 }
 
 // Holds lane l's coordinates at a bound its step pushes out; whether it held any.
-KT_VINLINE bool hold(Lanes& w, int l) {
+KT_VINLINE bool hold(LaneWork& w, int l) {
     const IKProblem& p = w.p;
     const double* ql = w.ql(l);
     bool more = false;
@@ -248,7 +248,7 @@ KT_VINLINE bool hold(Lanes& w, int l) {
 // One Levenberg–Marquardt step for every lane in STEP: the damped system across the lanes, then each
 // lane's bounds, predicted decrease and trial configuration (phase TRIAL), or the end of its seed.
 template <class Next>
-KT_VINLINE void steps(Lanes& w, Next& next) {
+KT_VINLINE void steps(LaneWork& w, Next& next) {
     const IKProblem& p = w.p;
     const int64_t m = w.m;
     const double* wt = p.weights;
@@ -329,7 +329,7 @@ KT_VINLINE void steps(Lanes& w, Next& next) {
 // Every target `next` gives (its index, −1 when none is left), on four lanes.
 template <class Next>
 KT_VINLINE void run_lanes(const IKProblem& p, const IKBatch& batch, Next& next) {
-    Lanes w(p, batch);
+    LaneWork w(p, batch);
     for (int l = 0; l < V; ++l) next_target(w, l, next);
     for (;;) {
         int src = -1;  // a lane whose configuration idle lanes evaluate too (their results unused)
@@ -386,7 +386,7 @@ KT_CLONES void targets_range(const IKProblem& p, const IKBatch& batch, int64_t b
 }
 
 KT_CLONES int64_t targets_claimed(const IKProblem& p, const IKBatch& batch, int64_t* state) {
-    const int64_t n_chunks = state[N_CHUNKS];
+    const int64_t n_chunks = std::min(state[N_CHUNKS], (batch.B + IK_CHUNK - 1) / IK_CHUNK);
     int64_t claimed = 0, b = 0, end = 0;
     auto next = [&]() -> int64_t {
         while (b >= end) {

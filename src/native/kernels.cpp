@@ -22,7 +22,8 @@ int64_t fk_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
                 reinterpret_cast<uintptr_t>(b.out) % 16 == 0;
     io.scratch = thread_scratch().get(scratch_size(p, false));
     int64_t err = OK;
-    for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {  // (chunks outside the batch: none)
+    c1 = std::min(c1, (b.B + FK_CHUNK - 1) / FK_CHUNK);  // (chunks outside the batch: none)
+    for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {
         io.b0 = c * FK_CHUNK;
         io.n = std::min<int64_t>(FK_CHUNK, b.B - io.b0);
         if (io.n <= 0) break;
@@ -37,6 +38,7 @@ int64_t jacobian_chunks(const Plan& p, const Batch& b, int64_t c0, int64_t c1) {
     io.q = b.q, io.J = b.out, io.frame = b.frame, io.points = b.points, io.point_rows = b.point_rows;
     io.scratch = thread_scratch().get(scratch_size(p, true));
     int64_t err = OK;
+    c1 = std::min(c1, (b.B + JACOBIAN_CHUNK - 1) / JACOBIAN_CHUNK);  // (chunks outside the batch: none)
     for (int64_t c = std::max<int64_t>(c0, 0); c < c1; ++c) {
         io.b0 = c * JACOBIAN_CHUNK;
         io.n = std::min<int64_t>(JACOBIAN_CHUNK, b.B - io.b0);

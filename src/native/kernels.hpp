@@ -4,6 +4,9 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#if defined(_MSC_VER)
+#include <intrin.h>
+#endif
 
 #include "chunk.hpp"
 #include "constants.hpp"

@@ -13,9 +13,12 @@
 #define NPY_TARGET_VERSION NPY_1_19_API_VERSION
 #include <numpy/arrayobject.h>
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "chunk.hpp"
@@ -48,7 +51,14 @@ bool overlaps(const void* a, size_t na, const void* b, size_t nb_) {
     return pa < pb + nb_ && pb < pa + na;
 }
 
-// q (B, nq) as a pointer the kernels may read while `out` is written: q itself, or a copy when they overlap.
+template <class A, class B>
+bool overlap(const A& a, const B& b) {
+    return overlaps(a.data(), a.size() * sizeof(*a.data()), b.data(), b.size() * sizeof(*b.data()));
+}
+
+// q (B, nq) as a pointer one thread may read while `out` is written: q itself, or a copy when they overlap.
+// (Threads that claim chunks get arrays apart, or BAD_SHAPE: each one copying q would copy it at another
+// moment of the writes.)
 const double* apart(const Rows& q, const void* out, size_t out_bytes, std::vector<double>& copy) {
     const size_t bytes = q.size() * sizeof(double);
     if (!overlaps(q.data(), bytes, out, out_bytes)) return q.data();
@@ -93,7 +103,7 @@ struct OneArgs {
 };
 
 bool np_double(PyObject* o) {
-    if (!PyArray_Check(o)) return false;
+    if (!PyArray_CheckExact(o)) return false;
     auto* a = reinterpret_cast<PyArrayObject*>(o);
     return PyArray_TYPE(a) == NPY_DOUBLE && PyArray_ISALIGNED(a) && PyArray_ISNOTSWAPPED(a);
 }
@@ -116,6 +126,10 @@ OneArgs one_args(nb::handle q, nb::handle out) {
         r.ok = false;  // numpy arrays, but not one configuration and its output (a batch, say): no exception
         return r;
     }
+    if (PyArray_Check(q.ptr()) || PyArray_Check(out.ptr())) {  // a subclass (masked, say), misaligned, another
+        r.ok = false;                                           // dtype or byte order: numpy's own rules
+        return r;
+    }
     Vec& qv = r.q_held;
     Out& ov = r.out_held;
     if (!nb::try_cast<Vec>(q, qv, false) || !nb::try_cast<Out>(out, ov, false))
@@ -132,10 +146,10 @@ void gather(const OneArgs& a, double* dst) {
     for (int64_t i = 0; i < a.nq; ++i) dst[i] = a.q[i * a.stride];
 }
 
-int64_t fk_one(const kt::Plan& p, nb::handle q_, nb::handle out_) {
+int64_t fk_one(const kt::Plan& p, nb::handle q_, nb::handle out_, int64_t ndim) {
     const OneArgs a = one_args(q_, out_);
-    if (!a.ok || a.nq != p.nq || static_cast<int64_t>(a.size) != p.n_out * 16 || a.ndim < 2 || a.shape[0] != 4 ||
-        a.shape[1] != 4)
+    if (!a.ok || a.nq != p.nq || static_cast<int64_t>(a.size) != p.n_out * 16 || a.ndim != ndim || ndim < 2 ||
+        a.shape[0] != 4 || a.shape[1] != 4)
         return kt::BAD_SHAPE;
     kt::Scratch& s = kt::thread_scratch();
     const size_t need = kt::scratch_size(p, false);
@@ -160,10 +174,9 @@ int64_t fk_range(const kt::Plan& p, const Rows& q, Out& out, int64_t c0, int64_t
 }
 
 int64_t fk_claim(const kt::Plan& p, const Rows& q, Out& out, State& state) {
-    if (!fk_batch_ok(p, q, out) || !state_ok(state)) return kt::BAD_SHAPE;
-    std::vector<double> copy;
+    if (!fk_batch_ok(p, q, out) || !state_ok(state) || overlap(q, out)) return kt::BAD_SHAPE;
     kt::Batch b;
-    b.q = apart(q, out.data(), out.size() * sizeof(double), copy), b.B = static_cast<int64_t>(q.shape(0));
+    b.q = q.data(), b.B = static_cast<int64_t>(q.shape(0));
     b.out = out.data();
     return kt::claim_chunks(state.data(), [&](int64_t c0, int64_t c1) { return kt::fk_chunks(p, b, c0, c1); });
 }
@@ -208,7 +221,8 @@ bool jacobian_args(const kt::Plan& p, const Rows& q, Out& J, int64_t frame, cons
     const size_t B = q.shape(0);
     if (!p.chain || !frame_ok(frame) || static_cast<int64_t>(q.shape(1)) != p.nq ||
         J.size() != B * 6 * static_cast<size_t>(p.nv) || errs.shape(0) != B || points.shape(1) != 3 ||
-        !(points.shape(0) == 1 || points.shape(0) == B))
+        !(points.shape(0) == 1 || points.shape(0) == B) || overlap(points, J) || overlap(errs, J) ||
+        overlap(errs, q) || overlap(errs, points))
         return false;
     a.b.q = apart(q, J.data(), J.size() * sizeof(double), a.copy), a.b.B = static_cast<int64_t>(B);
     a.b.out = J.data(), a.b.frame = frame, a.b.points = points.data();
@@ -226,7 +240,7 @@ int64_t jacobian_range(const kt::Plan& p, const Rows& q, Out& J, int64_t frame, 
 int64_t jacobian_claim(const kt::Plan& p, const Rows& q, Out& J, int64_t frame, const Rows& points, Errors& errs,
                        State& state) {
     JacArgs a;
-    if (!state_ok(state) || !jacobian_args(p, q, J, frame, points, errs, a)) return kt::BAD_SHAPE;
+    if (!state_ok(state) || overlap(q, J) || !jacobian_args(p, q, J, frame, points, errs, a)) return kt::BAD_SHAPE;
     return kt::claim_chunks(state.data(), [&](int64_t c0, int64_t c1) { return kt::jacobian_chunks(p, a.b, c0, c1); });
 }
 
@@ -256,7 +270,24 @@ struct PyIKBatch {
                (base.shape(0) == 1 || base.shape(0) == B) && q.shape(0) == B &&
                static_cast<int64_t>(q.shape(1)) == p.plan.nq && converged.shape(0) == B &&
                position_error.shape(0) == B && rotation_error.shape(0) == B && iterations.shape(0) == B &&
-               seed.shape(0) == B;
+               seed.shape(0) == B && apart();
+    }
+
+    // every output apart from the inputs and from one another (targets read while others are written)
+    bool apart() const {
+        const auto spans = [](const auto& a) {
+            return std::pair<const void*, size_t>(a.data(), a.size() * sizeof(*a.data()));
+        };
+        const std::pair<const void*, size_t> in[] = {spans(targets), spans(base)};
+        const std::pair<const void*, size_t> out[] = {spans(q), spans(converged), spans(position_error),
+                                                      spans(rotation_error), spans(iterations), spans(seed)};
+        for (size_t i = 0; i < std::size(out); ++i) {
+            for (const auto& r : in)
+                if (overlaps(out[i].first, out[i].second, r.first, r.second)) return false;
+            for (size_t k = i + 1; k < std::size(out); ++k)
+                if (overlaps(out[i].first, out[i].second, out[k].first, out[k].second)) return false;
+        }
+        return true;
     }
 
     kt::IKBatch raw() {
@@ -308,7 +339,8 @@ NB_MODULE(_native, m) {
         .def_prop_ro("n_out", [](const kt::Plan& p) { return p.n_out; })
         .def_prop_ro("chain", [](const kt::Plan& p) { return p.chain; })
         .def_prop_ro("columns", [](const kt::Plan& p) { return p.columns; })
-        .def("fk_one", &fk_one, "q"_a, "out"_a, "One configuration q (nq,) into out (n_out, 4, 4) or (4, 4).")
+        .def("fk_one", &fk_one, "q"_a, "out"_a, "ndim"_a,
+             "One configuration q (nq,) into out (n_out, 4, 4) (ndim 3) or (4, 4) (ndim 2, one pose).")
         .def("fk_range", &fk_range, "q"_a.noconvert(), "out"_a.noconvert(), "c0"_a, "c1"_a, nb::call_guard<nb::gil_scoped_release>(),
              "Chunks c0 … c1 − 1 of q (B, nq) into out (B, n_out, 4, 4); the OR of their error bits.")
         .def("fk_claim", &fk_claim, "q"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(), nb::call_guard<nb::gil_scoped_release>(),
@@ -347,8 +379,10 @@ NB_MODULE(_native, m) {
                      throw std::invalid_argument("IKProblem: arrays of other shapes than the plan's");
                  for (size_t a = 0; a < m_; ++a) {
                      const int64_t j = qidx.data()[a], r = rot_axis.data()[a];
+                     // a rotation's three columns come together, as 0, 1, 2
+                     const int64_t before = a ? rot_axis.data()[a - 1] : -1;
                      if (j < 0 || j >= plan.nq || r < -1 || r > 2 || (r >= 0 && j + 4 > plan.nq) ||
-                         (r == 0 && a + 3 > m_))
+                         (r == 0 && a + 3 > m_) || (r > 0 && before != r - 1) || (r <= 0 && (before == 0 || before == 1)))
                          throw std::invalid_argument("IKProblem: a column's coordinate is out of range");
                  }
                  for (size_t k = 0; k < quaternions.shape(0); ++k) {
@@ -371,16 +405,19 @@ NB_MODULE(_native, m) {
              "quaternions"_a)
         .def("solve_range",
              [](const kt::IKProblem& p, PyIKBatch& b, int64_t c0, int64_t c1) {
-                 if (!b.fits(p)) throw std::invalid_argument("IKBatch: arrays of other shapes than the problem's");
+                 if (!b.fits(p))
+                     throw std::invalid_argument("IKBatch: arrays of other shapes than the problem's, or overlapping");
                  kt::IKBatch raw = b.raw();
                  nb::gil_scoped_release release;
+                 const int64_t n = (raw.B + kt::IK_CHUNK - 1) / kt::IK_CHUNK;  // (chunks outside: none)
+                 c0 = std::clamp<int64_t>(c0, 0, n), c1 = std::clamp<int64_t>(c1, 0, n);
                  kt::ik_targets(p, raw, c0 * kt::IK_CHUNK, c1 * kt::IK_CHUNK);
              },
              "batch"_a.noconvert(), "c0"_a, "c1"_a, "Targets of chunks c0 … c1 − 1 (IK_CHUNK each).")
         .def("solve_claim",
              [](const kt::IKProblem& p, PyIKBatch& b, State& state) -> int64_t {
                  if (!b.fits(p) || !state_ok(state))
-                     throw std::invalid_argument("IKBatch: arrays of other shapes than the problem's");
+                     throw std::invalid_argument("IKBatch: arrays of other shapes than the problem's, or overlapping");
                  kt::IKBatch raw = b.raw();
                  nb::gil_scoped_release release;
                  return kt::ik_claim(p, raw, state.data());

@@ -55,7 +55,7 @@ struct Plan {
     Plan(const Step* data, int64_t n_steps, int64_t n_slots_, int64_t root_pos_, int64_t n_out_, int64_t nq_,
          int64_t nv_)
         : steps(data, data + n_steps), n_slots(n_slots_), root_pos(root_pos_), n_out(n_out_), nq(nq_), nv(nv_) {
-        if (n_slots < 1 || n_out < 0 || nq < 0 || nv < 0 || root_pos < -1 || root_pos >= (n_out ? n_out : 1))
+        if (n_slots < 1 || n_out < 0 || nq < 0 || nv < 0 || root_pos < -1 || root_pos >= n_out)
             throw std::invalid_argument("plan: sizes out of range");
         chain = true;
         column_of.assign(static_cast<size_t>(nv), -1);

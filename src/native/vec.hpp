@@ -2,11 +2,13 @@
 // lane's pose stays in registers through a chain's steps. GCC and Clang: their vector extensions (AVX2
 // registers in the AVX2 clones, pairs of SSE2 registers otherwise); other compilers: plain arrays with the
 // same element-wise operations. Either way each lane computes the same IEEE operations in the same order
-// (the build forbids contraction into FMA), so a value's bits do not depend on its lane or the machine.
+// (the build forbids contraction into FMA), so a value's bits do not depend on its lane, chunk or thread.
+// (Across machines the arithmetic is the same too; libm's sin, cos and atan2 — big angles, the IK — may
+// differ in the last bit between libm builds.)
 #pragma once
 #include <cstdint>
 #include <cstring>
-#if defined(__SSE2__)
+#if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
 #endif
 
@@ -131,7 +133,7 @@ inline void transpose(vd a, vd b, vd c, vd d, vd out[V]) {
 // x at p (16-byte aligned) by non-temporal stores where the target has them (x86-64: SSE2), around the
 // caches: for outputs bigger than the caches, no read of the lines before they are written. Elsewhere a
 // plain store. The same values either way; `stream_fence` orders them before the call returns.
-#if defined(__SSE2__)
+#if defined(__SSE2__) || defined(_M_X64)
 KT_VINLINE void store_stream(double* p, vd x) {
     __m128d lo, hi;
     std::memcpy(&lo, &x, sizeof lo);

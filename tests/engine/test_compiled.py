@@ -199,3 +199,35 @@ def test_batches_bigger_than_the_caches_keep_every_bit():
     assert np.array_equal(shifted, aligned)
     for b in (0, 1, B // 2, B - 1):
         assert np.array_equal(engine.fk(q[b]), aligned[b])
+
+
+def test_q_inside_out_and_odd_arrays_get_numpys_rules():
+    """q a view into out (read whole before a row is written, on any number of threads), an ``out`` of
+    another rank or misaligned (refused, by name), a masked q (the reference's error, with or without out)."""
+    robot = kinetree.load(bundled_path("scara"))
+    B, nq = 40000, robot.nq
+    q = random_q(robot, 12, B)
+    want = kinetree.compile(robot, robot.link_names[-1], threads=1).fk(q)
+    for threads in (1, 2):
+        engine = kinetree.compile(robot, robot.link_names[-1], threads=threads)
+        out = np.empty((B, 4, 4))
+        out.reshape(-1)[:B * nq] = q.reshape(-1)
+        assert engine.fk(out.reshape(-1)[:B * nq].reshape(B, nq), out=out) is out
+        assert np.array_equal(out, want), threads
+        J = np.empty((B, 6, robot.dof))
+        J.reshape(-1)[:B * nq] = q.reshape(-1)
+        engine.jacobian(J.reshape(-1)[:B * nq].reshape(B, nq), out=J)
+        assert np.array_equal(J, engine.jacobian(q)), threads
+    engine = kinetree.compile(robot, robot.link_names[-1])
+    with pytest.raises(ConfigurationError, match=r"shape \(4, 4\), got a float64 array of shape \(1, 4, 4\)"):
+        engine.fk(q[0], out=np.empty((1, 4, 4)))
+    misaligned = np.frombuffer(bytearray(16 * 8 + 1), np.float64, 16, offset=1).reshape(4, 4)
+    misaligned.setflags(write=True)
+    with pytest.raises(ConfigurationError, match="misaligned"):
+        engine.fk(q[0], out=misaligned)
+    masked = np.ma.masked_array(q[0], mask=np.eye(1, nq, dtype=bool)[0])
+    for out in (None, np.empty((4, 4))):
+        with pytest.raises(Exception) as raised:
+            robot.fk(masked, robot.link_names[-1], method="reference")
+        with pytest.raises(type(raised.value)):
+            engine.fk(masked, out=out)

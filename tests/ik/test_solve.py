@@ -195,3 +195,26 @@ def test_solver_set_up_once_pickles_and_matches_solve():
         solver.seeds = 3
     with pytest.raises(ConfigurationError, match="threads"):
         ik.Solver(robot, link, threads=0)
+
+
+def test_the_native_problem_refuses_a_rotation_split_from_its_columns():
+    """A floating joint's rotation is three columns 0, 1, 2 together: the native record refuses any other
+    pattern (its step reads the next two columns after a 0), as it refuses any index out of range."""
+    robot = robot_all_types()
+    solver = ik.Solver(robot, robot.link_names[-1])
+    problem = solver._problem  # the valid record builds
+    _, qidx, rot = solver._columns
+    start = int(np.flatnonzero(rot == 0)[0])
+    st = solver._setup
+    lo, hi, wrap = solver._bounds
+    args = dict(plan=solver._plan.native, qidx=qidx, lo=lo, hi=hi, wrap=wrap, weights=np.ones(6),
+                tol_position=1e-9, tol_rotation=1e-9, max_iterations=10, seeds=1, sample_lo=st["sampling"][0],
+                sample_hi=st["sampling"][1], narrow=st["narrow"].astype(np.uint8),
+                moving=st["moving_draw"].astype(np.uint8), quaternions=st["quaternions"])
+    assert problem is not None and type(problem)(rot_axis=rot, **args) is not None
+    for a, r in ((start, 1), (start + 2, 1), (start + 1, 2), (start + 2, -1), (len(rot) - 1, 2)):
+        bad = rot.copy()
+        bad[a] = r
+        assert (bad != rot).any()
+        with pytest.raises(ValueError, match="out of range"):
+            type(problem)(rot_axis=bad, **args)

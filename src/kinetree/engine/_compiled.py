@@ -117,6 +117,7 @@ class Engine:
         """``fk(q, out=None)``: base-frame poses of the engine's target for ``q (*batch, nq)``; ``out`` (a
         writeable, C-contiguous float64 array of the result's shape) is filled and returned."""
         fk_one, tail, general = self.plan.native.fk_one, self.tail, self._fk_general
+        ndim = len(tail)
         ndarray, empty = _ndarray, _empty
 
         def fk(q: Any, out: np.ndarray | None = None) -> np.ndarray:
@@ -125,7 +126,7 @@ class Engine:
                     return general(q, None)
                 out = empty(tail)
             try:  # one configuration: fk_one checks q's dtype and length, out's dtype, layout, shape and
-                if not fk_one(q, out):  # writeability (else TypeError or an error code: the general way)
+                if not fk_one(q, out, ndim):  # writeability (else TypeError or an error code: the general way)
                     return out
             except TypeError:
                 pass
@@ -147,7 +148,7 @@ class Engine:
         B = math.prod(batch)
         if B == 0:
             return out
-        q2 = np.ascontiguousarray(q, dtype=np.float64).reshape(B, self.arrays.nq)
+        q2 = np.require(q, np.float64, "CA").reshape(B, self.arrays.nq)
         out4 = out.reshape((B, self.plan.n_out, 4, 4))
         run_fk_batch(self, q, q2, out4)
         return out
@@ -200,8 +201,8 @@ class Engine:
         out = np.empty(shape) if out is None else check_out(out, shape)
         B = math.prod(batch)
         if B:
-            q2 = np.ascontiguousarray(q, dtype=np.float64).reshape(B, arrays.nq)
-            points = (np.zeros((1, 3)) if point is None else np.ascontiguousarray(
+            q2 = np.require(q, np.float64, "CA").reshape(B, arrays.nq)
+            points = (np.zeros((1, 3)) if point is None else np.array(  # (a copy: apart from out)
                 np.broadcast_to(point, batch + (3,)) if point.ndim > 1 else point[None], dtype=np.float64
             ).reshape(-1, 3))
             jacobian_rows(self, q2, out.reshape(B, 6, arrays.nv), frame, points)

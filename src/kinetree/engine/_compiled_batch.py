@@ -29,7 +29,7 @@ def _run(run: Callable[[int, int], int], claim: Callable[[np.ndarray], int], B: 
 
 
 def _internal(err: int) -> None:
-    if err & ErrorBit.BAD_SHAPE:  # the engine passed arrays its plan does not fit: a bug, never silent
+    if err & ErrorBit.BAD_SHAPE:  # the engine passed arrays its plan does not fit (or overlapping): a bug
         raise AssertionError("kinetree: the native core refused arrays of another shape than the plan's")
 
 
@@ -39,7 +39,8 @@ def extreme_quaternion_rows(plan: Any, q2: np.ndarray) -> np.ndarray:
     for s in plan.steps[plan.steps["motion"] == Motion.FLOATING]:
         start, mult, off = int(s["q_start"]), float(s["multiplier"]), float(s["offset"])
         x = mult * q2[:, start + 3:start + 7] + off if (mult != 1.0 or off != 0.0) else q2[:, start + 3:start + 7]
-        nn = np.einsum("ij,ij->i", x, x)
+        with np.errstate(over="ignore", under="ignore"):  # (extreme values: the point of the test)
+            nn = x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1] + x[:, 2] * x[:, 2] + x[:, 3] * x[:, 3]  # the core's order
         bad |= ~((nn >= QUAT_MIN) & (nn <= QUAT_MAX))
     return bad
 
@@ -48,6 +49,8 @@ def run_fk_batch(engine: Any, q: np.ndarray, q2: np.ndarray, out4: np.ndarray) -
     """Every row of ``q2 (B, nq)`` into ``out4 (B, n_out, 4, 4)`` (``q``: the caller's array, for the
     reference's exact error)."""
     native = engine.plan.native
+    if np.may_share_memory(q2, out4):  # q inside out: read whole before any row is written (else refused)
+        q = q2 = q2.copy()
     B = len(q2)
     threads = engine.threads_for(B * (len(engine.plan.steps) + 4 * out4.shape[1]))
     err = _run(lambda c0, c1: native.fk_range(q2, out4, c0, c1), lambda state: native.fk_claim(q2, out4, state),
@@ -67,6 +70,8 @@ def jacobian_rows(engine: Any, q2: np.ndarray, J3: np.ndarray, frame: Any, point
     from kinetree.engine._jacobian import reference_jacobian
 
     native = engine.plan.native
+    if np.may_share_memory(q2, J3):  # q inside J: read whole before any row is written (else refused)
+        q2 = q2.copy()
     B = len(q2)
     code = int(_FRAMES[frame.value])
     errors = np.zeros(B, dtype=np.int64)

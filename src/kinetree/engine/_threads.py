@@ -70,43 +70,46 @@ def _pool() -> ThreadPoolExecutor:
 
 
 class _Batch:
-    """One batch's helpers: each runs ``claim(state)`` once; the last to finish wakes the caller."""
+    """One batch's helpers: each runs ``claim(state)`` once; the last to finish wakes the caller (and so
+    does one whose claim was refused or raised: the caller does not wait for chunks nobody will take)."""
 
     def __init__(self, claim: Callable[[np.ndarray], int], state: np.ndarray, atomic_load: Any) -> None:
         self.claim, self.state, self.atomic_load = claim, state, atomic_load
         self.finished = threading.Event()
         self.error: BaseException | None = None
+        self.refused = 0
 
     def work(self) -> None:
         try:
-            self.claim(self.state)
+            self.refused = int(self.claim(self.state))
         except BaseException as e:  # noqa: BLE001 - handed to the caller, raised there
             self.error = e
         finally:
-            if self.atomic_load(self.state, DONE) >= self.state[N_CHUNKS] or self.error is not None:
+            if (self.atomic_load(self.state, DONE) >= self.state[N_CHUNKS] or self.error is not None
+                    or self.refused):
                 self.finished.set()
 
 
 def run_claimed(claim: Callable[[np.ndarray], int], n_chunks: int, threads: int) -> int:
     """Run ``claim(state)`` (a GIL-free native loop over chunks claimed from ``state``, e.g. a plan's
     ``fk_claim``) on up to ``threads`` threads, the caller's included, until all ``n_chunks`` are done;
-    the OR of the chunks' error codes."""
+    the OR of the chunks' error codes, or the code by which ``claim`` refused the arrays (its non-zero
+    return, before it claims anything: then no thread computes a chunk)."""
     from kinetree.engine._native import require_native
 
     atomic_load = require_native("compiled kinematics").atomic_load
     state = np.zeros(StateSlot.SIZE, dtype=np.int64)
     state[N_CHUNKS] = n_chunks
     if threads <= 1 or n_chunks <= 1:
-        claim(state)
-        return int(state[ERRORS])
+        return int(claim(state)) or int(state[ERRORS])
     batch = _Batch(claim, state, atomic_load)
     pool = _pool()
     for _ in range(min(threads, n_chunks) - 1):
         pool.submit(batch.work)
-    claim(state)
-    while atomic_load(state, DONE) < n_chunks and batch.error is None:
+    refused = int(claim(state))  # (the same arrays for every thread: refused by one, refused by all)
+    while not refused and atomic_load(state, DONE) < n_chunks and batch.error is None and not batch.refused:
         batch.finished.wait()  # a helper still computes a chunk it claimed; it sets the event when done
         batch.finished.clear()
     if batch.error is not None:
         raise batch.error
-    return int(atomic_load(state, ERRORS))
+    return refused or batch.refused or int(atomic_load(state, ERRORS))

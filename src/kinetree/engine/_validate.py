@@ -48,11 +48,13 @@ def check_configuration(arrays: KinematicArrays, q: Any) -> np.ndarray:
 
 
 def check_out(out: Any, shape: tuple[int, ...]) -> np.ndarray:
-    """``out`` itself when it is a writeable, C-contiguous float64 array of ``shape``; else the error."""
+    """``out`` itself when it is a writeable, C-contiguous (and aligned) float64 array of ``shape``; else the
+    error."""
     if (isinstance(out, np.ndarray) and out.shape == shape and out.dtype == np.float64
-            and out.flags.writeable and out.flags.c_contiguous):
+            and out.flags.writeable and out.flags.c_contiguous and out.flags.aligned):
         return out
     got = (f"a {'read-only ' if not out.flags.writeable else ''}"
-           f"{'' if out.flags.c_contiguous else 'non-contiguous '}{out.dtype} array of shape {out.shape}"
+           f"{'' if out.flags.c_contiguous else 'non-contiguous '}{'' if out.flags.aligned else 'misaligned '}"
+           f"{out.dtype} array of shape {out.shape}"
            if isinstance(out, np.ndarray) else type(out).__name__)
     raise ConfigurationError(f"out must be a writeable, C-contiguous float64 array of shape {shape}, got {got}")
