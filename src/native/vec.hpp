@@ -17,8 +17,11 @@ namespace kt {
 constexpr int V = 4;
 
 // Vector clones of the hot loops where the toolchain can select them at load time (GCC, x86-64 Linux):
-// the AVX2 clone computes the same bits as the baseline one (no FMA: the build turns contraction off).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+// the AVX2 and x86-64-v4 (AVX-512: 32 vector registers, fewer spills; GCC 12 and later) clones compute
+// the same bits as the baseline one (no FMA: the build turns contraction off).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && __GNUC__ >= 12
+#define KT_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#elif defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define KT_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define KT_CLONES

@@ -141,7 +141,7 @@ class Engine:
         return T[..., list(target), :, :] if isinstance(target, tuple) else T
 
     def _fk_general(self, q: Any, out: np.ndarray | None) -> np.ndarray:
-        q = check_configuration(self.arrays, q)
+        q = check_configuration(self.arrays, q, finite=False)  # (non-finite rows: flagged)
         batch = q.shape[:-1]
         shape = batch + self.tail
         out = np.empty(shape) if out is None else check_out(out, shape)
@@ -194,7 +194,7 @@ class Engine:
 
         arrays = self.arrays
         frame = JacobianFrame.parse(frame)
-        q = check_configuration(arrays, q)
+        q = check_configuration(arrays, q, finite=False)  # (non-finite rows: flagged)
         batch = q.shape[:-1]
         point = check_point(point, frame, batch)
         shape = batch + (6, arrays.nv)

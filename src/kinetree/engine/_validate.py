@@ -13,9 +13,10 @@ from kinetree.engine._arrays import KinematicArrays
 __all__ = ["check_configuration", "check_out"]
 
 
-def check_configuration(arrays: KinematicArrays, q: Any) -> np.ndarray:
+def check_configuration(arrays: KinematicArrays, q: Any, *, finite: bool = True) -> np.ndarray:
     """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout (and a masked,
-    complex, date or time value, which a float conversion would silently change)."""
+    complex, date or time value, which a float conversion would silently change) and, with ``finite``, a
+    non-finite value (the native core flags those rows itself, and its caller raises this same error)."""
     if isinstance(q, np.ma.MaskedArray):
         if np.ma.getmaskarray(q).any():
             raise ConfigurationError(f"{arrays.name}: q has masked values; give every coordinate (q.filled(...))")
@@ -42,7 +43,7 @@ def check_configuration(arrays: KinematicArrays, q: Any) -> np.ndarray:
         raise ConfigurationError(
             f"{arrays.name}: q must have shape (nq,) or (*batch, nq) with nq = {arrays.nq} "
             f"({', '.join(arrays.actuated_joint_names) or 'no actuated joints'}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if finite and not np.all(np.isfinite(arr)):
         raise ConfigurationError(f"{arrays.name}: q contains non-finite values (nan or inf)")
     return arr
 
