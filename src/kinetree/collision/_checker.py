@@ -1,0 +1,250 @@
+"""``Checker``: does the robot hit itself or the scene at ``q``? Exact against the collision geometry.
+
+The pairs checked are every pair of collision shapes on two links that can move relative to each other
+(links joined through fixed joints only form one rigid body and are never checked against each other,
+as Pinocchio's ``addAllCollisionPairs`` does), less the pairs the SRDF disables, plus every robot shape
+against every obstacle. A pair is first tested by bounding spheres (vectorised over the batch); only
+pairs whose spheres overlap reach the exact narrow phase, coal's GJK/EPA and BVH tests.
+
+``padding`` (metres, ≥ 0) inflates the robot: a pair closer than ``padding`` is in collision.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from typing import Any, Sequence
+
+import numpy as np
+
+from kinetree._errors import ConfigurationError, require
+from kinetree.collision._scene import Scene
+from kinetree.collision._shapes import Shape, robot_shapes
+from kinetree.collision._srdf import Srdf, read_srdf
+
+__all__ = ["METHODS", "Checker"]
+
+METHODS = ("exact",)
+
+
+def _bodies(robot: Any) -> dict[str, str]:
+    """Each link's rigid body: the link at the top of its chain of fixed joints."""
+    body: dict[str, str] = {}
+    for name in robot.link_names:
+        top = name
+        joint = robot.parent_joint(top)
+        while joint is not None and joint.type.value == "fixed":
+            top = joint.parent
+            joint = robot.parent_joint(top)
+        body[name] = top
+    return body
+
+
+def _coal_geometry(coal: Any, shape: Shape) -> Any:
+    if shape.kind == "box":
+        return coal.Box(*shape.size)
+    if shape.kind == "sphere":
+        return coal.Sphere(shape.size[0])
+    if shape.kind == "cylinder":
+        return coal.Cylinder(shape.size[0], shape.size[1])
+    if shape.kind == "capsule":
+        return coal.Capsule(shape.size[0], shape.size[1])
+    model = coal.BVHModelOBBRSS()
+    model.beginModel(len(shape.faces), len(shape.vertices))
+    model.addVertices(np.asarray(shape.vertices, dtype=float))
+    model.addTriangles(np.asarray(shape.faces, dtype=np.int64))
+    model.endModel()
+    return model
+
+
+class Checker:
+    """Collision checks of one robot against itself and a scene; immutable and picklable, built once.
+
+    ``Checker(robot, srdf=None, scene=None, package_roots=(), padding=0.0, method="exact",
+    meshes="error")``: ``srdf`` a path (or a read :class:`Srdf`) whose ``<disable_collisions>`` pairs are
+    left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
+    ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read."""
+
+    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "_objects", "_lock")
+
+    def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
+                 package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
+                 method: str = "exact", meshes: str = "error") -> None:
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        padding = float(padding)
+        if not np.isfinite(padding) or padding < 0:
+            raise ValueError(f"padding must be a finite number ≥ 0 (metres), got {padding!r}")
+        if srdf is not None and not isinstance(srdf, Srdf):
+            srdf = read_srdf(srdf, robot.link_names)
+        scene = Scene() if scene is None else scene
+        shapes = robot_shapes(robot, package_roots=package_roots, meshes=meshes)
+        obstacles = tuple(_expand_points(o) for o in scene.obstacles)
+        obstacles = tuple(s for group in obstacles for s in group)
+        body = _bodies(robot)
+        pairs = []
+        for i, a in enumerate(shapes):
+            for j in range(i + 1, len(shapes)):
+                b = shapes[j]
+                if body[a.owner] != body[b.owner] and (srdf is None or srdf.allows(a.owner, b.owner)):
+                    pairs.append((i, j))
+        n = len(shapes)
+        pairs += [(i, n + k) for i in range(n) for k in range(len(obstacles))]
+        self._set(robot, shapes, obstacles, np.array(pairs, dtype=np.int64).reshape(-1, 2), padding, method, srdf)
+
+    def _set(self, robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
+             srdf: Srdf | None) -> None:
+        pairs.setflags(write=False)
+        for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
+                            ("padding", padding), ("method", method), ("srdf", srdf), ("_objects", None),
+                            ("_lock", threading.Lock())):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"a Checker is immutable: make a new one instead of setting {name!r}")
+
+    def __reduce__(self):  # noqa: ANN204 - its value, without coal's objects (rebuilt on first use)
+        return _rebuild, (self.robot, self.shapes, self.obstacles, np.array(self.pairs), self.padding, self.method,
+                          self.srdf)
+
+    def __repr__(self) -> str:
+        return (f"Checker({self.robot.name!r}: {len(self.shapes)} shapes, {len(self.obstacles)} obstacles, "
+                f"{len(self.pairs)} pairs, padding={self.padding}, method={self.method!r})")
+
+    # ----- the pieces ------------------------------------------------------------------------------
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The owner of each shape index: robot links, then obstacles."""
+        return tuple(s.owner for s in self.shapes) + tuple(_obstacle_name(o) for o in self.obstacles)
+
+    def _coal(self) -> tuple[Any, list[Any]]:
+        coal = require("collision checking", "coal", extra="collision")
+        if self._objects is None:
+            with self._lock:
+                if self._objects is None:
+                    object.__setattr__(self, "_objects",
+                                       [_coal_geometry(coal, s) for s in self.shapes + self.obstacles])
+        return coal, self._objects
+
+    def _poses(self, q: Any) -> tuple[np.ndarray, tuple[int, ...]]:
+        """``T_root_shape (B, n_shapes, 4, 4)`` for ``q (*batch, nq)`` (obstacles: their fixed poses)."""
+        q = self.robot.check_configuration(q)
+        batch = q.shape[:-1]
+        q2 = q.reshape(-1, self.robot.nq)
+        index = [self.robot.link_index(s.owner) for s in self.shapes]
+        Ts = self.robot.fk(q2)[:, index] if self.shapes else np.empty((len(q2), 0, 4, 4))
+        local = np.array([s.T_parent_shape for s in self.shapes]).reshape(-1, 4, 4)
+        T_robot = Ts @ local
+        T_obst = np.broadcast_to(np.array([o.T_parent_shape for o in self.obstacles]).reshape(-1, 4, 4),
+                                 (len(q2), len(self.obstacles), 4, 4))
+        return np.concatenate([T_robot, T_obst], axis=1), batch
+
+    def _candidates(self, T: np.ndarray) -> np.ndarray:
+        """``(B, n_pairs)`` bool: pairs whose bounding spheres (padded) overlap."""
+        every = self.shapes + self.obstacles
+        centers = np.array([s._local_center() for s in every]).reshape(-1, 3)
+        radii = np.array([s.radius for s in every])
+        c = np.einsum("bkij,kj->bki", T[..., :3, :3], centers) + T[..., :3, 3]
+        a, b = self.pairs[:, 0], self.pairs[:, 1]
+        gap = np.linalg.norm(c[:, a] - c[:, b], axis=-1) - radii[a] - radii[b]
+        return gap <= self.padding
+
+    def _collide(self, coal: Any, objects: list[Any], T: np.ndarray, i: int, j: int) -> bool:
+        request = coal.CollisionRequest()
+        request.security_margin = self.padding
+        result = coal.CollisionResult()
+        return bool(coal.collide(objects[i], _transform(coal, T[i]), objects[j], _transform(coal, T[j]), request,
+                                 result))
+
+    # ----- the answers -----------------------------------------------------------------------------
+    def in_collision(self, q: Any) -> bool | np.ndarray:
+        """``True`` when any checked pair is in collision at ``q (nq,)``; ``(*batch,)`` bools for a batch."""
+        T, batch = self._poses(q)
+        if not len(self.pairs):
+            out = np.zeros(len(T), dtype=bool)
+            return out.reshape(batch) if batch else False
+        coal, objects = self._coal()
+        candidates = self._candidates(T)
+        out = np.zeros(len(T), dtype=bool)
+        for b in np.flatnonzero(candidates.any(axis=1)):
+            for p in np.flatnonzero(candidates[b]):
+                i, j = self.pairs[p]
+                if self._collide(coal, objects, T[b], int(i), int(j)):
+                    out[b] = True
+                    break
+        return out.reshape(batch) if batch else bool(out[0])
+
+    def colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
+        """The pairs in collision at one configuration ``q (nq,)``, by link and obstacle name (each pair
+        once, in the order of the checker's pairs)."""
+        T, batch = self._poses(q)
+        if batch:
+            raise ConfigurationError(f"colliding_pairs takes one configuration (nq,), got a batch of shape {batch}")
+        names = self.names
+        found: dict[tuple[str, str], None] = {}
+        if len(self.pairs):
+            coal, objects = self._coal()
+            for p in np.flatnonzero(self._candidates(T)[0]):
+                i, j = (int(x) for x in self.pairs[p])
+                key = (names[i], names[j])
+                if key not in found and self._collide(coal, objects, T[0], i, j):
+                    found[key] = None
+        return list(found)
+
+    def distance(self, q: Any) -> tuple[float, tuple[str, str] | None]:
+        """The smallest signed distance over the checked pairs at one configuration ``q (nq,)`` and its
+        pair: ≥ 0 when free, minus the penetration depth when not (padding not subtracted); ``(inf, None)``
+        without pairs."""
+        T, batch = self._poses(q)
+        if batch:
+            raise ConfigurationError(f"distance takes one configuration (nq,), got a batch of shape {batch}")
+        if not len(self.pairs):
+            return float("inf"), None
+        coal, objects = self._coal()
+        every = self.shapes + self.obstacles
+        centers = np.array([s._local_center() for s in every]).reshape(-1, 3)
+        radii = np.array([s.radius for s in every])
+        c = np.einsum("kij,kj->ki", T[0, :, :3, :3], centers) + T[0, :, :3, 3]
+        a, b = self.pairs[:, 0], self.pairs[:, 1]
+        lower = np.linalg.norm(c[a] - c[b], axis=-1) - radii[a] - radii[b]  # no pair is closer than this
+        best, best_pair = float("inf"), None
+        names = self.names
+        for p in np.argsort(lower, kind="stable"):
+            if lower[p] > best:
+                break
+            i, j = (int(x) for x in self.pairs[p])
+            result = coal.DistanceResult()
+            d = float(coal.distance(objects[i], _transform(coal, T[0, i]), objects[j], _transform(coal, T[0, j]),
+                                    coal.DistanceRequest(), result))
+            if d < best:
+                best, best_pair = d, (names[i], names[j])
+        return best, best_pair
+
+
+def _transform(coal: Any, T: np.ndarray) -> Any:
+    return coal.Transform3s(np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]))
+
+
+def _expand_points(shape: Shape) -> tuple[Shape, ...]:
+    """A point cloud as one sphere obstacle per point (named ``name[k]``); other obstacles as they are."""
+    if shape.kind != "points":
+        return (shape,)
+    out = []
+    for k, p in enumerate(shape.vertices):
+        T = np.eye(4)
+        T[:3, 3] = p
+        out.append(Shape(f"{shape.owner}[{k}]", 0, "sphere", shape.size, T, label="point"))
+    return tuple(out)
+
+
+def _obstacle_name(shape: Shape) -> str:
+    """A point's obstacle is its cloud's name."""
+    name = shape.owner
+    return name[: name.rindex("[")] if shape.label == "point" and name.endswith("]") else name
+
+
+def _rebuild(robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
+             srdf: Srdf | None) -> Checker:
+    checker = Checker.__new__(Checker)
+    checker._set(robot, shapes, obstacles, pairs, padding, method, srdf)
+    return checker

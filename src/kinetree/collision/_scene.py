@@ -1,0 +1,149 @@
+"""The world a robot may hit: named obstacles posed in the robot's root frame.
+
+A :class:`Scene` is an immutable tuple of obstacle :class:`~kinetree.collision.Shape` s; ``with_box`` and
+its siblings return a new scene with one more obstacle. ``Scene.from_moveit(path)`` reads a MoveIt
+planning-scene YAML (the MotionBenchMaker format): ``world.collision_objects``, each with ``primitives`` and
+``primitive_poses`` (box ``[x, y, z]``, sphere ``[r]``, cylinder ``[height, radius]``) and ``meshes`` and
+``mesh_poses`` (``vertices`` and ``triangles``), an optional object ``pose`` the shape poses are relative
+to, orientations as ``[x, y, z, w]``. Poses are read in the robot's root frame (the planning frame).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from kinetree._errors import KinetreeError, did_you_mean
+from kinetree.collision._shapes import Shape, read_mesh
+from kinetree.spatial import homogeneous
+
+__all__ = ["Scene", "SceneError"]
+
+#: how far a pose's quaternion may be from unit length
+UNIT_TOL = 1e-6
+_PRIMITIVES = ("box", "sphere", "cylinder")
+
+
+class SceneError(KinetreeError, ValueError):
+    """A scene file or obstacle that cannot be used: ``file:line: …`` and the object's id."""
+
+
+def _pose(T: Any, what: str) -> np.ndarray:
+    T = np.eye(4) if T is None else np.array(T, dtype=float)
+    if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+        raise SceneError(f"{what}: the pose must be a finite 4×4 matrix, got shape {T.shape}")
+    R = T[:3, :3]
+    if np.max(np.abs(R.T @ R - np.eye(3))) > UNIT_TOL or np.max(np.abs(T[3] - (0, 0, 0, 1))) > UNIT_TOL:
+        raise SceneError(f"{what}: the pose is not rigid (RᵀR ≠ I or last row ≠ 0 0 0 1)")
+    return T
+
+
+def _positive(values: Any, n: int, what: str, names: str) -> tuple[float, ...]:
+    v = np.asarray(values, dtype=float).reshape(-1)
+    if v.shape != (n,) or not np.all(np.isfinite(v)) or np.any(v <= 0):
+        raise SceneError(f"{what}: {names} must be {n} positive numbers, got {list(np.atleast_1d(values))}")
+    return tuple(map(float, v))
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Obstacles (each a :class:`Shape` whose ``owner`` is its unique name), in the robot's root frame."""
+
+    obstacles: tuple[Shape, ...] = ()
+
+    def __post_init__(self) -> None:
+        names = [o.owner for o in self.obstacles]
+        for name in names:
+            if names.count(name) > 1:
+                raise SceneError(f"obstacle names must be unique: {name!r} twice")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(o.owner for o in self.obstacles)
+
+    def __len__(self) -> int:
+        return len(self.obstacles)
+
+    def __getitem__(self, name: str) -> Shape:
+        for o in self.obstacles:
+            if o.owner == name:
+                return o
+        raise KeyError(f"no obstacle {name!r}; obstacles are: {', '.join(map(repr, self.names)) or '(none)'}"
+                       + did_you_mean(name, self.names))
+
+    def _with(self, shape: Shape) -> Scene:
+        return Scene(self.obstacles + (shape,))
+
+    def with_box(self, name: str, size: Any, T: Any = None) -> Scene:
+        """One more obstacle: a box of side lengths ``size (3,)`` centred at ``T (4, 4)`` (root frame)."""
+        what = f"obstacle {name!r}"
+        return self._with(Shape(name, 0, "box", _positive(size, 3, what, "size"), _pose(T, what), label="box"))
+
+    def with_sphere(self, name: str, radius: float, T: Any = None) -> Scene:
+        what = f"obstacle {name!r}"
+        return self._with(Shape(name, 0, "sphere", _positive(radius, 1, what, "radius"), _pose(T, what),
+                                label="sphere"))
+
+    def with_cylinder(self, name: str, radius: float, length: float, T: Any = None) -> Scene:
+        """A cylinder about ``T``'s z axis, centred at ``T``."""
+        what = f"obstacle {name!r}"
+        return self._with(Shape(name, 0, "cylinder", _positive((radius, length), 2, what, "radius, length"),
+                                _pose(T, what), label="cylinder"))
+
+    def with_capsule(self, name: str, radius: float, length: float, T: Any = None) -> Scene:
+        """A capsule: a cylinder of ``length`` about ``T``'s z axis with hemispherical caps."""
+        what = f"obstacle {name!r}"
+        return self._with(Shape(name, 0, "capsule", _positive((radius, length), 2, what, "radius, length"),
+                                _pose(T, what), label="capsule"))
+
+    def with_mesh(self, name: str, mesh: Any, T: Any = None, scale: Any = (1.0, 1.0, 1.0)) -> Scene:
+        """A triangle mesh: a file (through trimesh) or ``(vertices (n, 3), faces (m, 3))``."""
+        what = f"obstacle {name!r}"
+        if isinstance(mesh, (str, os.PathLike)):
+            try:
+                vertices, faces = read_mesh(mesh)  # type: ignore[arg-type]
+            except Exception as e:
+                raise SceneError(f"{what}: mesh {os.fspath(mesh)!r} could not be read: {type(e).__name__}: {e}") from None
+        else:
+            vertices, faces = mesh
+        vertices = np.asarray(vertices, dtype=float).reshape(-1, 3) * np.asarray(scale, dtype=float)
+        faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+        if not len(faces) or faces.min() < 0 or faces.max() >= len(vertices) or not np.all(np.isfinite(vertices)):
+            raise SceneError(f"{what}: a mesh needs triangles indexing its {len(vertices)} finite vertices")
+        return self._with(Shape(name, 0, "mesh", tuple(map(float, np.broadcast_to(scale, 3))), _pose(T, what),
+                                vertices, faces, label="mesh"))
+
+    def with_points(self, name: str, points: Any, radius: float) -> Scene:
+        """A point cloud: each point (``(n, 3)``, root frame) a ball of ``radius``."""
+        what = f"obstacle {name!r}"
+        p = np.asarray(points, dtype=float).reshape(-1, 3)
+        if not np.all(np.isfinite(p)):
+            raise SceneError(f"{what}: the points must be finite")
+        return self._with(Shape(name, 0, "points", _positive(radius, 1, what, "radius"), np.eye(4),
+                                np.ascontiguousarray(p), label=f"{len(p)} points"))
+
+    @classmethod
+    def from_moveit(cls, path: str | os.PathLike[str]) -> Scene:
+        """The collision objects of a MoveIt planning-scene YAML file (module docstring)."""
+        from kinetree.collision._moveit import scene_from_moveit
+
+        return scene_from_moveit(path)
+
+
+def quaternion_pose(position: Any, orientation: Any, what: str) -> np.ndarray:
+    """``T (4, 4)`` of a position ``[x, y, z]`` and a unit quaternion ``[x, y, z, w]``."""
+    p = np.asarray(position, dtype=float).reshape(-1)
+    q = np.asarray(orientation, dtype=float).reshape(-1)
+    if p.shape != (3,) or q.shape != (4,) or not np.all(np.isfinite(p)) or not np.all(np.isfinite(q)):
+        raise SceneError(f"{what}: a pose is a position [x, y, z] and an orientation [x, y, z, w]")
+    n = float(np.linalg.norm(q))
+    if abs(n - 1.0) > UNIT_TOL:
+        raise SceneError(f"{what}: the orientation {q.tolist()} is not a unit quaternion (|q| = {n:.9g})")
+    x, y, z, w = q / n
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return homogeneous(R, p)
