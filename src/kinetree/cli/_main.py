@@ -287,6 +287,7 @@ def convert(output: str | None, **source: Any) -> None:
 
 
 def _register() -> None:
+    from kinetree.cli._collide import collide
     from kinetree.cli._dof import dof
     from kinetree.cli._ik import ik
     from kinetree.cli._jacobian import jacobian
@@ -294,6 +295,7 @@ def _register() -> None:
     from kinetree.cli._viewer import render, view
 
     cli.add_command(dof)
+    cli.add_command(collide)
     cli.add_command(jacobian)
     cli.add_command(ik)
     cli.add_command(view)
@@ -343,7 +345,10 @@ def main(argv: list[str] | None = None) -> None:
             click.echo(str(d), err=True)
         _fail(f"{len([d for d in e.diagnostics if d.severity == 'error'])} error(s) in the robot description")
     except KinetreeError as e:
-        _fail(str(e))
+        diagnostics = getattr(e, "diagnostics", ())  # an SRDF's: one per line, then the count
+        for d in diagnostics:
+            click.echo(str(d), err=True)
+        _fail(f"{len(diagnostics)} error(s) in {diagnostics[0].file}" if diagnostics else str(e))
     except OSError as e:
         _fail(f"{e.filename or ''}: {e.strerror or e}".lstrip(": "))
     except Exception as e:  # never a traceback for the user; KINETREE_DEBUG=1 shows it

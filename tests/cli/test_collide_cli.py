@@ -1,0 +1,42 @@
+"""``kinetree collide``: the Panda of example-robot-data alone and in the MoveIt cage scene; exit 1 when in
+collision, JSON, and the SRDF's errors one per line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from tests.cli._helpers import run
+from tests.collision._oracle import ROBOTS, SHARE
+
+pytest.importorskip("coal")
+PANDA = ROBOTS / "panda_description"
+SCENE = Path(__file__).resolve().parents[2].parent / "shared" / "examples" / "moveit" / "cage_panda_scene.yaml"
+BASE = ("collide", str(PANDA / "urdf/panda.urdf"), "--srdf", str(PANDA / "srdf/panda.srdf"), "--package-root",
+        str(SHARE))
+
+
+def test_free_and_colliding(capsys):
+    code, out, _ = run(capsys, *BASE)
+    assert code == 0 and "free" in out and "44 pairs checked" in out and "smallest distance" in out
+    code, out, _ = run(capsys, *BASE, "--scene", str(SCENE), "--q", "panda_joint2=1.5")
+    assert code == 1 and "IN COLLISION" in out and "panda_hand — base" in out and "smallest penetration" in out
+
+
+def test_json(capsys):
+    code, out, _ = run(capsys, *BASE, "--scene", str(SCENE), "--q", "panda_joint2=1.5", "--json")
+    doc = json.loads(out)
+    assert code == 1 and doc["in_collision"] and ["panda_hand", "base"] in doc["pairs"]
+    assert doc["distance"] < 0 and doc["checked_pairs"] == 44 + 17 * 8 and doc["q"]["panda_joint2"] == 1.5
+
+
+def test_errors_without_traceback(capsys):
+    code, _, err = run(capsys, "collide", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--srdf",
+                       str(ROBOTS / "solo_description/srdf/solo.srdf"))
+    assert code == 2 and "solo.srdf:" in err and "the robot has no such link" in err and "Traceback" not in err
+    code, _, err = run(capsys, "collide", str(PANDA / "urdf/panda.urdf"))  # no package root: the mesh's roots
+    assert code == 2 and "not found" in err and "--package-root" in err
+    code, _, err = run(capsys, *BASE, "--scene", str(PANDA / "urdf/panda.urdf"))
+    assert code == 2 and "error" in err and "Traceback" not in err
