@@ -39,3 +39,33 @@ else()
 endif()
 target_include_directories(_native PRIVATE "${numpy_INCLUDE}")
 install(TARGETS _native LIBRARY DESTINATION kinetree)
+
+# kinetree._collide: the collision checks' batches, coal's C++ narrow phase without Python in between. coal's
+# C++ library comes from its PyPI wheel (libcoal, a cmeel package: headers and libcoal.so under
+# site-packages/cmeel.prefix), at build time from the build requirements and at run time from the collision
+# extra (coal brings libcoal). Without it here the module is not built and kinetree.collision checks through
+# coal's Python bindings instead.
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import cmeel, os; print(os.path.join(os.path.dirname(cmeel.__path__[0]), 'cmeel.prefix'))"
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE cmeel_PREFIX RESULT_VARIABLE cmeel_FOUND ERROR_QUIET)
+if(cmeel_FOUND EQUAL 0 AND EXISTS "${cmeel_PREFIX}")
+  list(APPEND CMAKE_PREFIX_PATH "${cmeel_PREFIX}")
+endif()
+find_package(coal CONFIG QUIET)
+if(coal_FOUND)
+  nanobind_add_module(_collide NB_STATIC src/native/collide.cpp)
+  target_link_libraries(_collide PRIVATE coal::coal)
+  if(NOT MSVC)
+    target_compile_options(_collide PRIVATE -O3 -Wno-psabi)
+  endif()
+  # libcoal.so at run time: site-packages/cmeel.prefix/lib, beside this package's folder
+  if(APPLE)
+    set_target_properties(_collide PROPERTIES INSTALL_RPATH "@loader_path/../cmeel.prefix/lib")
+  elseif(UNIX)
+    set_target_properties(_collide PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib")
+  endif()
+  install(TARGETS _collide LIBRARY DESTINATION kinetree)
+  message(STATUS "kinetree: coal ${coal_VERSION} found: building kinetree._collide")
+else()
+  message(STATUS "kinetree: coal's C++ library not found: kinetree.collision will check through coal's Python "
+                 "bindings (pip install libcoal cmeel-eigen before building for the compiled checks)")
+endif()

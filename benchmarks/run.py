@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))  # (sys.path: src, then the repository)
 
 import kinetree
-from benchmarks import _ik, _loaded, _peers
+from benchmarks import _collision, _ik, _loaded, _peers
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -300,11 +300,13 @@ def main(argv=None) -> int:
     ap.add_argument("--only-loaded", action="store_true", help="only the Panda rows measured under load")
     ap.add_argument("--no-ik", action="store_true", help="skip the IK table")
     ap.add_argument("--only-ik", action="store_true", help="only the IK table")
+    ap.add_argument("--no-collision", action="store_true", help="skip the collision rows")
+    ap.add_argument("--only-collision", action="store_true", help="only the collision rows")
     args = ap.parse_args(argv)
     rows, notes, ik = [], [], []
     with contextlib.nullcontext() if args.peer_noise else _peers.quiet(notes):
         _measure(args, rows, notes, ik)
-    colds = [] if args.no_cold or args.only_ik or args.only_loaded else cold(args.quick)
+    colds = [] if args.no_cold or args.only_ik or args.only_loaded or args.only_collision else cold(args.quick)
     text = report(rows, notes, colds, args.quick, ik)
     out = args.out if args.out is not None or args.quick else ROOT / "benchmarks" / "results.md"
     if out is not None:
@@ -314,6 +316,9 @@ def main(argv=None) -> int:
 
 
 def _measure(args, rows, notes, ik) -> None:
+    if args.only_collision:
+        _collision.collision_rows(args.quick, interleave, rows, notes)
+        return
     if args.only_loaded:
         robot = kinetree.load(corpus_path(ROBOTS["Panda"][0]))
         to_pin, _, _, pin_one = _peers.pinocchio(corpus_path(ROBOTS["Panda"][0]), robot, ROBOTS["Panda"][1])
@@ -323,6 +328,8 @@ def _measure(args, rows, notes, ik) -> None:
         bench_robot(name, cid, link, args.quick, rows, notes, loaded=name == "Panda" and not args.no_loaded)
     if not args.no_ik and not args.only_loaded:
         ik_cases(args.quick, ik, notes)
+    if not args.no_collision and not args.only_loaded and not args.only_ik:
+        _collision.collision_rows(args.quick, interleave, rows, notes)
 
 
 def ik_cases(quick, ik, notes) -> None:

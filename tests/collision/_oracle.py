@@ -17,7 +17,7 @@ pin = pytest.importorskip("pinocchio")
 coal = pytest.importorskip("coal")
 
 #: example-robot-data's robots folder and the folder package:// URIs resolve from
-ROBOTS = next((p.parents[i] for p in CORPUS[:1] for i in range(len(p.parents)) if p.parents[i].name == "robots"),
+ROBOTS = next((d for p in CORPUS[:1] for d in p.parents if d.name == "robots" and d.parent.name == "example-robot-data"),
               None)
 SHARE = ROBOTS.parent.parent if ROBOTS is not None else None
 

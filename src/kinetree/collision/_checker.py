@@ -65,7 +65,7 @@ class Checker:
     left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
     ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read."""
 
-    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "_objects", "_lock")
+    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "_objects", "_native", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
@@ -97,7 +97,7 @@ class Checker:
         pairs.setflags(write=False)
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
                             ("padding", padding), ("method", method), ("srdf", srdf), ("_objects", None),
-                            ("_lock", threading.Lock())):
+                            ("_native", None), ("_lock", threading.Lock())):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -125,6 +125,14 @@ class Checker:
                     object.__setattr__(self, "_objects",
                                        [_coal_geometry(coal, s) for s in self.shapes + self.obstacles])
         return coal, self._objects
+
+    def _compiled(self) -> Any:
+        """The native model (``kinetree._collide``, coal's C++ narrow phase), or None where it was not built."""
+        if self._native is None:
+            with self._lock:
+                if self._native is None:
+                    object.__setattr__(self, "_native", _native_model(self) or False)
+        return self._native or None
 
     def _poses(self, q: Any) -> tuple[np.ndarray, tuple[int, ...]]:
         """``T_root_shape (B, n_shapes, 4, 4)`` for ``q (*batch, nq)`` (obstacles: their fixed poses)."""
@@ -159,10 +167,21 @@ class Checker:
     # ----- the answers -----------------------------------------------------------------------------
     def in_collision(self, q: Any) -> bool | np.ndarray:
         """``True`` when any checked pair is in collision at ``q (nq,)``; ``(*batch,)`` bools for a batch."""
+        model = self._compiled() if len(self.pairs) else None
+        if model is not None:
+            q = self.robot.check_configuration(q)
+            batch = q.shape[:-1]
+            out = _run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)))
+            return out.reshape(batch) if batch else bool(out[0])
         T, batch = self._poses(q)
         if not len(self.pairs):
             out = np.zeros(len(T), dtype=bool)
             return out.reshape(batch) if batch else False
+        return self._in_collision_python(T, batch)
+
+    def _in_collision_python(self, T: np.ndarray, batch: tuple[int, ...]) -> bool | np.ndarray:
+        """As :meth:`in_collision`, pair by pair through coal's Python bindings (the fallback, and the
+        compiled path's reference in the tests)."""
         coal, objects = self._coal()
         candidates = self._candidates(T)
         out = np.zeros(len(T), dtype=bool)
@@ -219,6 +238,43 @@ class Checker:
             if d < best:
                 best, best_pair = d, (names[i], names[j])
         return best, best_pair
+
+
+def _native_model(checker: Checker) -> Any:
+    try:
+        from kinetree import _collide
+    except ImportError:
+        return None
+    model = _collide.Model()
+    kinds = {"box": 0, "sphere": 1, "cylinder": 2, "capsule": 3}
+    robot = checker.robot
+    for k, s in enumerate(checker.shapes + checker.obstacles):
+        link = robot.link_index(s.owner) if k < len(checker.shapes) else -1
+        T, center = np.ascontiguousarray(s.T_parent_shape, dtype=float), s._local_center()[None].copy()
+        if s.kind in kinds:
+            size = tuple(s.size) + (0.0,) * (3 - len(s.size))
+            model.add_primitive(kinds[s.kind], *size, link, T, center, s.radius)
+        else:
+            model.add_mesh(np.ascontiguousarray(s.vertices, dtype=float), np.ascontiguousarray(s.faces, dtype=np.int64),
+                           link, T, center, s.radius)
+    model.set_pairs(np.ascontiguousarray(checker.pairs), checker.padding)
+    return model
+
+
+def _run_native(model: Any, Ts: np.ndarray) -> np.ndarray:
+    """``(B,)`` bools: the native model's answers for link poses ``Ts (B, n_links, 4, 4)``, on the engine's
+    threads."""
+    from kinetree import _collide
+    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
+
+    out = np.zeros(len(Ts), dtype=np.uint8)
+    n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
+    threads = idle_cores(available_cores()) if n_chunks > 1 else 1
+    err = (model.check_range(Ts, out, 0, n_chunks) if threads <= 1
+           else run_claimed(lambda state: model.check_claim(Ts, out, state), n_chunks, threads))
+    if err:  # the checker passed poses its model does not fit: a bug, never silent
+        raise AssertionError(f"kinetree: the native collision model refused link poses of shape {Ts.shape}")
+    return out.view(bool)
 
 
 def _transform(coal: Any, T: np.ndarray) -> Any:

@@ -18,7 +18,7 @@ from typing import Any, Literal, Sequence
 
 import numpy as np
 
-from kinetree._errors import KinetreeError
+from kinetree._errors import KinetreeError, MissingDependencyError, require
 from kinetree.io.urdf._resolve import base_dir_of_file, missing_mesh_message, resolve_mesh_path
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
@@ -92,8 +92,7 @@ def _origin(origin: Any) -> np.ndarray:
 def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """``(vertices (n, 3), faces (m, 3))`` of every triangle in a mesh file (STL, OBJ, DAE, … through
     trimesh), as the file has them."""
-    import trimesh
-
+    trimesh = require("reading collision meshes", "trimesh", extra="collision")
     loaded = trimesh.load(str(path), force="mesh", process=False)
     vertices = np.asarray(getattr(loaded, "vertices", np.empty((0, 3))), dtype=float).reshape(-1, 3)
     faces = np.asarray(getattr(loaded, "faces", np.empty((0, 3))), dtype=np.int64).reshape(-1, 3)
@@ -151,6 +150,8 @@ def robot_shapes(robot: Any, *, package_roots: Sequence[str | os.PathLike[str]] 
                 if path not in cache:
                     try:
                         cache[path] = read_mesh(path)
+                    except MissingDependencyError:
+                        raise
                     except Exception as e:  # trimesh raises many kinds
                         raise MeshError(f"{where}link {name!r} <collision> {i}: mesh {geometry.filename!r} "
                                         f"({path}) could not be read: {type(e).__name__}: {e}") from None

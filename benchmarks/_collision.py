@@ -1,0 +1,94 @@
+"""Collision checking side by side with Pinocchio + coal (benchmarks/run.py).
+
+Panda in the MoveIt cage scene of ``../shared/examples/moveit`` plus a sphere and a cylinder (10 obstacles), and
+self-collision alone on the Panda and Talos (their SRDFs): ``Checker.in_collision(Q)`` for a batch of random
+in-limit configurations against a Python loop of ``computeCollisions`` (stopping at the first collision, as a
+planner's check does) over the same configurations. Per-configuration medians.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+import kinetree
+
+SCENE = Path(__file__).resolve().parents[1].parent / "shared" / "examples" / "moveit" / "cage_panda_scene.yaml"
+CASES = {"Panda": ("panda_description/urdf/panda.urdf", "panda_description/srdf/panda.srdf"),
+         "Talos": ("talos_data/robots/talos_reduced.urdf", "talos_data/srdf/talos.srdf")}
+
+
+def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+    import coal
+    import pinocchio as pin
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = pin.buildModelFromUrdf(str(urdf))
+        geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(share)])
+    n = len(geom.geometryObjects)
+    geom.addAllCollisionPairs()
+    pin.removeCollisionPairs(model, geom, str(srdf))
+    for o in scene.obstacles:
+        shape = {"box": lambda s: coal.Box(*s), "sphere": lambda s: coal.Sphere(s[0]),
+                 "cylinder": lambda s: coal.Cylinder(*s)}[o.kind](o.size)
+        T = o.T_parent_shape
+        k = geom.addGeometryObject(pin.GeometryObject(o.owner, 0, pin.SE3(T[:3, :3], T[:3, 3]), shape))
+        for i in range(n):
+            geom.addCollisionPair(pin.CollisionPair(i, k))
+    data, gdata = model.createData(), pin.GeometryData(geom)
+    return lambda qs: [pin.computeCollisions(model, data, geom, gdata, q, True) for q in qs], len(geom.collisionPairs)
+
+
+def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  # noqa: ANN001
+    from kinetree.collision import Checker, Scene
+
+    from benchmarks.run import corpus_path
+    from tests.fk.test_pinocchio_corpus import _pin_q
+
+    B = 200 if quick else 10_000
+    for name, (cid, srdf_id) in CASES.items():
+        urdf = corpus_path(cid)
+        robots = next(p for p in urdf.parents if p.name == "robots" and p.parent.name == "example-robot-data")
+        share = robots.parent.parent
+        robot = kinetree.load(urdf)
+        scenes = [("self-collision", Scene())]
+        if name == "Panda" and SCENE.is_file():
+            cage = Scene.from_moveit(SCENE)
+            T = np.eye(4)
+            T[:3, 3] = (0.45, -0.35, 0.55)
+            scenes.append(("cage scene + sphere + cylinder (10 obstacles)",
+                           cage.with_sphere("ball", 0.08, T).with_cylinder("post", 0.04, 1.2, np.eye(4) @ _at(-0.3, 0.4))))
+        for label, scene in scenes:
+            checker = Checker(robot, srdf=robots / srdf_id, scene=scene, package_roots=[share])
+            pin_loop, n_pairs = _pinocchio(urdf, robots / srdf_id, share, scene)
+            Q = robot.random_configuration(np.random.default_rng(1), (B,))
+            model_q = [_pin_q(_model(urdf), robot, q) for q in Q]
+            ours = checker.in_collision(Q)
+            theirs = np.array(pin_loop(model_q))
+            t = interleave({"kt": lambda: checker.in_collision(Q), "pin": lambda: pin_loop(model_q)},
+                           3 if quick else 5, 1)
+            rows.append((name, f"collision, {label}, B={B:.0e}, in_collision(Q)", t["kt"] / B, t["pin"] / B,
+                         "pin computeCollisions loop"))
+            notes.append(f"{name} {label}: {len(checker.pairs)} pairs ({n_pairs} in Pinocchio), "
+                         f"{ours.mean():.1%} of the configurations in collision, "
+                         f"{int((ours != theirs).sum())} disagreements with Pinocchio")
+
+
+def _at(x: float, y: float) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = (x, y, 0.6)
+    return T
+
+
+_MODELS: dict = {}
+
+
+def _model(urdf: Path):  # noqa: ANN202 - a pinocchio.Model
+    import pinocchio as pin
+
+    if urdf not in _MODELS:
+        _MODELS[urdf] = pin.buildModelFromUrdf(str(urdf))
+    return _MODELS[urdf]

@@ -1,0 +1,273 @@
+// kinetree._collide: batched collision checks over poses, coal's exact narrow phase behind a bounding-sphere
+// test, without Python in between (built when coal's C++ library, the libcoal wheel, is found at build time).
+//
+// A model holds the shapes (coal geometries, each on a link — or fixed in the root frame, an obstacle — at a
+// pose in that link's frame, with a bounding sphere about a local centre), the pairs to check and a padding.
+// `check_range` / `check_claim` answer, for each configuration b, whether any pair collides when the links
+// are at Ts[b] (B, n_links, 4, 4), row-major, in the robot's root frame: a pair whose bounding spheres are
+// farther apart than the padding is free, and so is one whose bounding boxes (each shape's box in its own
+// frame, grown by the padding) are apart by the separating-axis test; the others go to coal::collide, and the
+// first collision ends that configuration. Each configuration's answer depends on its poses alone.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <coal/BVH/BVH_model.h>
+#include <coal/BV/OBBRSS.h>
+#include <coal/collision.h>
+#include <coal/shape/geometric_shapes.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "constants.hpp"
+#include "kernels.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+constexpr int64_t CHUNK = 16;  // configurations per claimed chunk
+
+using Poses = nb::ndarray<const double, nb::ndim<4>, nb::c_contig, nb::device::cpu>;
+using Flags = nb::ndarray<uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using Rows3 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using Faces = nb::ndarray<const int64_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using Pairs = nb::ndarray<const int64_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using State = nb::ndarray<int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+struct Model {
+    std::vector<std::shared_ptr<coal::CollisionGeometry>> shapes;
+    std::vector<int64_t> link;   // (n,) the link each shape is on; −1: fixed in the root frame
+    std::vector<double> local;   // (n, 12): T_link_shape, rotation row-major then translation
+    std::vector<double> center;  // (n, 3): each bounding sphere's centre in its shape's frame
+    std::vector<double> radius;  // (n,)
+    std::vector<double> box;     // (n, 6): a box holding the shape, in its frame: centre, half extents
+    std::vector<int64_t> pair_a, pair_b;
+    int64_t n_links = 0;
+    double padding = 0.0;
+
+    void add(std::shared_ptr<coal::CollisionGeometry> g, int64_t on, const Rows3& T, const Rows3& c, double r,
+             const double bx[6]) {
+        if (T.shape(0) != 4 || T.shape(1) != 4 || c.shape(0) != 1 || c.shape(1) != 3)
+            throw std::invalid_argument("collision model: a pose (4, 4) and a centre (1, 3)");
+        for (int e = 0; e < 6; ++e)
+            if (!std::isfinite(bx[e]) || (e >= 3 && bx[e] < 0))
+                throw std::invalid_argument("collision model: a bounding box must be finite");
+        box.insert(box.end(), bx, bx + 6);
+        if (!(r >= 0.0) || !std::isfinite(r) || on < -1)
+            throw std::invalid_argument("collision model: a radius ≥ 0 and a link ≥ −1");
+        shapes.push_back(std::move(g));
+        link.push_back(on);
+        n_links = std::max(n_links, on + 1);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) local.push_back(T(i, j));
+        for (int i = 0; i < 3; ++i) local.push_back(T(i, 3));
+        center.insert(center.end(), {c(0, 0), c(0, 1), c(0, 2)});
+        radius.push_back(r);
+    }
+
+    int64_t n() const { return static_cast<int64_t>(shapes.size()); }
+
+    // Whether one configuration collides: Ts (n_links_given, 4, 4) its link poses; W scratch (12 n), c (3 n).
+    bool collides(const double* Ts, double* W, double* c) const {
+        const int64_t n_ = n();
+        for (int64_t k = 0; k < n_; ++k) {  // T_root_shape = T_root_link T_link_shape, and the sphere's centre
+            const double* L = local.data() + 12 * k;
+            double* w = W + 12 * k;
+            if (link[k] < 0) {
+                for (int e = 0; e < 12; ++e) w[e] = L[e];
+            } else {
+                const double* M = Ts + 16 * link[k];
+                for (int i = 0; i < 3; ++i) {
+                    for (int j = 0; j < 3; ++j)
+                        w[3 * i + j] = M[4 * i] * L[j] + M[4 * i + 1] * L[3 + j] + M[4 * i + 2] * L[6 + j];
+                    w[9 + i] = M[4 * i] * L[9] + M[4 * i + 1] * L[10] + M[4 * i + 2] * L[11] + M[4 * i + 3];
+                }
+            }
+            const double* l = center.data() + 3 * k;
+            for (int i = 0; i < 3; ++i) c[3 * k + i] = w[3 * i] * l[0] + w[3 * i + 1] * l[1] + w[3 * i + 2] * l[2] + w[9 + i];
+        }
+        double* bc = c + 3 * n_;  // the boxes' centres in the root frame
+        for (int64_t k = 0; k < n_; ++k) {
+            const double* w = W + 12 * k;
+            const double* l = box.data() + 6 * k;
+            for (int i = 0; i < 3; ++i) bc[3 * k + i] = w[3 * i] * l[0] + w[3 * i + 1] * l[1] + w[3 * i + 2] * l[2] + w[9 + i];
+        }
+        coal::CollisionRequest request;
+        request.security_margin = padding;
+        for (size_t p = 0; p < pair_a.size(); ++p) {
+            const int64_t i = pair_a[p], j = pair_b[p];
+            const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
+            const double reach = radius[i] + radius[j] + padding;
+            if (dx * dx + dy * dy + dz * dz > reach * reach) continue;  // the spheres apart: so are the shapes
+            if (boxes_apart(W + 12 * i, bc + 3 * i, box.data() + 6 * i + 3, W + 12 * j, bc + 3 * j,
+                            box.data() + 6 * j + 3, padding))
+                continue;
+            coal::CollisionResult result;
+            if (coal::collide(shapes[i].get(), transform(W + 12 * i), shapes[j].get(), transform(W + 12 * j), request,
+                              result) > 0)
+                return true;
+        }
+        return false;
+    }
+
+    // Whether two oriented boxes (rotations Ra, Rb row-major, world centres ca, cb, half extents ha, hb; box
+    // a grown by pad) are apart along one of the 15 axes of the separating-axis test. The |R| terms are
+    // padded by a relative epsilon, so that near-parallel edges never separate what touches: only an
+    // answer of "apart" skips the exact test.
+    static bool boxes_apart(const double* Ra, const double* ca, const double* ha0, const double* Rb,
+                            const double* cb, const double* hb, double pad) {
+        const double ha[3] = {ha0[0] + pad, ha0[1] + pad, ha0[2] + pad};
+        double R[3][3], A[3][3], t[3];
+        const double d[3] = {cb[0] - ca[0], cb[1] - ca[1], cb[2] - ca[2]};
+        for (int i = 0; i < 3; ++i) {  // R = Raᵀ Rb (columns of a rotation matrix are its axes)
+            for (int j = 0; j < 3; ++j) {
+                R[i][j] = Ra[i] * Rb[j] + Ra[3 + i] * Rb[3 + j] + Ra[6 + i] * Rb[6 + j];
+                A[i][j] = std::fabs(R[i][j]) + 1e-9;
+            }
+            t[i] = Ra[i] * d[0] + Ra[3 + i] * d[1] + Ra[6 + i] * d[2];
+        }
+        const double slack = 1e-9 * (1.0 + std::fabs(t[0]) + std::fabs(t[1]) + std::fabs(t[2]));
+        for (int i = 0; i < 3; ++i)
+            if (std::fabs(t[i]) > ha[i] + hb[0] * A[i][0] + hb[1] * A[i][1] + hb[2] * A[i][2] + slack) return true;
+        for (int j = 0; j < 3; ++j)
+            if (std::fabs(t[0] * R[0][j] + t[1] * R[1][j] + t[2] * R[2][j]) >
+                ha[0] * A[0][j] + ha[1] * A[1][j] + ha[2] * A[2][j] + hb[j] + slack)
+                return true;
+        for (int i = 0; i < 3; ++i) {
+            const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+            for (int j = 0; j < 3; ++j) {
+                const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+                const double lhs = std::fabs(t[i2] * R[i1][j] - t[i1] * R[i2][j]);
+                const double rhs = ha[i1] * A[i2][j] + ha[i2] * A[i1][j] + hb[j1] * A[i][j2] + hb[j2] * A[i][j1];
+                if (lhs > rhs + slack) return true;
+            }
+        }
+        return false;
+    }
+
+    static coal::Transform3s transform(const double* w) {
+        coal::Matrix3s R;
+        R << w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7], w[8];
+        return coal::Transform3s(R, coal::Vec3s(w[9], w[10], w[11]));
+    }
+
+    void chunks(const double* Ts, int64_t links_given, uint8_t* out, int64_t B, int64_t c0, int64_t c1) const {
+        std::vector<double> W(static_cast<size_t>(12 * n())), c(static_cast<size_t>(6 * n()));
+        c1 = std::min(c1, (B + CHUNK - 1) / CHUNK);
+        for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
+            for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
+                out[b] = collides(Ts + b * 16 * links_given, W.data(), c.data()) ? 1 : 0;
+    }
+};
+
+bool fits(const Model& m, const Poses& Ts, const Flags& out) {
+    return static_cast<int64_t>(Ts.shape(1)) >= m.n_links && Ts.shape(2) == 4 && Ts.shape(3) == 4 &&
+           out.shape(0) == Ts.shape(0);
+}
+
+}  // namespace
+
+NB_MODULE(_collide, m) {
+    m.doc() = "kinetree's batched collision checks: coal's narrow phase behind bounding spheres (kinetree.collision).";
+    m.attr("CHUNK") = CHUNK;
+    nb::class_<Model>(m, "Model")
+        .def(nb::init<>())
+        .def("add_primitive",
+             [](Model& s, int64_t kind, double a, double b, double c, int64_t on, const Rows3& T, const Rows3& center,
+                double r) {
+                 std::shared_ptr<coal::CollisionGeometry> g;
+                 double bx[6] = {0, 0, 0, 0, 0, 0};
+                 if (!(a > 0) || (kind != 1 && !(b > 0)) || (kind == 0 && !(c > 0)))
+                     throw std::invalid_argument("add_primitive: sizes must be positive");
+                 switch (kind) {
+                     case 0: g = std::make_shared<coal::Box>(a, b, c), bx[3] = a / 2, bx[4] = b / 2, bx[5] = c / 2; break;
+                     case 1: g = std::make_shared<coal::Sphere>(a), bx[3] = bx[4] = bx[5] = a; break;
+                     case 2: g = std::make_shared<coal::Cylinder>(a, b), bx[3] = bx[4] = a, bx[5] = b / 2; break;
+                     case 3: g = std::make_shared<coal::Capsule>(a, b), bx[3] = bx[4] = a, bx[5] = b / 2 + a; break;
+                     default: throw std::invalid_argument("add_primitive: kind 0 box, 1 sphere, 2 cylinder, 3 capsule");
+                 }
+                 s.add(g, on, T, center, r, bx);
+             },
+             "kind"_a, "a"_a, "b"_a, "c"_a, "link"_a, "T"_a.noconvert(), "center"_a.noconvert(), "radius"_a,
+             "A box (a, b, c sides), sphere (a radius), cylinder or capsule (a radius, b length) on link (−1: the "
+             "root frame) at T (4, 4) in it, its bounding sphere at center (1, 3) in its frame, of radius.")
+        .def("add_mesh",
+             [](Model& s, const Rows3& vertices, const Faces& faces, int64_t on, const Rows3& T, const Rows3& center,
+                double r) {
+                 const size_t nv = vertices.shape(0), nf = faces.shape(0);
+                 if (vertices.shape(1) != 3 || faces.shape(1) != 3 || center.shape(0) != 1 || center.shape(1) != 3)
+                     throw std::invalid_argument("add_mesh: vertices (n, 3), faces (m, 3), center (1, 3)");
+                 std::vector<coal::Vec3s> pts(nv);
+                 double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+                 for (size_t k = 0; k < nv; ++k) {
+                     pts[k] = coal::Vec3s(vertices(k, 0), vertices(k, 1), vertices(k, 2));
+                     for (int e = 0; e < 3; ++e) lo[e] = std::min(lo[e], vertices(k, e)), hi[e] = std::max(hi[e], vertices(k, e));
+                 }
+                 if (nv == 0) throw std::invalid_argument("add_mesh: a mesh without vertices");
+                 double bx[6];
+                 for (int e = 0; e < 3; ++e) bx[e] = (lo[e] + hi[e]) / 2, bx[3 + e] = (hi[e] - lo[e]) / 2;
+                 std::vector<coal::Triangle> tris(nf);
+                 for (size_t k = 0; k < nf; ++k) {
+                     for (int e = 0; e < 3; ++e)
+                         if (faces(k, e) < 0 || static_cast<size_t>(faces(k, e)) >= nv)
+                             throw std::invalid_argument("add_mesh: a face indexes no vertex");
+                     tris[k].set(static_cast<coal::Triangle::index_type>(faces(k, 0)),
+                                 static_cast<coal::Triangle::index_type>(faces(k, 1)),
+                                 static_cast<coal::Triangle::index_type>(faces(k, 2)));
+                 }
+                 auto model = std::make_shared<coal::BVHModel<coal::OBBRSS>>();
+                 model->beginModel(static_cast<unsigned int>(nf), static_cast<unsigned int>(nv));
+                 model->addSubModel(pts, tris);
+                 model->endModel();
+                 s.add(model, on, T, center, r, bx);
+             },
+             "vertices"_a.noconvert(), "faces"_a.noconvert(), "link"_a, "T"_a.noconvert(), "center"_a.noconvert(),
+             "radius"_a)
+        .def("set_pairs",
+             [](Model& s, const Pairs& pairs, double padding) {
+                 if (pairs.shape(1) != 2 || !(padding >= 0.0) || !std::isfinite(padding))
+                     throw std::invalid_argument("set_pairs: pairs (P, 2) and a finite padding ≥ 0");
+                 s.pair_a.clear(), s.pair_b.clear();
+                 for (size_t p = 0; p < pairs.shape(0); ++p) {
+                     const int64_t i = pairs(p, 0), j = pairs(p, 1);
+                     if (i < 0 || j < 0 || i >= s.n() || j >= s.n() || i == j)
+                         throw std::invalid_argument("set_pairs: a pair names no shape");
+                     s.pair_a.push_back(i), s.pair_b.push_back(j);
+                 }
+                 s.padding = padding;
+             },
+             "pairs"_a.noconvert(), "padding"_a)
+        .def_prop_ro("n_shapes", &Model::n)
+        .def("check_range",
+             [](const Model& s, const Poses& Ts, Flags& out, int64_t c0, int64_t c1) {
+                 if (!fits(s, Ts, out)) return static_cast<int64_t>(kt::BAD_SHAPE);
+                 const double* Tp = Ts.data();
+                 uint8_t* o = out.data();
+                 const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
+                 nb::gil_scoped_release release;
+                 s.chunks(Tp, L, o, B, c0, c1);
+                 return static_cast<int64_t>(kt::OK);
+             },
+             "Ts"_a.noconvert(), "out"_a.noconvert(), "c0"_a, "c1"_a,
+             "Configurations of chunks c0 … c1 − 1 (CHUNK each): out[b] = 1 when the links at Ts[b] collide.")
+        .def("check_claim",
+             [](const Model& s, const Poses& Ts, Flags& out, State& state) {
+                 if (!fits(s, Ts, out) || state.shape(0) < kt::STATE_SIZE) return static_cast<int64_t>(kt::BAD_SHAPE);
+                 const double* Tp = Ts.data();
+                 uint8_t* o = out.data();
+                 const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
+                 int64_t* st = state.data();
+                 nb::gil_scoped_release release;
+                 return kt::claim_chunks(st, [&](int64_t c0, int64_t c1) {
+                     s.chunks(Tp, L, o, B, c0, c1);
+                     return static_cast<int64_t>(0);
+                 });
+             },
+             "Ts"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(),
+             "Chunks claimed from the shared state until none is left.");
+}

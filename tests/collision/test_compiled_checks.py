@@ -1,0 +1,42 @@
+"""The compiled batch checks (kinetree._collide: coal's C++ narrow phase behind bounding spheres and boxes)
+against the checks pair by pair through coal's Python bindings: the same answer for every configuration, with
+and without padding, alone or in any batch, on any number of threads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kinetree.collision import Checker, Scene
+
+from tests.collision._oracle import ROBOTS, SHARE, _load_kinetree
+from tests.collision.test_inputs import MOVEIT
+
+PANDA = ROBOTS / "panda_description"
+
+
+def test_the_compiled_checks_are_built():
+    """Installed with coal (the collision extra), the compiled module loads: its library is found."""
+    from kinetree import _collide
+
+    assert _collide.CHUNK > 0
+
+
+@pytest.mark.parametrize("padding", [0.0, 0.02])
+def test_compiled_and_python_checks_agree(padding):
+    robot = _load_kinetree(PANDA / "urdf/panda.urdf")
+    T = np.eye(4)
+    T[:3, 3] = (0.45, -0.35, 0.55)
+    scene = Scene.from_moveit(MOVEIT / "cage_panda_scene.yaml").with_sphere("ball", 0.08, T).with_capsule(
+        "bar", 0.03, 0.6, T)
+    checker = Checker(robot, srdf=PANDA / "srdf/panda.srdf", scene=scene, package_roots=[SHARE], padding=padding)
+    assert checker._compiled() is not None
+    Q = robot.random_configuration(np.random.default_rng(11), (400,))
+    compiled = checker.in_collision(Q)
+    poses, batch = checker._poses(Q)
+    python = checker._in_collision_python(poses, batch)
+    assert np.array_equal(compiled, python) and 0.05 < compiled.mean() < 0.95
+    for b in (0, 17, 399):
+        assert checker.in_collision(Q[b]) == compiled[b]
+    assert np.array_equal(checker.in_collision(Q[::-1]), compiled[::-1])
+    assert np.array_equal(checker.in_collision(Q.reshape(20, 20, -1)), compiled.reshape(20, 20))
