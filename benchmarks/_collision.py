@@ -38,8 +38,14 @@ def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN
         k = geom.addGeometryObject(pin.GeometryObject(o.owner, 0, pin.SE3(T[:3, :3], T[:3, 3]), shape))
         for i in range(n):
             geom.addCollisionPair(pin.CollisionPair(i, k))
-    data, gdata = model.createData(), pin.GeometryData(geom)
-    return lambda qs: [pin.computeCollisions(model, data, geom, gdata, q, True) for q in qs], len(geom.collisionPairs)
+    data, gdata, gdata_contact = model.createData(), pin.GeometryData(geom), pin.GeometryData(geom)
+    for request in gdata_contact.collisionRequests:
+        request.enable_contact = True
+
+    def loop(qs, g=gdata):  # noqa: ANN001, ANN202
+        return [pin.computeCollisions(model, data, geom, g, q, True) for q in qs]
+
+    return loop, lambda qs: loop(qs, gdata_contact), len(geom.collisionPairs)
 
 
 def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  # noqa: ANN001
@@ -63,7 +69,7 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                            cage.with_sphere("ball", 0.08, T).with_cylinder("post", 0.04, 1.2, np.eye(4) @ _at(-0.3, 0.4))))
         for label, scene in scenes:
             checker = Checker(robot, srdf=robots / srdf_id, scene=scene, package_roots=[share])
-            pin_loop, n_pairs = _pinocchio(urdf, robots / srdf_id, share, scene)
+            pin_loop, pin_contact, n_pairs = _pinocchio(urdf, robots / srdf_id, share, scene)
             Q = robot.random_configuration(np.random.default_rng(1), (B,))
             model_q = [_pin_q(_model(urdf), robot, q) for q in Q]
             ours = checker.in_collision(Q)
@@ -72,9 +78,17 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                            3 if quick else 5, 1)
             rows.append((name, f"collision, {label}, B={B:.0e}, in_collision(Q)", t["kt"] / B, t["pin"] / B,
                          "pin computeCollisions loop"))
+            bad = np.flatnonzero(ours != theirs)
+            depth = [checker.distance(Q[b])[0] for b in bad]
+            with_contact = np.array(pin_contact([model_q[b] for b in bad]), dtype=bool)
             notes.append(f"{name} {label}: {len(checker.pairs)} pairs ({n_pairs} in Pinocchio), "
-                         f"{ours.mean():.1%} of the configurations in collision, "
-                         f"{int((ours != theirs).sum())} disagreements with Pinocchio")
+                         f"{ours.mean():.1%} of the configurations in collision, {len(bad)} disagreements with "
+                         f"Pinocchio's default request" + (
+                             f" (kinetree {['free', 'collision'][int(ours[bad[0]])]}… at signed distances "
+                             f"{', '.join(f'{d * 1e3:.4f}' for d in depth)} mm; Pinocchio asking coal for contacts "
+                             f"agrees with kinetree on {int((with_contact == ours[bad]).sum())} of them: its default "
+                             "asks for none, and coal's boolean test then misses some mesh penetrations)"
+                             if len(bad) else ""))
 
 
 def _at(x: float, y: float) -> np.ndarray:

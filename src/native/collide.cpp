@@ -72,8 +72,10 @@ struct Model {
 
     int64_t n() const { return static_cast<int64_t>(shapes.size()); }
 
-    // Whether one configuration collides: Ts (n_links_given, 4, 4) its link poses; W scratch (12 n), c (3 n).
-    bool collides(const double* Ts, double* W, double* c) const {
+    // Whether one configuration collides: Ts (n_links_given, 4, 4) its link poses; W scratch (12 n), c (6 n).
+    // `hot`: the pair that collided last on this thread, tested first (most configurations of a robot that
+    // collides at all collide by the same few pairs); the answer is the same in any order, only found sooner.
+    bool collides(const double* Ts, double* W, double* c, int64_t& hot) const {
         const int64_t n_ = n();
         for (int64_t k = 0; k < n_; ++k) {  // T_root_shape = T_root_link T_link_shape, and the sphere's centre
             const double* L = local.data() + 12 * k;
@@ -97,22 +99,30 @@ struct Model {
             const double* l = box.data() + 6 * k;
             for (int i = 0; i < 3; ++i) bc[3 * k + i] = w[3 * i] * l[0] + w[3 * i + 1] * l[1] + w[3 * i + 2] * l[2] + w[9 + i];
         }
-        coal::CollisionRequest request;
-        request.security_margin = padding;
+        if (hot >= 0 && pair_collides(static_cast<size_t>(hot), W, c, bc)) return true;
         for (size_t p = 0; p < pair_a.size(); ++p) {
-            const int64_t i = pair_a[p], j = pair_b[p];
-            const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
-            const double reach = radius[i] + radius[j] + padding;
-            if (dx * dx + dy * dy + dz * dz > reach * reach) continue;  // the spheres apart: so are the shapes
-            if (boxes_apart(W + 12 * i, bc + 3 * i, box.data() + 6 * i + 3, W + 12 * j, bc + 3 * j,
-                            box.data() + 6 * j + 3, padding))
-                continue;
-            coal::CollisionResult result;
-            if (coal::collide(shapes[i].get(), transform(W + 12 * i), shapes[j].get(), transform(W + 12 * j), request,
-                              result) > 0)
+            if (static_cast<int64_t>(p) != hot && pair_collides(p, W, c, bc)) {
+                hot = static_cast<int64_t>(p);
                 return true;
+            }
         }
         return false;
+    }
+
+    // Pair p at the shapes' poses W, sphere centres c and box centres bc: spheres, boxes, then coal.
+    bool pair_collides(size_t p, const double* W, const double* c, const double* bc) const {
+        const int64_t i = pair_a[p], j = pair_b[p];
+        const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
+        const double reach = radius[i] + radius[j] + padding;
+        if (dx * dx + dy * dy + dz * dz > reach * reach) return false;  // the spheres apart: so are the shapes
+        if (boxes_apart(W + 12 * i, bc + 3 * i, box.data() + 6 * i + 3, W + 12 * j, bc + 3 * j, box.data() + 6 * j + 3,
+                        padding))
+            return false;
+        coal::CollisionRequest request;
+        request.security_margin = padding;
+        coal::CollisionResult result;
+        return coal::collide(shapes[i].get(), transform(W + 12 * i), shapes[j].get(), transform(W + 12 * j), request,
+                             result) > 0;
     }
 
     // Whether two oriented boxes (rotations Ra, Rb row-major, world centres ca, cb, half extents ha, hb; box
@@ -158,10 +168,11 @@ struct Model {
 
     void chunks(const double* Ts, int64_t links_given, uint8_t* out, int64_t B, int64_t c0, int64_t c1) const {
         std::vector<double> W(static_cast<size_t>(12 * n())), c(static_cast<size_t>(6 * n()));
+        int64_t hot = -1;
         c1 = std::min(c1, (B + CHUNK - 1) / CHUNK);
         for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
             for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
-                out[b] = collides(Ts + b * 16 * links_given, W.data(), c.data()) ? 1 : 0;
+                out[b] = collides(Ts + b * 16 * links_given, W.data(), c.data(), hot) ? 1 : 0;
     }
 };
 

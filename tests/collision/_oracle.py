@@ -67,6 +67,9 @@ class Oracle:
                 self.geom.addCollisionPair(pin.CollisionPair(i, k))
         self.robot = robot
         self.data, self.gdata = self.model.createData(), pin.GeometryData(self.geom)
+        for request in self.gdata.collisionRequests:  # Pinocchio's default (no contact) takes coal's boolean
+            request.enable_contact = True             # GJK, which misses some mesh penetrations of mm (the
+                                                      # benchmark's notes); with contacts, coal's full answer
 
     def in_collision(self, q: np.ndarray) -> bool:
         return bool(pin.computeCollisions(self.model, self.data, self.geom, self.gdata,
