@@ -84,8 +84,9 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
             notes.append(f"{name} {label}: {len(checker.pairs)} pairs ({n_pairs} in Pinocchio), "
                          f"{ours.mean():.1%} of the configurations in collision, {len(bad)} disagreements with "
                          f"Pinocchio's default request" + (
-                             f" (kinetree {['free', 'collision'][int(ours[bad[0]])]}… at signed distances "
-                             f"{', '.join(f'{d * 1e3:.4f}' for d in depth)} mm; Pinocchio asking coal for contacts "
+                             f" (kinetree says {', '.join('collision' if ours[b] else 'free' for b in bad)} "
+                             f"there, at signed distances {', '.join(f'{d * 1e3:.4f}' for d in depth)} mm; "
+                             f"Pinocchio asking coal for contacts "
                              f"agrees with kinetree on {int((with_contact == ours[bad]).sum())} of them: its default "
                              "asks for none, and coal's boolean test then misses some mesh penetrations)"
                              if len(bad) else ""))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -74,15 +75,19 @@ class Srdf:
     def allows(self, link1: str, link2: str) -> bool:
         """Whether the SRDF leaves the pair to be checked."""
         key = frozenset((link1, link2))
-        if any(frozenset(p) == key for p in self.enabled):
+        if key in self._enabled_keys:
             return True
         if link1 in self.default_off or link2 in self.default_off:
             return False
-        return not any(p.key == key for p in self.disabled)
+        return key not in self._disabled_keys
 
-    def disabled_keys(self) -> frozenset[frozenset[str]]:
-        """Every pair of links the SRDF leaves out, as frozensets (default-off links with ``links``)."""
+    @cached_property
+    def _disabled_keys(self) -> frozenset[frozenset[str]]:
         return frozenset(p.key for p in self.disabled)
+
+    @cached_property
+    def _enabled_keys(self) -> frozenset[frozenset[str]]:
+        return frozenset(frozenset(p) for p in self.enabled)
 
 
 def read_srdf(path: str | os.PathLike[str], link_names: Iterable[str]) -> Srdf:
