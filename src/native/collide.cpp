@@ -38,6 +38,7 @@ using Rows3 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::c
 using Faces = nb::ndarray<const int64_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using Pairs = nb::ndarray<const int64_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using State = nb::ndarray<int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using Hits = nb::ndarray<uint8_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 
 struct Model {
     std::vector<std::shared_ptr<coal::CollisionGeometry>> shapes;
@@ -76,6 +77,27 @@ struct Model {
     // `hot`: the pair that collided last on this thread, tested first (most configurations of a robot that
     // collides at all collide by the same few pairs); the answer is the same in any order, only found sooner.
     bool collides(const double* Ts, double* W, double* c, int64_t& hot) const {
+        place(Ts, W, c);
+        const double* bc = c + 3 * n();
+        if (hot >= 0 && pair_collides(static_cast<size_t>(hot), W, c, bc)) return true;
+        for (size_t p = 0; p < pair_a.size(); ++p) {
+            if (static_cast<int64_t>(p) != hot && pair_collides(p, W, c, bc)) {
+                hot = static_cast<int64_t>(p);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    // Every pair's answer for one configuration into hit (n_pairs,).
+    void hits(const double* Ts, double* W, double* c, uint8_t* hit) const {
+        place(Ts, W, c);
+        for (size_t p = 0; p < pair_a.size(); ++p) hit[p] = pair_collides(p, W, c, c + 3 * n()) ? 1 : 0;
+    }
+
+    // The shapes' poses W (n, 12), bounding spheres' centres c (n, 3) and boxes' centres c + 3 n (n, 3) in the
+    // root frame, for link poses Ts.
+    void place(const double* Ts, double* W, double* c) const {
         const int64_t n_ = n();
         for (int64_t k = 0; k < n_; ++k) {  // T_root_shape = T_root_link T_link_shape, and the sphere's centre
             const double* L = local.data() + 12 * k;
@@ -99,14 +121,6 @@ struct Model {
             const double* l = box.data() + 6 * k;
             for (int i = 0; i < 3; ++i) bc[3 * k + i] = w[3 * i] * l[0] + w[3 * i + 1] * l[1] + w[3 * i + 2] * l[2] + w[9 + i];
         }
-        if (hot >= 0 && pair_collides(static_cast<size_t>(hot), W, c, bc)) return true;
-        for (size_t p = 0; p < pair_a.size(); ++p) {
-            if (static_cast<int64_t>(p) != hot && pair_collides(p, W, c, bc)) {
-                hot = static_cast<int64_t>(p);
-                return true;
-            }
-        }
-        return false;
     }
 
     // Pair p at the shapes' poses W, sphere centres c and box centres bc: spheres, boxes, then coal.
@@ -173,6 +187,15 @@ struct Model {
         for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
             for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
                 out[b] = collides(Ts + b * 16 * links_given, W.data(), c.data(), hot) ? 1 : 0;
+    }
+
+    void hit_chunks(const double* Ts, int64_t links_given, uint8_t* hit, int64_t B, int64_t c0, int64_t c1) const {
+        std::vector<double> W(static_cast<size_t>(12 * n())), c(static_cast<size_t>(6 * n()));
+        const int64_t P = static_cast<int64_t>(pair_a.size());
+        c1 = std::min(c1, (B + CHUNK - 1) / CHUNK);
+        for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
+            for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
+                hits(Ts + b * 16 * links_given, W.data(), c.data(), hit + b * P);
     }
 };
 
@@ -280,5 +303,22 @@ NB_MODULE(_collide, m) {
                  });
              },
              "Ts"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(),
-             "Chunks claimed from the shared state until none is left.");
+             "Chunks claimed from the shared state until none is left.")
+        .def("hits_claim",
+             [](const Model& s, const Poses& Ts, Hits& hit, State& state) {
+                 if (static_cast<int64_t>(Ts.shape(1)) < s.n_links || Ts.shape(2) != 4 || Ts.shape(3) != 4 ||
+                     hit.shape(0) != Ts.shape(0) || hit.shape(1) != s.pair_a.size() || state.shape(0) < kt::STATE_SIZE)
+                     return static_cast<int64_t>(kt::BAD_SHAPE);
+                 const double* Tp = Ts.data();
+                 uint8_t* h = hit.data();
+                 const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
+                 int64_t* st = state.data();
+                 nb::gil_scoped_release release;
+                 return kt::claim_chunks(st, [&](int64_t c0, int64_t c1) {
+                     s.hit_chunks(Tp, L, h, B, c0, c1);
+                     return static_cast<int64_t>(0);
+                 });
+             },
+             "Ts"_a.noconvert(), "hit"_a.noconvert(), "state"_a.noconvert(),
+             "Every pair's answer, hit (B, n_pairs): 1 where the pair collides; chunks claimed as check_claim's.");
 }

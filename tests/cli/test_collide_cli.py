@@ -40,3 +40,26 @@ def test_errors_without_traceback(capsys):
     assert code == 2 and "not found" in err and "--package-root" in err
     code, _, err = run(capsys, *BASE, "--scene", str(PANDA / "urdf/panda.urdf"))
     assert code == 2 and "error" in err and "Traceback" not in err
+
+
+def test_srdf_writes_the_setup_assistants_pairs(capsys, tmp_path):
+    """The Panda: the same 35 disabled pairs as the SRDF example-robot-data ships (MoveIt's setup assistant),
+    every Adjacent one Adjacent; N and the seed in the file; the same file for the same seed."""
+    from kinetree.collision import parse_srdf_string
+
+    import kinetree
+
+    out = tmp_path / "panda.srdf"
+    code, _, err = run(capsys, "srdf", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--samples",
+                       "2000", "--seed", "3", "-o", str(out))
+    assert code == 0 and "wrote" in err
+    text = out.read_text()
+    assert "2000 random in-limit configurations, seed 3" in text
+    links = kinetree.load(PANDA / "urdf/panda.urdf").link_names
+    mine = {p.key: p.reason for p in parse_srdf_string(text, links).disabled}
+    shipped = {p.key: p.reason for p in parse_srdf_string((PANDA / "srdf/panda.srdf").read_bytes(), links).disabled}
+    assert set(mine) == set(shipped)
+    assert all(mine[k] == "Adjacent" for k, r in shipped.items() if r == "Adjacent")
+    code, again, _ = run(capsys, "srdf", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--samples",
+                         "2000", "--seed", "3")
+    assert code == 0 and again == text

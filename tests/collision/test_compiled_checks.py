@@ -40,3 +40,15 @@ def test_compiled_and_python_checks_agree(padding):
         assert checker.in_collision(Q[b]) == compiled[b]
     assert np.array_equal(checker.in_collision(Q[::-1]), compiled[::-1])
     assert np.array_equal(checker.in_collision(Q.reshape(20, 20, -1)), compiled.reshape(20, 20))
+
+
+def test_every_pairs_answer_compiled_and_python():
+    from kinetree.collision._srdf_write import _hits, _hits_python
+
+    robot = _load_kinetree(PANDA / "urdf/panda.urdf")
+    checker = Checker(robot, package_roots=[SHARE])  # no SRDF: adjacent links collide often
+    Q = robot.random_configuration(np.random.default_rng(5), (150,))
+    compiled = _hits(checker, Q)
+    assert compiled.shape == (150, len(checker.pairs)) and 0 < compiled.mean() < 1
+    assert np.array_equal(compiled, _hits_python(checker, Q))
+    assert np.array_equal(compiled.any(axis=1), checker.in_collision(Q))

@@ -1,5 +1,5 @@
 """``kinetree collide``: whether the robot hits itself or a scene at a configuration, which pairs, and its
-smallest distance; exit status 1 when it collides."""
+smallest distance; exit status 1 when it collides. ``kinetree srdf``: the pairs a checker may leave out."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import click
 
 from kinetree.cli._source import robot_from_options, source_options
 
-__all__ = ["collide"]
+__all__ = ["collide", "srdf"]
 
 
 @click.command()
@@ -62,3 +62,25 @@ def collide(q_text: str | None, deg: bool, srdf: str | None, scene_file: str | N
             click.echo(f"smallest {what}: {abs(distance):.6f} m ({nearest[0]} — {nearest[1]})")
     if pairs:
         raise SystemExit(1)
+
+
+@click.command()
+@source_options
+@click.option("-o", "--output", type=click.Path(dir_okay=False), help="The SRDF file to write (default: stdout).")
+@click.option("--samples", type=click.IntRange(min=1), default=10_000, show_default=True,
+              help="Random in-limit configurations: pairs free in all of them are disabled as Never.")
+@click.option("--seed", type=int, default=0, show_default=True, help="The samples' seed (stated in the file).")
+def srdf(output: str | None, samples: int, seed: int, **source: Any) -> None:
+    """An SRDF of the pairs a collision checker may leave out, as MoveIt's setup assistant writes one:
+    Adjacent links, pairs in collision at the neutral configuration (Default) or in ≥ 95 % of the samples
+    (Always), and pairs never in collision over the samples (Never)."""
+    from kinetree.collision._srdf_write import write_srdf
+
+    robot = robot_from_options(**source)
+    text = write_srdf(robot, samples=samples, seed=seed, package_roots=source["package_roots"])
+    if output is None:
+        click.echo(text, nl=False)
+    else:
+        with open(output, "w", encoding="utf-8") as f:
+            f.write(text)
+        click.echo(f"wrote {output}", err=True)

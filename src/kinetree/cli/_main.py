@@ -287,7 +287,7 @@ def convert(output: str | None, **source: Any) -> None:
 
 
 def _register() -> None:
-    from kinetree.cli._collide import collide
+    from kinetree.cli._collide import collide, srdf
     from kinetree.cli._dof import dof
     from kinetree.cli._ik import ik
     from kinetree.cli._jacobian import jacobian
@@ -296,6 +296,7 @@ def _register() -> None:
 
     cli.add_command(dof)
     cli.add_command(collide)
+    cli.add_command(srdf)
     cli.add_command(jacobian)
     cli.add_command(ik)
     cli.add_command(view)

@@ -277,6 +277,20 @@ def _run_native(model: Any, Ts: np.ndarray) -> np.ndarray:
     return out.view(bool)
 
 
+def _run_hits(model: Any, Ts: np.ndarray, n_pairs: int) -> np.ndarray:
+    """``(B, n_pairs)`` bools: every pair's answer for link poses ``Ts (B, n_links, 4, 4)``, on the engine's
+    threads."""
+    from kinetree import _collide
+    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
+
+    hit = np.zeros((len(Ts), n_pairs), dtype=np.uint8)
+    n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
+    err = run_claimed(lambda state: model.hits_claim(Ts, hit, state), n_chunks, idle_cores(available_cores()))
+    if err:
+        raise AssertionError(f"kinetree: the native collision model refused link poses of shape {Ts.shape}")
+    return hit.view(bool)
+
+
 def _transform(coal: Any, T: np.ndarray) -> Any:
     return coal.Transform3s(np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]))
 
