@@ -1,6 +1,6 @@
 """Collision checking side by side with Pinocchio + coal (benchmarks/run.py).
 
-Panda in the MoveIt cage scene of ``../shared/examples/moveit`` plus a sphere and a cylinder (10 obstacles), and
+Panda in the MoveIt cage scene of ``tests/data/moveit`` (a MotionBenchMaker problem) plus a sphere and a cylinder (10 obstacles), and
 self-collision alone on the Panda and Talos (their SRDFs): ``Checker.in_collision(Q)`` for a batch of random
 in-limit configurations against a Python loop of ``computeCollisions`` (stopping at the first collision, as a
 planner's check does) over the same configurations. Per-configuration medians.
@@ -15,7 +15,7 @@ import numpy as np
 
 import kinetree
 
-SCENE = Path(__file__).resolve().parents[1].parent / "shared" / "examples" / "moveit" / "cage_panda_scene.yaml"
+SCENE = Path(__file__).resolve().parents[1] / "tests" / "data" / "moveit" / "cage_panda_scene.yaml"
 CASES = {"Panda": ("panda_description/urdf/panda.urdf", "panda_description/srdf/panda.srdf"),
          "Talos": ("talos_data/robots/talos_reduced.urdf", "talos_data/srdf/talos.srdf")}
 

@@ -13,7 +13,7 @@ from tests.collision._oracle import ROBOTS, SHARE
 
 pytest.importorskip("coal")
 PANDA = ROBOTS / "panda_description"
-SCENE = Path(__file__).resolve().parents[2].parent / "shared" / "examples" / "moveit" / "cage_panda_scene.yaml"
+SCENE = Path(__file__).resolve().parents[1] / "data" / "moveit" / "cage_panda_scene.yaml"
 BASE = ("collide", str(PANDA / "urdf/panda.urdf"), "--srdf", str(PANDA / "srdf/panda.srdf"), "--package-root",
         str(SHARE))
 

@@ -15,7 +15,7 @@ import kinetree
 from kinetree import ConfigurationError
 from kinetree.collision import Checker, MeshError, Scene, SceneError, SRDFError, parse_srdf_string, robot_shapes
 
-MOVEIT = Path(__file__).resolve().parents[2].parent / "shared" / "examples" / "moveit"
+MOVEIT = Path(__file__).resolve().parents[1] / "data" / "moveit"  # one MotionBenchMaker problem
 
 #: a 0.1 m cube on a base, a 1 m arm about z carrying a 0.1 × 0.1 × 0.6 box from x = 0.2 to 0.8
 ARM = """<robot name="arm">
