@@ -78,6 +78,18 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                            3 if quick else 5, 1)
             rows.append((name, f"collision, {label}, B={B:.0e}, in_collision(Q)", t["kt"] / B, t["pin"] / B,
                          "pin computeCollisions loop"))
+            if name == "Panda" and label.startswith("cage"):  # with every core busy with other processes
+                from benchmarks._loaded import busy_processes
+                from kinetree.engine._threads import available_cores
+
+                cores = available_cores()
+                with busy_processes(cores):
+                    t_busy = interleave({"kt": lambda: checker.in_collision(Q), "pin": lambda: pin_loop(model_q)},
+                                        3 if quick else 5, 1)
+                rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes: in_collision(Q)",
+                             t_busy["kt"] / B, t_busy["pin"] / B, "pin computeCollisions loop, same load"))
+                rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes vs idle",
+                             t_busy["kt"] / B, t["kt"] / B, "kinetree idle, every core"))
             bad = np.flatnonzero(ours != theirs)
             depth = [checker.distance(Q[b])[0] for b in bad]
             with_contact = np.array(pin_contact([model_q[b] for b in bad]), dtype=bool)
