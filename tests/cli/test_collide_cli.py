@@ -63,3 +63,14 @@ def test_srdf_writes_the_setup_assistants_pairs(capsys, tmp_path):
     code, again, _ = run(capsys, "srdf", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--samples",
                          "2000", "--seed", "3")
     assert code == 0 and again == text
+
+
+def test_render_draws_the_scene_and_the_colliding_links(capsys, tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "cage.png"
+    code, _, err = run(capsys, "render", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--scene",
+                       str(SCENE), "--srdf", str(PANDA / "srdf/panda.srdf"), "--q",
+                       "panda_joint1=0.2 panda_joint2=1.2 panda_joint4=-1.0 panda_joint6=1.6", "-o", str(out),
+                       "--size", "200x200")
+    assert code == 0 and "in collision: panda_link4, panda_link5 (drawn red)" in err
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

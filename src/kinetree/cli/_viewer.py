@@ -73,8 +73,11 @@ def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_
 @click.option("--elevation", type=float, default=25.0, show_default=True, help="View elevation (degrees).")
 @click.option("--azimuth", type=float, default=-60.0, show_default=True, help="View azimuth (degrees).")
 @click.option("--title", help="Title (default: the robot's name).")
+@click.option("--scene", "scene_file", type=click.Path(dir_okay=False),
+              help="Obstacles to draw (a MoveIt planning-scene YAML); the links in collision drawn red.")
+@click.option("--srdf", type=click.Path(dir_okay=False), help="With --scene: the SRDF's pairs are not checked.")
 def render(output: str, q_text: str | None, collision: bool, size: str, elevation: float, azimuth: float,
-            title: str | None, **source: Any) -> None:
+            title: str | None, scene_file: str | None, srdf: str | None, **source: Any) -> None:
     """Draw the robot at a configuration to an image file (PNG, SVG, PDF, … as matplotlib writes), offscreen:
     its visual (or collision) geometry in its colours, axes in metres."""
     from kinetree.cli._main import _parse_q
@@ -89,7 +92,17 @@ def render(output: str, q_text: str | None, collision: bool, size: str, elevatio
     check_picture_path(output)
     robot = robot_from_options(**source)
     q = _parse_q(robot, q_text)
+    obstacles, highlight = None, ()
+    if scene_file is not None:
+        from kinetree.collision import Checker, Scene
+
+        obstacles = Scene.from_moveit(scene_file)
+        checker = Checker(robot, srdf=srdf, scene=obstacles, package_roots=source["package_roots"])
+        robot_links = set(robot.link_names)
+        highlight = tuple(sorted({n for pair in checker.colliding_pairs(q) for n in pair if n in robot_links}))
+        if highlight:
+            click.echo(f"in collision: {', '.join(highlight)} (drawn red)", err=True)
     path = draw(robot, output, q, kind="collision" if collision else "visual",
                 package_roots=source["package_roots"], size=(width, height), elevation=elevation,
-                azimuth=azimuth, title=title)
+                azimuth=azimuth, title=title, obstacles=obstacles, highlight=highlight)
     click.echo(f"wrote {path}", err=True)

@@ -36,20 +36,23 @@ def _shade(rgba: np.ndarray, normals: np.ndarray) -> np.ndarray:
 
 def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: Literal["visual", "collision"] = "visual",
            package_roots: Sequence[str | os.PathLike[str]] = (), size: tuple[int, int] = (800, 800),
-           elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None) -> str:
+           elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None, obstacles: Any = None,
+           highlight: Sequence[str] = ()) -> str:
     """Draw ``robot``'s visual (or collision) geometry at ``q`` (default: neutral) to the picture file
     ``output`` (format from its suffix: png, svg, pdf); ``size`` in pixels; the view from
-    ``elevation``/``azimuth`` degrees. Returns the path written. Meshes that do not load are drawn as
-    magenta placeholders labelled with the file and link, listed in a caption and, with the reason, on
-    stderr. ``kinetree render`` on the command line."""
-    fig = _picture(robot, q, kind, package_roots, size, elevation, azimuth, title)
+    ``elevation``/``azimuth`` degrees. ``obstacles``: a :class:`kinetree.collision.Scene` drawn beside the
+    robot (translucent blue); ``highlight``: link names drawn red (say, the colliding ones). Returns the path
+    written. Meshes that do not load are drawn as magenta placeholders labelled with the file and link,
+    listed in a caption and, with the reason, on stderr. ``kinetree render`` on the command line."""
+    fig = _picture(robot, q, kind, package_roots, size, elevation, azimuth, title, obstacles, tuple(highlight))
     path = os.fspath(output)
     fig.savefig(path, dpi=_DPI)
     return path
 
 
 def _picture(robot: Any, q: Any, kind: str, package_roots: Sequence[str | os.PathLike[str]], size: tuple[int, int],
-             elevation: float, azimuth: float, title: str | None) -> Any:
+             elevation: float, azimuth: float, title: str | None, obstacles: Any = None,
+             highlight: tuple[str, ...] = ()) -> Any:
     """The matplotlib Figure :func:`render` saves."""
     fig, ax = new_figure((size[0] / _DPI, size[1] / _DPI), projection="3d")
     fig.set_layout_engine("none")  # constrained layout crops a 3-D axes' labels in small pictures
@@ -71,7 +74,12 @@ def _picture(robot: Any, q: Any, kind: str, package_roots: Sequence[str | os.Pat
             at.setdefault(tuple(np.round(mesh.vertices.mean(axis=0), 6)), []).append(placeholders[-1])
         tri = mesh.vertices[mesh.faces]
         triangles.append(tri)
-        colors.append(np.broadcast_to(np.asarray(g.rgba, dtype=float), (len(tri), 4)))
+        rgba = HIGHLIGHT_RGBA if g.link in highlight else g.rgba
+        colors.append(np.broadcast_to(np.asarray(rgba, dtype=float), (len(tri), 4)))
+    for mesh in obstacle_meshes(obstacles):
+        tri = mesh.vertices[mesh.faces]
+        triangles.append(tri)
+        colors.append(np.broadcast_to(np.asarray(OBSTACLE_RGBA), (len(tri), 4)))
     if triangles:
         tri = np.concatenate(triangles)
         normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
@@ -96,6 +104,37 @@ def _picture(robot: Any, q: Any, kind: str, package_roots: Sequence[str | os.Pat
         print(f"kinetree render: {len(placeholders)} mesh(es) drawn as labelled magenta placeholders",
               file=sys.stderr)
     return fig
+
+
+#: a highlighted (colliding) link, and an obstacle
+HIGHLIGHT_RGBA = (0.9, 0.1, 0.1, 1.0)
+OBSTACLE_RGBA = (0.35, 0.55, 0.85, 0.35)
+
+
+def obstacle_meshes(scene: Any) -> list[Any]:
+    """Each obstacle of a :class:`kinetree.collision.Scene` as a triangle mesh in the root frame (a point
+    cloud: a small sphere per point)."""
+    from kinetree.viz._shapes import TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh
+
+    out = []
+    for o in () if scene is None else scene.obstacles:
+        if o.kind == "box":
+            mesh = box_mesh(o.size)
+        elif o.kind == "sphere":
+            mesh = sphere_mesh(o.size[0])
+        elif o.kind == "cylinder":
+            mesh = cylinder_mesh(o.size[0], o.size[1])
+        elif o.kind == "capsule":
+            mesh = capsule_mesh(o.size[0], o.size[1])
+        elif o.kind == "mesh":
+            mesh = TriangleMesh(np.asarray(o.vertices), np.asarray(o.faces))
+        else:  # points
+            ball = sphere_mesh(o.size[0], segments=8)
+            for p in o.vertices:
+                out.append(TriangleMesh(ball.vertices + p, ball.faces))
+            continue
+        out.append(mesh.transformed(o.T_parent_shape))
+    return out
 
 
 def placeholder_caption(labels: Sequence[str], shown: int = 4) -> str:
