@@ -83,13 +83,15 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                 from kinetree.engine._threads import available_cores
 
                 cores = available_cores()
+                one = Checker(robot, srdf=robots / srdf_id, scene=scene, package_roots=[share], threads=1)
+                t_one = interleave({"kt": lambda: one.in_collision(Q)}, 3 if quick else 5, 1)
                 with busy_processes(cores):
                     t_busy = interleave({"kt": lambda: checker.in_collision(Q), "pin": lambda: pin_loop(model_q)},
                                         3 if quick else 5, 1)
                 rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes: in_collision(Q)",
                              t_busy["kt"] / B, t_busy["pin"] / B, "pin computeCollisions loop, same load"))
-                rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes vs idle",
-                             t_busy["kt"] / B, t["kt"] / B, "kinetree idle, every core"))
+                rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes vs idle, one thread",
+                             t_busy["kt"] / B, t_one["kt"] / B, "kinetree idle, threads=1"))
             bad = np.flatnonzero(ours != theirs)
             depth = [checker.distance(Q[b])[0] for b in bad]
             with_contact = np.array(pin_contact([model_q[b] for b in bad]), dtype=bool)

@@ -52,3 +52,14 @@ def test_every_pairs_answer_compiled_and_python():
     assert compiled.shape == (150, len(checker.pairs)) and 0 < compiled.mean() < 1
     assert np.array_equal(compiled, _hits_python(checker, Q))
     assert np.array_equal(compiled.any(axis=1), checker.in_collision(Q))
+
+
+def test_any_number_of_threads_gives_the_same_answers():
+    robot = _load_kinetree(PANDA / "urdf/panda.urdf")
+    scene = Scene.from_moveit(MOVEIT / "cage_panda_scene.yaml")
+    Q = robot.random_configuration(np.random.default_rng(2), (500,))
+    answers = [Checker(robot, srdf=PANDA / "srdf/panda.srdf", scene=scene, package_roots=[SHARE],
+                       threads=n).in_collision(Q) for n in (1, 2, 3)]
+    assert all(np.array_equal(a, answers[0]) for a in answers)
+    with pytest.raises(Exception, match="threads must be a positive integer"):
+        Checker(robot, threads=0)

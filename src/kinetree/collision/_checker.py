@@ -61,15 +61,19 @@ class Checker:
     """Collision checks of one robot against itself and a scene; immutable and picklable, built once.
 
     ``Checker(robot, srdf=None, scene=None, package_roots=(), padding=0.0, method="exact",
-    meshes="error")``: ``srdf`` a path (or a read :class:`Srdf`) whose ``<disable_collisions>`` pairs are
-    left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
-    ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read."""
+    meshes="error", threads=None)``: ``srdf`` a path (or a read :class:`Srdf`) whose ``<disable_collisions>``
+    pairs are left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
+    ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read; ``threads`` the most threads a
+    batch runs on (None: every core this process may use; a batch takes only the idle ones)."""
 
-    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "_objects", "_native", "_lock")
+    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "_objects",
+                 "_native", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
-                 method: str = "exact", meshes: str = "error") -> None:
+                 method: str = "exact", meshes: str = "error", threads: int | None = None) -> None:
+        if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+            raise ConfigurationError(f"threads must be a positive integer or None (every core), got {threads!r}")
         if method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {method!r}")
         padding = float(padding)
@@ -90,14 +94,15 @@ class Checker:
                     pairs.append((i, j))
         n = len(shapes)
         pairs += [(i, n + k) for i in range(n) for k in range(len(obstacles))]
-        self._set(robot, shapes, obstacles, np.array(pairs, dtype=np.int64).reshape(-1, 2), padding, method, srdf)
+        self._set(robot, shapes, obstacles, np.array(pairs, dtype=np.int64).reshape(-1, 2), padding, method, srdf,
+                  threads)
 
     def _set(self, robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
-             srdf: Srdf | None) -> None:
+             srdf: Srdf | None, threads: int | None = None) -> None:
         pairs.setflags(write=False)
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
-                            ("padding", padding), ("method", method), ("srdf", srdf), ("_objects", None),
-                            ("_native", None), ("_lock", threading.Lock())):
+                            ("padding", padding), ("method", method), ("srdf", srdf), ("threads", threads),
+                            ("_objects", None), ("_native", None), ("_lock", threading.Lock())):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -105,7 +110,7 @@ class Checker:
 
     def __reduce__(self):  # noqa: ANN204 - its value, without coal's objects (rebuilt on first use)
         return _rebuild, (self.robot, self.shapes, self.obstacles, np.array(self.pairs), self.padding, self.method,
-                          self.srdf)
+                          self.srdf, self.threads)
 
     def __repr__(self) -> str:
         return (f"Checker({self.robot.name!r}: {len(self.shapes)} shapes, {len(self.obstacles)} obstacles, "
@@ -171,7 +176,7 @@ class Checker:
         if model is not None:
             q = self.robot.check_configuration(q)
             batch = q.shape[:-1]
-            out = _run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)))
+            out = _run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)), self.threads)
             return out.reshape(batch) if batch else bool(out[0])
         T, batch = self._poses(q)
         if not len(self.pairs):
@@ -261,15 +266,15 @@ def _native_model(checker: Checker) -> Any:
     return model
 
 
-def _run_native(model: Any, Ts: np.ndarray) -> np.ndarray:
-    """``(B,)`` bools: the native model's answers for link poses ``Ts (B, n_links, 4, 4)``, on the engine's
-    threads."""
+def _run_native(model: Any, Ts: np.ndarray, threads: int | None = None) -> np.ndarray:
+    """``(B,)`` bools: the native model's answers for link poses ``Ts (B, n_links, 4, 4)``, on up to
+    ``threads`` of the idle cores (None: every core)."""
     from kinetree import _collide
     from kinetree.engine._threads import available_cores, idle_cores, run_claimed
 
     out = np.zeros(len(Ts), dtype=np.uint8)
     n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
-    threads = idle_cores(available_cores()) if n_chunks > 1 else 1
+    threads = idle_cores(threads or available_cores()) if n_chunks > 1 else 1
     err = (model.check_range(Ts, out, 0, n_chunks) if threads <= 1
            else run_claimed(lambda state: model.check_claim(Ts, out, state), n_chunks, threads))
     if err:  # the checker passed poses its model does not fit: a bug, never silent
@@ -314,7 +319,7 @@ def _obstacle_name(shape: Shape) -> str:
 
 
 def _rebuild(robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
-             srdf: Srdf | None) -> Checker:
+             srdf: Srdf | None, threads: int | None = None) -> Checker:
     checker = Checker.__new__(Checker)
-    checker._set(robot, shapes, obstacles, pairs, padding, method, srdf)
+    checker._set(robot, shapes, obstacles, pairs, padding, method, srdf, threads)
     return checker
