@@ -199,9 +199,24 @@ struct Model {
     }
 };
 
-bool fits(const Model& m, const Poses& Ts, const Flags& out) {
-    return static_cast<int64_t>(Ts.shape(1)) >= m.n_links && Ts.shape(2) == 4 && Ts.shape(3) == 4 &&
-           out.shape(0) == Ts.shape(0);
+bool fits_links(const Model& m, const Poses& Ts) {
+    return static_cast<int64_t>(Ts.shape(1)) >= m.n_links && Ts.shape(2) == 4 && Ts.shape(3) == 4;
+}
+
+bool fits(const Model& m, const Poses& Ts, const Flags& out) { return fits_links(m, Ts) && out.shape(0) == Ts.shape(0); }
+
+// Chunks of the batch Ts claimed from `state` (GIL released) until none is left: run(Ts, n_links, B, c0, c1).
+template <class Run>
+int64_t claimed(const Poses& Ts, State& state, Run run) {
+    if (state.shape(0) < kt::STATE_SIZE) return kt::BAD_SHAPE;
+    const double* Tp = Ts.data();
+    const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
+    int64_t* st = state.data();
+    nb::gil_scoped_release release;
+    return kt::claim_chunks(st, [&](int64_t c0, int64_t c1) {
+        run(Tp, L, B, c0, c1);
+        return static_cast<int64_t>(0);
+    });
 }
 
 }  // namespace
@@ -291,32 +306,21 @@ NB_MODULE(_collide, m) {
              "Configurations of chunks c0 … c1 − 1 (CHUNK each): out[b] = 1 when the links at Ts[b] collide.")
         .def("check_claim",
              [](const Model& s, const Poses& Ts, Flags& out, State& state) {
-                 if (!fits(s, Ts, out) || state.shape(0) < kt::STATE_SIZE) return static_cast<int64_t>(kt::BAD_SHAPE);
-                 const double* Tp = Ts.data();
+                 if (!fits(s, Ts, out)) return static_cast<int64_t>(kt::BAD_SHAPE);
                  uint8_t* o = out.data();
-                 const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
-                 int64_t* st = state.data();
-                 nb::gil_scoped_release release;
-                 return kt::claim_chunks(st, [&](int64_t c0, int64_t c1) {
+                 return claimed(Ts, state, [&](const double* Tp, int64_t L, int64_t B, int64_t c0, int64_t c1) {
                      s.chunks(Tp, L, o, B, c0, c1);
-                     return static_cast<int64_t>(0);
                  });
              },
              "Ts"_a.noconvert(), "out"_a.noconvert(), "state"_a.noconvert(),
              "Chunks claimed from the shared state until none is left.")
         .def("hits_claim",
              [](const Model& s, const Poses& Ts, Hits& hit, State& state) {
-                 if (static_cast<int64_t>(Ts.shape(1)) < s.n_links || Ts.shape(2) != 4 || Ts.shape(3) != 4 ||
-                     hit.shape(0) != Ts.shape(0) || hit.shape(1) != s.pair_a.size() || state.shape(0) < kt::STATE_SIZE)
+                 if (!fits_links(s, Ts) || hit.shape(0) != Ts.shape(0) || hit.shape(1) != s.pair_a.size())
                      return static_cast<int64_t>(kt::BAD_SHAPE);
-                 const double* Tp = Ts.data();
                  uint8_t* h = hit.data();
-                 const int64_t B = static_cast<int64_t>(Ts.shape(0)), L = static_cast<int64_t>(Ts.shape(1));
-                 int64_t* st = state.data();
-                 nb::gil_scoped_release release;
-                 return kt::claim_chunks(st, [&](int64_t c0, int64_t c1) {
+                 return claimed(Ts, state, [&](const double* Tp, int64_t L, int64_t B, int64_t c0, int64_t c1) {
                      s.hit_chunks(Tp, L, h, B, c0, c1);
-                     return static_cast<int64_t>(0);
                  });
              },
              "Ts"_a.noconvert(), "hit"_a.noconvert(), "state"_a.noconvert(),

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinetree.collision import Checker, Scene
-from kinetree.spatial import homogeneous
+from kinetree.spatial import homogeneous, quat_xyzw_to_matrix
 
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree, coal
 
@@ -21,11 +21,8 @@ ROBOT_FILES = {"panda": ("panda_description/urdf/panda.urdf", "panda_description
 def _rotation(u: np.ndarray) -> np.ndarray:
     """A rotation from three numbers in [0, 1) (Shoemake's uniform quaternion)."""
     a, b, c = u
-    x, y, z, w = (np.sqrt(1 - a) * np.sin(2 * np.pi * b), np.sqrt(1 - a) * np.cos(2 * np.pi * b),
-                  np.sqrt(a) * np.sin(2 * np.pi * c), np.sqrt(a) * np.cos(2 * np.pi * c))
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return quat_xyzw_to_matrix([np.sqrt(1 - a) * np.sin(2 * np.pi * b), np.sqrt(1 - a) * np.cos(2 * np.pi * b),
+                                np.sqrt(a) * np.sin(2 * np.pi * c), np.sqrt(a) * np.cos(2 * np.pi * c)])
 
 
 def _scene(specs) -> tuple[Scene, list]:  # noqa: ANN001 - (kind, sizes, position, rotation numbers)

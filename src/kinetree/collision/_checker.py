@@ -66,8 +66,8 @@ class Checker:
     ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read; ``threads`` the most threads a
     batch runs on (None: every core this process may use; a batch takes only the idle ones)."""
 
-    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "_objects",
-                 "_native", "_lock")
+    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "names",
+                 "_link_index", "_T_link_shape", "_centers", "_radii", "_objects", "_native", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
@@ -100,9 +100,17 @@ class Checker:
     def _set(self, robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
              srdf: Srdf | None, threads: int | None = None) -> None:
         pairs.setflags(write=False)
+        every = shapes + obstacles
+        derived = {  # what every call reads, from the shapes once
+            "names": tuple(s.owner for s in shapes) + tuple(_obstacle_name(o) for o in obstacles),
+            "_link_index": [robot.link_index(s.owner) for s in shapes],
+            "_T_link_shape": np.array([s.T_parent_shape for s in shapes]).reshape(-1, 4, 4),
+            "_centers": np.array([s._local_center() for s in every]).reshape(-1, 3),
+            "_radii": np.array([s.radius for s in every]),
+        }
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
                             ("padding", padding), ("method", method), ("srdf", srdf), ("threads", threads),
-                            ("_objects", None), ("_native", None), ("_lock", threading.Lock())):
+                            *derived.items(), ("_objects", None), ("_native", None), ("_lock", threading.Lock())):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -116,12 +124,7 @@ class Checker:
         return (f"Checker({self.robot.name!r}: {len(self.shapes)} shapes, {len(self.obstacles)} obstacles, "
                 f"{len(self.pairs)} pairs, padding={self.padding}, method={self.method!r})")
 
-    # ----- the pieces ------------------------------------------------------------------------------
-    @property
-    def names(self) -> tuple[str, ...]:
-        """The owner of each shape index: robot links, then obstacles."""
-        return tuple(s.owner for s in self.shapes) + tuple(_obstacle_name(o) for o in self.obstacles)
-
+    # ----- the pieces (``names``: the owner of each shape index, robot links then obstacles) --------
     def _coal(self) -> tuple[Any, list[Any]]:
         coal = require("collision checking", "coal", extra="collision")
         if self._objects is None:
@@ -144,23 +147,21 @@ class Checker:
         q = self.robot.check_configuration(q)
         batch = q.shape[:-1]
         q2 = q.reshape(-1, self.robot.nq)
-        index = [self.robot.link_index(s.owner) for s in self.shapes]
-        Ts = self.robot.fk(q2)[:, index] if self.shapes else np.empty((len(q2), 0, 4, 4))
-        local = np.array([s.T_parent_shape for s in self.shapes]).reshape(-1, 4, 4)
-        T_robot = Ts @ local
+        Ts = self.robot.fk(q2)[:, self._link_index] if self.shapes else np.empty((len(q2), 0, 4, 4))
+        T_robot = Ts @ self._T_link_shape
         T_obst = np.broadcast_to(np.array([o.T_parent_shape for o in self.obstacles]).reshape(-1, 4, 4),
                                  (len(q2), len(self.obstacles), 4, 4))
         return np.concatenate([T_robot, T_obst], axis=1), batch
 
     def _candidates(self, T: np.ndarray) -> np.ndarray:
         """``(B, n_pairs)`` bool: pairs whose bounding spheres (padded) overlap."""
-        every = self.shapes + self.obstacles
-        centers = np.array([s._local_center() for s in every]).reshape(-1, 3)
-        radii = np.array([s.radius for s in every])
-        c = np.einsum("bkij,kj->bki", T[..., :3, :3], centers) + T[..., :3, 3]
+        return self._sphere_gaps(T) <= self.padding
+
+    def _sphere_gaps(self, T: np.ndarray) -> np.ndarray:
+        """``(B, n_pairs)``: each pair's distance between bounding spheres (a lower bound of theirs)."""
+        c = np.einsum("bkij,kj->bki", T[..., :3, :3], self._centers) + T[..., :3, 3]
         a, b = self.pairs[:, 0], self.pairs[:, 1]
-        gap = np.linalg.norm(c[:, a] - c[:, b], axis=-1) - radii[a] - radii[b]
-        return gap <= self.padding
+        return np.linalg.norm(c[:, a] - c[:, b], axis=-1) - self._radii[a] - self._radii[b]
 
     def _collide(self, coal: Any, objects: list[Any], T: np.ndarray, i: int, j: int) -> bool:
         request = coal.CollisionRequest()
@@ -225,12 +226,7 @@ class Checker:
         if not len(self.pairs):
             return float("inf"), None
         coal, objects = self._coal()
-        every = self.shapes + self.obstacles
-        centers = np.array([s._local_center() for s in every]).reshape(-1, 3)
-        radii = np.array([s.radius for s in every])
-        c = np.einsum("kij,kj->ki", T[0, :, :3, :3], centers) + T[0, :, :3, 3]
-        a, b = self.pairs[:, 0], self.pairs[:, 1]
-        lower = np.linalg.norm(c[a] - c[b], axis=-1) - radii[a] - radii[b]  # no pair is closer than this
+        lower = self._sphere_gaps(T)[0]  # no pair is closer than this
         best, best_pair = float("inf"), None
         names = self.names
         for p in np.argsort(lower, kind="stable"):
@@ -252,9 +248,8 @@ def _native_model(checker: Checker) -> Any:
         return None
     model = _collide.Model()
     kinds = {"box": 0, "sphere": 1, "cylinder": 2, "capsule": 3}
-    robot = checker.robot
-    for k, s in enumerate(checker.shapes + checker.obstacles):
-        link = robot.link_index(s.owner) if k < len(checker.shapes) else -1
+    links = checker._link_index + [-1] * len(checker.obstacles)  # obstacles: fixed in the root frame
+    for s, link in zip(checker.shapes + checker.obstacles, links):
         T, center = np.ascontiguousarray(s.T_parent_shape, dtype=float), s._local_center()[None].copy()
         if s.kind in kinds:
             size = tuple(s.size) + (0.0,) * (3 - len(s.size))

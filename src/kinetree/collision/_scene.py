@@ -18,7 +18,7 @@ import numpy as np
 
 from kinetree._errors import KinetreeError, did_you_mean
 from kinetree.collision._shapes import Shape, read_mesh
-from kinetree.spatial import homogeneous
+from kinetree.spatial import homogeneous, quat_xyzw_to_matrix
 
 __all__ = ["Scene", "SceneError"]
 
@@ -142,8 +142,4 @@ def quaternion_pose(position: Any, orientation: Any, what: str) -> np.ndarray:
     n = float(np.linalg.norm(q))
     if abs(n - 1.0) > UNIT_TOL:
         raise SceneError(f"{what}: the orientation {q.tolist()} is not a unit quaternion (|q| = {n:.9g})")
-    x, y, z, w = q / n
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-    return homogeneous(R, p)
+    return homogeneous(quat_xyzw_to_matrix(q), p)

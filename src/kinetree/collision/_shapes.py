@@ -19,6 +19,7 @@ from typing import Any, Literal, Sequence
 import numpy as np
 
 from kinetree._errors import KinetreeError, MissingDependencyError, require
+from kinetree.io._mesh_files import read_mesh_file
 from kinetree.io.urdf._resolve import base_dir_of_file, missing_mesh_message, resolve_mesh_path
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
@@ -91,13 +92,9 @@ def _origin(origin: Any) -> np.ndarray:
 
 def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """``(vertices (n, 3), faces (m, 3))`` of every triangle in a mesh file (STL, OBJ, DAE, … through
-    trimesh), as the file has them."""
-    trimesh = require("reading collision meshes", "trimesh", extra="collision")
-    loaded = trimesh.load(str(path), force="mesh", process=False)
-    vertices = np.asarray(getattr(loaded, "vertices", np.empty((0, 3))), dtype=float).reshape(-1, 3)
-    faces = np.asarray(getattr(loaded, "faces", np.empty((0, 3))), dtype=np.int64).reshape(-1, 3)
-    if not len(faces):
-        raise ValueError("no triangles in the file")
+    trimesh), as the file has them (:func:`kinetree.io._mesh_files.read_mesh_file`, the viewer's reader)."""
+    require("reading collision meshes", "trimesh", extra="collision")
+    vertices, faces, _ = read_mesh_file(path, extra="collision")
     return vertices, faces
 
 

@@ -57,9 +57,9 @@ def write_srdf(robot: Any, *, samples: int = DEFAULT_SAMPLES, seed: int = 0, alw
     checker = _rebuild(robot, shapes, (), np.array(shape_pairs, dtype=np.int64).reshape(-1, 2), 0.0, "exact", None)
     link_pair = [tuple(sorted((shapes[i].owner, shapes[j].owner), key=order.__getitem__)) for i, j in shape_pairs]
     keys = sorted(set(link_pair), key=lambda p: (order[p[0]], order[p[1]]))
-    group = np.array([keys.index(p) for p in link_pair], dtype=np.int64) if keys else np.empty(0, np.int64)
-
-    members = [np.flatnonzero(group == k) for k in range(len(keys))]
+    position = {key: k for k, key in enumerate(keys)}
+    group = np.array([position[p] for p in link_pair], dtype=np.int64)
+    members = [np.flatnonzero(group == k) for k in range(len(keys))]  # each link pair's shape pairs
 
     def per_link_pair(hit: np.ndarray) -> np.ndarray:  # (B, n_shape_pairs) → (B, n_link_pairs): any shape pair
         return np.stack([hit[:, m].any(axis=1) for m in members], axis=1)
