@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import settings
+from hypothesis.configuration import set_hypothesis_home_dir
 from hypothesis.database import DirectoryBasedExampleDatabase
 
 
@@ -32,6 +33,7 @@ def _test_cache() -> Path:
 #: set before anything imports matplotlib, and inherited by the subprocesses tests start
 TEST_CACHE = _test_cache()
 os.environ.setdefault("MPLCONFIGDIR", str(TEST_CACHE / "matplotlib"))
+set_hypothesis_home_dir(TEST_CACHE / "hypothesis-home")  # its own caches (constants, unicode data): not ./.hypothesis
 settings.register_profile("kinetree", database=DirectoryBasedExampleDatabase(TEST_CACHE / "hypothesis"))
 settings.load_profile("kinetree")
 
