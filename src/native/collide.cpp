@@ -16,6 +16,7 @@
 #include <coal/collision.h>
 #include <coal/shape/geometric_shapes.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -47,12 +48,27 @@ struct Model {
     std::vector<double> center;  // (n, 3): each bounding sphere's centre in its shape's frame
     std::vector<double> radius;  // (n,)
     std::vector<double> box;     // (n, 6): a box holding the shape, in its frame: centre, half extents
+    std::vector<int> kind;       // (n,): 0 box, 1 sphere, 2 cylinder, 3 capsule, 4 mesh
+    std::vector<double> dims;    // (n, 3): a box's half sides; a sphere's radius; a cylinder's, a capsule's radius, half length
+    std::vector<int64_t> cover_start{0};  // (n + 1,): shape k's cover spheres are cover[cover_start[k] … cover_start[k+1])
+    std::vector<double> cover;   // (total, 4): x, y, z, r in the shape's frame
     std::vector<int64_t> pair_a, pair_b;
     int64_t n_links = 0;
     double padding = 0.0;
+    bool spheres = false;        // method "spheres": a pair collides when the robot's covers touch (never coal)
+
+    // Per-thread scratch: shape poses W (n, 12), sphere centres c (2n, 3), covers placed in the root frame S
+    // (total, 4), placed for configuration `stamp[k] == gen`.
+    struct Scratch {
+        std::vector<double> W, c, S;
+        std::vector<int64_t> stamp;
+        int64_t gen = 0;
+        explicit Scratch(const Model& m)
+            : W(12 * m.shapes.size()), c(6 * m.shapes.size()), S(m.cover.size()), stamp(m.shapes.size(), -1) {}
+    };
 
     void add(std::shared_ptr<coal::CollisionGeometry> g, int64_t on, const Rows3& T, const Rows3& c, double r,
-             const double bx[6]) {
+             const double bx[6], int shape_kind, const double d[3]) {
         if (T.shape(0) != 4 || T.shape(1) != 4 || c.shape(0) != 1 || c.shape(1) != 3)
             throw std::invalid_argument("collision model: a pose (4, 4) and a centre (1, 3)");
         for (int e = 0; e < 6; ++e)
@@ -69,6 +85,17 @@ struct Model {
         for (int i = 0; i < 3; ++i) local.push_back(T(i, 3));
         center.insert(center.end(), {c(0, 0), c(0, 1), c(0, 2)});
         radius.push_back(r);
+        kind.push_back(shape_kind);
+        dims.insert(dims.end(), d, d + 3);
+        cover_start.push_back(cover_start.back());
+    }
+
+    // Shape k's cover: rows (m, 4) of x, y, z, r in its frame (replacing any it had).
+    void set_cover(int64_t k, const double* rows, int64_t m) {
+        const int64_t a = cover_start[k], b = cover_start[k + 1];
+        cover.erase(cover.begin() + 4 * a, cover.begin() + 4 * b);
+        cover.insert(cover.begin() + 4 * a, rows, rows + 4 * m);
+        for (size_t j = static_cast<size_t>(k) + 1; j < cover_start.size(); ++j) cover_start[j] += m - (b - a);
     }
 
     int64_t n() const { return static_cast<int64_t>(shapes.size()); }
@@ -76,12 +103,11 @@ struct Model {
     // Whether one configuration collides: Ts (n_links_given, 4, 4) its link poses; W scratch (12 n), c (6 n).
     // `hot`: the pair that collided last on this thread, tested first (most configurations of a robot that
     // collides at all collide by the same few pairs); the answer is the same in any order, only found sooner.
-    bool collides(const double* Ts, double* W, double* c, int64_t& hot) const {
-        place(Ts, W, c);
-        const double* bc = c + 3 * n();
-        if (hot >= 0 && pair_collides(static_cast<size_t>(hot), W, c, bc)) return true;
+    bool collides(const double* Ts, Scratch& sc, int64_t& hot) const {
+        place(Ts, sc);
+        if (hot >= 0 && pair_collides(static_cast<size_t>(hot), sc)) return true;
         for (size_t p = 0; p < pair_a.size(); ++p) {
-            if (static_cast<int64_t>(p) != hot && pair_collides(p, W, c, bc)) {
+            if (static_cast<int64_t>(p) != hot && pair_collides(p, sc)) {
                 hot = static_cast<int64_t>(p);
                 return true;
             }
@@ -90,14 +116,17 @@ struct Model {
     }
 
     // Every pair's answer for one configuration into hit (n_pairs,).
-    void hits(const double* Ts, double* W, double* c, uint8_t* hit) const {
-        place(Ts, W, c);
-        for (size_t p = 0; p < pair_a.size(); ++p) hit[p] = pair_collides(p, W, c, c + 3 * n()) ? 1 : 0;
+    void hits(const double* Ts, Scratch& sc, uint8_t* hit) const {
+        place(Ts, sc);
+        for (size_t p = 0; p < pair_a.size(); ++p) hit[p] = pair_collides(p, sc) ? 1 : 0;
     }
 
     // The shapes' poses W (n, 12), bounding spheres' centres c (n, 3) and boxes' centres c + 3 n (n, 3) in the
     // root frame, for link poses Ts.
-    void place(const double* Ts, double* W, double* c) const {
+    void place(const double* Ts, Scratch& sc) const {
+        ++sc.gen;
+        double* W = sc.W.data();
+        double* c = sc.c.data();
         const int64_t n_ = n();
         for (int64_t k = 0; k < n_; ++k) {  // T_root_shape = T_root_link T_link_shape, and the sphere's centre
             const double* L = local.data() + 12 * k;
@@ -123,12 +152,16 @@ struct Model {
         }
     }
 
-    // Pair p at the shapes' poses W, sphere centres c and box centres bc: spheres, boxes, then coal.
-    bool pair_collides(size_t p, const double* W, const double* c, const double* bc) const {
+    // Pair p at the scratch's poses: bounding spheres, then the covers (method "spheres") or boxes and coal.
+    bool pair_collides(size_t p, Scratch& sc) const {
+        const double* W = sc.W.data();
+        const double* c = sc.c.data();
+        const double* bc = c + 3 * n();
         const int64_t i = pair_a[p], j = pair_b[p];
         const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
         const double reach = radius[i] + radius[j] + padding;
         if (dx * dx + dy * dy + dz * dz > reach * reach) return false;  // the spheres apart: so are the shapes
+        if (spheres) return covers_touch(i, j, sc);
         if (boxes_apart(W + 12 * i, bc + 3 * i, box.data() + 6 * i + 3, W + 12 * j, bc + 3 * j, box.data() + 6 * j + 3,
                         padding))
             return false;
@@ -137,6 +170,72 @@ struct Model {
         coal::CollisionResult result;
         return coal::collide(shapes[i].get(), transform(W + 12 * i), shapes[j].get(), transform(W + 12 * j), request,
                              result) > 0;
+    }
+
+    // Shape k's cover spheres in the root frame (placed once per configuration).
+    const double* placed(int64_t k, Scratch& sc) const {
+        double* S = sc.S.data() + 4 * cover_start[k];
+        if (sc.stamp[k] == sc.gen) return S;
+        sc.stamp[k] = sc.gen;
+        const double* w = sc.W.data() + 12 * k;
+        const double* C = cover.data() + 4 * cover_start[k];
+        for (int64_t s = 0; s < cover_start[k + 1] - cover_start[k]; ++s) {
+            const double* l = C + 4 * s;
+            for (int i = 0; i < 3; ++i) S[4 * s + i] = w[3 * i] * l[0] + w[3 * i + 1] * l[1] + w[3 * i + 2] * l[2] + w[9 + i];
+            S[4 * s + 3] = l[3];
+        }
+        return S;
+    }
+
+    // How far a point p (root frame) is from solid primitive k (0 inside).
+    double primitive_gap(int64_t k, const double* p, const double* W) const {
+        const double* w = W + 12 * k;
+        const double d0 = p[0] - w[9], d1 = p[1] - w[10], d2 = p[2] - w[11];
+        double x[3];
+        for (int e = 0; e < 3; ++e) x[e] = w[e] * d0 + w[3 + e] * d1 + w[6 + e] * d2;  // Rᵀ (p − t)
+        const double* h = dims.data() + 3 * k;
+        switch (kind[k]) {
+            case 0: {
+                const double a = std::max(std::fabs(x[0]) - h[0], 0.0), b = std::max(std::fabs(x[1]) - h[1], 0.0),
+                             c = std::max(std::fabs(x[2]) - h[2], 0.0);
+                return std::sqrt(a * a + b * b + c * c);
+            }
+            case 1: return std::max(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - h[0], 0.0);
+            case 2: {
+                const double a = std::max(std::hypot(x[0], x[1]) - h[0], 0.0), b = std::max(std::fabs(x[2]) - h[1], 0.0);
+                return std::hypot(a, b);
+            }
+            default: {
+                const double z = x[2] - std::clamp(x[2], -h[1], h[1]);
+                return std::max(std::sqrt(x[0] * x[0] + x[1] * x[1] + z * z) - h[0], 0.0);
+            }
+        }
+    }
+
+    // Whether shape i's cover touches shape j's (or j itself, an obstacle primitive, solid), within the padding.
+    bool covers_touch(int64_t i, int64_t j, Scratch& sc) const {
+        const double* Si = placed(i, sc);
+        const int64_t ni = cover_start[i + 1] - cover_start[i];
+        const double* cj = sc.c.data() + 3 * j;
+        const double Rj = radius[j];
+        const bool solid_j = link[j] < 0 && kind[j] < 4;
+        const double* Sj = solid_j ? nullptr : placed(j, sc);
+        const int64_t nj = cover_start[j + 1] - cover_start[j];
+        for (int64_t a = 0; a < ni; ++a) {
+            const double* s = Si + 4 * a;
+            const double ex = s[0] - cj[0], ey = s[1] - cj[1], ez = s[2] - cj[2], er = s[3] + Rj + padding;
+            if (ex * ex + ey * ey + ez * ez > er * er) continue;  // this sphere is clear of j's bounding sphere
+            if (solid_j) {
+                if (primitive_gap(j, s, sc.W.data()) <= s[3] + padding) return true;
+                continue;
+            }
+            for (int64_t b = 0; b < nj; ++b) {
+                const double* t = Sj + 4 * b;
+                const double dx = s[0] - t[0], dy = s[1] - t[1], dz = s[2] - t[2], r = s[3] + t[3] + padding;
+                if (dx * dx + dy * dy + dz * dz <= r * r) return true;
+            }
+        }
+        return false;
     }
 
     // Whether two oriented boxes (rotations Ra, Rb row-major, world centres ca, cb, half extents ha, hb; box
@@ -181,21 +280,21 @@ struct Model {
     }
 
     void chunks(const double* Ts, int64_t links_given, uint8_t* out, int64_t B, int64_t c0, int64_t c1) const {
-        std::vector<double> W(static_cast<size_t>(12 * n())), c(static_cast<size_t>(6 * n()));
+        Scratch sc(*this);
         int64_t hot = -1;
         c1 = std::min(c1, (B + CHUNK - 1) / CHUNK);
         for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
             for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
-                out[b] = collides(Ts + b * 16 * links_given, W.data(), c.data(), hot) ? 1 : 0;
+                out[b] = collides(Ts + b * 16 * links_given, sc, hot) ? 1 : 0;
     }
 
     void hit_chunks(const double* Ts, int64_t links_given, uint8_t* hit, int64_t B, int64_t c0, int64_t c1) const {
-        std::vector<double> W(static_cast<size_t>(12 * n())), c(static_cast<size_t>(6 * n()));
+        Scratch sc(*this);
         const int64_t P = static_cast<int64_t>(pair_a.size());
         c1 = std::min(c1, (B + CHUNK - 1) / CHUNK);
         for (int64_t k = std::max<int64_t>(c0, 0); k < c1; ++k)
             for (int64_t b = k * CHUNK; b < std::min(B, (k + 1) * CHUNK); ++b)
-                hits(Ts + b * 16 * links_given, W.data(), c.data(), hit + b * P);
+                hits(Ts + b * 16 * links_given, sc, hit + b * P);
     }
 };
 
@@ -240,7 +339,8 @@ NB_MODULE(_collide, m) {
                      case 3: g = std::make_shared<coal::Capsule>(a, b), bx[3] = bx[4] = a, bx[5] = b / 2 + a; break;
                      default: throw std::invalid_argument("add_primitive: kind 0 box, 1 sphere, 2 cylinder, 3 capsule");
                  }
-                 s.add(g, on, T, center, r, bx);
+                 const double d[3] = {kind == 0 ? a / 2 : a, kind == 0 ? b / 2 : b / 2, kind == 0 ? c / 2 : 0.0};
+                 s.add(g, on, T, center, r, bx, static_cast<int>(kind), d);
              },
              "kind"_a, "a"_a, "b"_a, "c"_a, "link"_a, "T"_a.noconvert(), "center"_a.noconvert(), "radius"_a,
              "A box (a, b, c sides), sphere (a radius), cylinder or capsule (a radius, b length) on link (−1: the "
@@ -273,7 +373,8 @@ NB_MODULE(_collide, m) {
                  model->beginModel(static_cast<unsigned int>(nf), static_cast<unsigned int>(nv));
                  model->addSubModel(pts, tris);
                  model->endModel();
-                 s.add(model, on, T, center, r, bx);
+                 const double d[3] = {0.0, 0.0, 0.0};
+                 s.add(model, on, T, center, r, bx, 4, d);
              },
              "vertices"_a.noconvert(), "faces"_a.noconvert(), "link"_a, "T"_a.noconvert(), "center"_a.noconvert(),
              "radius"_a)
@@ -291,6 +392,19 @@ NB_MODULE(_collide, m) {
                  s.padding = padding;
              },
              "pairs"_a.noconvert(), "padding"_a)
+        .def("set_cover",
+             [](Model& s, int64_t k, const Rows3& rows) {
+                 if (k < 0 || k >= s.n() || rows.shape(1) != 4)
+                     throw std::invalid_argument("set_cover: a shape index and rows (m, 4) of x, y, z, r");
+                 for (size_t a = 0; a < rows.shape(0); ++a)
+                     for (int e = 0; e < 4; ++e)
+                         if (!std::isfinite(rows(a, e)) || (e == 3 && !(rows(a, e) >= 0)))
+                             throw std::invalid_argument("set_cover: finite centres and radii ≥ 0");
+                 s.set_cover(k, rows.data(), static_cast<int64_t>(rows.shape(0)));
+             },
+             "k"_a, "rows"_a.noconvert(), "Shape k's sphere cover, rows (m, 4): x, y, z, r in its frame.")
+        .def_prop_rw("spheres", [](const Model& s) { return s.spheres; }, [](Model& s, bool v) { s.spheres = v; },
+                     "Method \"spheres\": a pair collides when the covers touch (obstacle primitives exactly).")
         .def_prop_ro("n_shapes", &Model::n)
         .def("check_range",
              [](const Model& s, const Poses& Ts, Flags& out, int64_t c0, int64_t c1) {

@@ -4,9 +4,16 @@ The pairs checked are every pair of collision shapes on two links that can move 
 (links joined through fixed joints only form one rigid body and are never checked against each other,
 as Pinocchio's ``addAllCollisionPairs`` does), less the pairs the SRDF disables, plus every robot shape
 against every obstacle. A pair is first tested by bounding spheres (vectorised over the batch); only
-pairs whose spheres overlap reach the exact narrow phase, coal's GJK/EPA and BVH tests.
+pairs whose spheres overlap reach the exact narrow phase, coal's GJK/EPA and BVH tests. A pair that cannot
+move (a shape on the root link's rigid body against an obstacle) is decided once, exactly, when first needed.
 
 ``padding`` (metres, ≥ 0) inflates the robot: a pair closer than ``padding`` is in collision.
+
+``method="spheres"`` answers by each robot shape's sphere cover instead (:mod:`kinetree.collision._spheres`:
+spheres holding every surface point, built once): a pair collides when its bounding spheres overlap and the
+covers touch (a cover against an obstacle box, sphere, cylinder or capsule is tested against the solid
+itself, exactly). It never says free where the exact test finds a collision, and may say collision where the
+exact test finds the shapes a little apart (by less than the covers poke out, about 1 cm on the Panda).
 """
 
 from __future__ import annotations
@@ -20,11 +27,12 @@ import numpy as np
 from kinetree._errors import ConfigurationError, require
 from kinetree.collision._scene import Scene
 from kinetree.collision._shapes import Shape, robot_shapes
+from kinetree.collision._spheres import cover_gap, placed, sphere_cover
 from kinetree.collision._srdf import Srdf, read_srdf
 
 __all__ = ["METHODS", "Checker"]
 
-METHODS = ("exact",)
+METHODS = ("exact", "spheres")
 
 
 def _bodies(robot: Any) -> dict[str, str]:
@@ -64,10 +72,13 @@ class Checker:
     meshes="error", threads=None)``: ``srdf`` a path (or a read :class:`Srdf`) whose ``<disable_collisions>``
     pairs are left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
     ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read; ``threads`` the most threads a
-    batch runs on (None: every core this process may use; a batch takes only the idle ones)."""
+    batch runs on (None: every core this process may use; a batch takes only the idle ones); ``method``
+    ``"exact"`` (against the collision geometry) or ``"spheres"`` (against sphere covers of the robot's
+    shapes: never misses a collision, may report one up to the covers' bulge early; module docstring)."""
 
     __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "names",
-                 "_link_index", "_T_link_shape", "_centers", "_radii", "_objects", "_native", "_lock")
+                 "_link_index", "_T_link_shape", "_centers", "_radii", "_covers", "_fixed", "_objects", "_static",
+                 "_native", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
@@ -98,19 +109,25 @@ class Checker:
                   threads)
 
     def _set(self, robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
-             srdf: Srdf | None, threads: int | None = None) -> None:
+             srdf: Srdf | None, threads: int | None = None, covers: tuple | None = None) -> None:
         pairs.setflags(write=False)
         every = shapes + obstacles
+        if method == "spheres" and covers is None:  # the robot's shapes and the obstacle meshes; solids are exact
+            covers = tuple(sphere_cover(s) for s in shapes) + tuple(
+                sphere_cover(o) if o.kind == "mesh" else None for o in obstacles)
         derived = {  # what every call reads, from the shapes once
             "names": tuple(s.owner for s in shapes) + tuple(_obstacle_name(o) for o in obstacles),
             "_link_index": [robot.link_index(s.owner) for s in shapes],
             "_T_link_shape": np.array([s.T_parent_shape for s in shapes]).reshape(-1, 4, 4),
             "_centers": np.array([s._local_center() for s in every]).reshape(-1, 3),
             "_radii": np.array([s.radius for s in every]),
+            "_covers": covers if method == "spheres" else None,
+            "_fixed": _fixed_pairs(robot, shapes, pairs),
         }
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
                             ("padding", padding), ("method", method), ("srdf", srdf), ("threads", threads),
-                            *derived.items(), ("_objects", None), ("_native", None), ("_lock", threading.Lock())):
+                            *derived.items(), ("_objects", None), ("_static", None), ("_native", None),
+                            ("_lock", threading.Lock())):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -118,7 +135,7 @@ class Checker:
 
     def __reduce__(self):  # noqa: ANN204 - its value, without coal's objects (rebuilt on first use)
         return _rebuild, (self.robot, self.shapes, self.obstacles, np.array(self.pairs), self.padding, self.method,
-                          self.srdf, self.threads)
+                          self.srdf, self.threads, self._covers)
 
     def __repr__(self) -> str:
         return (f"Checker({self.robot.name!r}: {len(self.shapes)} shapes, {len(self.obstacles)} obstacles, "
@@ -163,6 +180,38 @@ class Checker:
         a, b = self.pairs[:, 0], self.pairs[:, 1]
         return np.linalg.norm(c[:, a] - c[:, b], axis=-1) - self._radii[a] - self._radii[b]
 
+    def _static_answers(self) -> dict[tuple[int, int], bool]:
+        """The exact answer of each pair that cannot move (:attr:`_fixed`), by shape indices."""
+        if self._static is None:
+            with self._lock:
+                if self._static is None and not len(self._fixed):
+                    object.__setattr__(self, "_static", {})
+            if self._static is None:
+                coal, objects = self._coal()
+                T, _ = self._poses(self.robot.neutral_configuration())
+                answers = {(int(i), int(j)): self._collide(coal, objects, T[0], int(i), int(j))
+                           for i, j in self.pairs[self._fixed]}
+                with self._lock:
+                    object.__setattr__(self, "_static", answers)
+        return self._static
+
+    def _touch(self, T: np.ndarray, i: int, j: int) -> bool:
+        """Whether shapes ``i`` and ``j`` collide at ``T (n_shapes, 4, 4)`` by this checker's method (after
+        their bounding spheres were found to overlap); a pair that cannot move, exactly."""
+        static = self._static_answers().get((i, j))
+        if static is not None:
+            return static
+        if self._covers is not None:
+            return self._cover_gap(T, i, j) <= self.padding
+        coal, objects = self._coal()
+        return self._collide(coal, objects, T, i, j)
+
+    def _cover_gap(self, T: np.ndarray, i: int, j: int) -> float:
+        a = placed(self._covers[i], T[i])
+        if self._covers[j] is None:  # an obstacle primitive: its solid
+            return cover_gap(a, None, self.obstacles[j - len(self.shapes)], T[j])
+        return cover_gap(a, placed(self._covers[j], T[j]))
+
     def _collide(self, coal: Any, objects: list[Any], T: np.ndarray, i: int, j: int) -> bool:
         request = coal.CollisionRequest()
         request.security_margin = self.padding
@@ -177,6 +226,8 @@ class Checker:
         if model is not None:
             q = self.robot.check_configuration(q)
             batch = q.shape[:-1]
+            if any(self._static_answers().values()):  # the robot's base hits the scene: every q collides
+                return np.ones(batch, dtype=bool) if batch else True
             out = _run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)), self.threads)
             return out.reshape(batch) if batch else bool(out[0])
         T, batch = self._poses(q)
@@ -188,13 +239,12 @@ class Checker:
     def _in_collision_python(self, T: np.ndarray, batch: tuple[int, ...]) -> bool | np.ndarray:
         """As :meth:`in_collision`, pair by pair through coal's Python bindings (the fallback, and the
         compiled path's reference in the tests)."""
-        coal, objects = self._coal()
         candidates = self._candidates(T)
         out = np.zeros(len(T), dtype=bool)
         for b in np.flatnonzero(candidates.any(axis=1)):
             for p in np.flatnonzero(candidates[b]):
                 i, j = self.pairs[p]
-                if self._collide(coal, objects, T[b], int(i), int(j)):
+                if self._touch(T[b], int(i), int(j)):
                     out[b] = True
                     break
         return out.reshape(batch) if batch else bool(out[0])
@@ -208,24 +258,23 @@ class Checker:
         names = self.names
         found: dict[tuple[str, str], None] = {}
         if len(self.pairs):
-            coal, objects = self._coal()
             for p in np.flatnonzero(self._candidates(T)[0]):
                 i, j = (int(x) for x in self.pairs[p])
                 key = (names[i], names[j])
-                if key not in found and self._collide(coal, objects, T[0], i, j):
+                if key not in found and self._touch(T[0], i, j):
                     found[key] = None
         return list(found)
 
     def distance(self, q: Any) -> tuple[float, tuple[str, str] | None]:
         """The smallest signed distance over the checked pairs at one configuration ``q (nq,)`` and its
         pair: ≥ 0 when free, minus the penetration depth when not (padding not subtracted); ``(inf, None)``
-        without pairs."""
+        without pairs. With ``method="spheres"``, a lower bound of the distance instead: per pair the larger
+        of the bounding spheres' and the covers' gaps (≤ 0 where the covers touch, but not a depth)."""
         T, batch = self._poses(q)
         if batch:
             raise ConfigurationError(f"distance takes one configuration (nq,), got a batch of shape {batch}")
         if not len(self.pairs):
             return float("inf"), None
-        coal, objects = self._coal()
         lower = self._sphere_gaps(T)[0]  # no pair is closer than this
         best, best_pair = float("inf"), None
         names = self.names
@@ -233,6 +282,12 @@ class Checker:
             if lower[p] > best:
                 break
             i, j = (int(x) for x in self.pairs[p])
+            if self._covers is not None and (i, j) not in self._static_answers():
+                d = max(float(lower[p]), self._cover_gap(T[0], i, j))
+                if d < best:
+                    best, best_pair = d, (names[i], names[j])
+                continue
+            coal, objects = self._coal()
             result = coal.DistanceResult()
             d = float(coal.distance(objects[i], _transform(coal, T[0, i]), objects[j], _transform(coal, T[0, j]),
                                     coal.DistanceRequest(), result))
@@ -257,7 +312,14 @@ def _native_model(checker: Checker) -> Any:
         else:
             model.add_mesh(np.ascontiguousarray(s.vertices, dtype=float), np.ascontiguousarray(s.faces, dtype=np.int64),
                            link, T, center, s.radius)
-    model.set_pairs(np.ascontiguousarray(checker.pairs), checker.padding)
+    moving = np.ones(len(checker.pairs), dtype=bool)
+    moving[checker._fixed] = False  # decided once (_static_answers): never in the batch loop
+    model.set_pairs(np.ascontiguousarray(checker.pairs[moving]), checker.padding)
+    if checker._covers is not None:
+        for k, cover in enumerate(checker._covers):
+            if cover is not None:
+                model.set_cover(k, np.ascontiguousarray(cover, dtype=float))
+        model.spheres = True
     return model
 
 
@@ -291,6 +353,17 @@ def _run_hits(model: Any, Ts: np.ndarray, n_pairs: int) -> np.ndarray:
     return hit.view(bool)
 
 
+def _fixed_pairs(robot: Any, shapes: tuple, pairs: np.ndarray) -> np.ndarray:
+    """``(k,)`` the indices of the pairs that cannot move: a shape on the root link's rigid body against an
+    obstacle (read-only)."""
+    body = _bodies(robot)
+    root = body[robot.root_link]
+    n = len(shapes)
+    out = np.array([p for p, (i, j) in enumerate(pairs) if j >= n and body[shapes[i].owner] == root], dtype=np.int64)
+    out.setflags(write=False)
+    return out
+
+
 def _transform(coal: Any, T: np.ndarray) -> Any:
     return coal.Transform3s(np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]))
 
@@ -314,7 +387,7 @@ def _obstacle_name(shape: Shape) -> str:
 
 
 def _rebuild(robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
-             srdf: Srdf | None, threads: int | None = None) -> Checker:
+             srdf: Srdf | None, threads: int | None = None, covers: tuple | None = None) -> Checker:
     checker = Checker.__new__(Checker)
-    checker._set(robot, shapes, obstacles, pairs, padding, method, srdf, threads)
+    checker._set(robot, shapes, obstacles, pairs, padding, method, srdf, threads, covers)
     return checker
