@@ -92,6 +92,9 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                              t_busy["kt"] / B, t_busy["pin"] / B, "pin computeCollisions loop, same load"))
                 rows.append((name, f"collision, {label}, B={B:.0e}, {cores} busy processes vs idle, one thread",
                              t_busy["kt"] / B, t_one["kt"] / B, "kinetree idle, threads=1"))
+            if name == "Panda" and label.startswith("cage"):
+                _sphere_rows(robot, robots / srdf_id, share, scene, checker, Q, model_q, pin_loop, label, quick,
+                             interleave, rows, notes)
             bad = np.flatnonzero(ours != theirs)
             depth = [checker.distance(Q[b])[0] for b in bad]
             with_contact = np.array(pin_contact([model_q[b] for b in bad]), dtype=bool)
@@ -104,6 +107,77 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                              f"agrees with kinetree on {int((with_contact == ours[bad]).sum())} of them: its default "
                              "asks for none, and coal's boolean test then misses some mesh penetrations)"
                              if len(bad) else ""))
+
+
+def _vamp_environment(scene):  # noqa: ANN001, ANN202 - a Scene, a vamp.Environment
+    """The scene for VAMP: boxes as cuboids, spheres, cylinders as capsules (VAMP has no cylinder)."""
+    import vamp
+
+    from kinetree.spatial import matrix_to_rpy
+
+    env = vamp.Environment()
+    for o in scene.obstacles:
+        T = o.T_parent_shape
+        rpy = [float(a) for a in matrix_to_rpy(T[:3, :3])]  # VAMP's "Euler XYZ" is R = Rz Ry Rx, as URDF's rpy
+        if o.kind == "box":
+            env.add_cuboid(vamp.Cuboid(list(T[:3, 3]), rpy, [x / 2 for x in o.size]))
+        elif o.kind == "sphere":
+            env.add_sphere(vamp.Sphere(list(T[:3, 3]), o.size[0]))
+        elif o.kind == "cylinder":
+            env.add_capsule(vamp.Cylinder(list(T[:3, 3]), rpy, o.size[0], o.size[1]))
+        else:
+            raise ValueError(f"no VAMP counterpart for a {o.kind}")
+    return env
+
+
+def _sphere_rows(robot, srdf, share, scene, exact, Q, model_q, pin_loop, label, quick, interleave, rows,  # noqa: ANN001
+                 notes) -> None:  # noqa: ANN001
+    """``method="spheres"`` against the Pinocchio loop and VAMP's ``validate`` (its own Panda spheres), idle and
+    with every core busy; and how often each says free where the exact answer is a collision."""
+    from kinetree.collision import Checker
+
+    B = len(Q)
+    spheres = Checker(robot, srdf=srdf, scene=scene, package_roots=[share], method="spheres")
+    runs = {"kt": lambda: spheres.in_collision(Q), "pin": lambda: pin_loop(model_q)}
+    try:
+        import vamp
+    except ImportError:
+        vamp = None
+        notes.append("VAMP not installed (pip install ../shared/wheels/vamp_planner-*.whl): no VAMP rows")
+    if vamp is not None:
+        env = _vamp_environment(scene)
+        fingers = sorted({c.start for c in robot.coordinates if "finger" in c.name and c.nq})
+        Qv = np.array(Q)
+        Qv[:, fingers] = 0.04  # VAMP's Panda holds its fingers open
+        qs = [np.asarray(q[:7], dtype=np.float32) for q in Qv]
+        validate = vamp.panda.validate
+        runs["vamp"] = lambda: [validate(q, env) for q in qs]
+    t = interleave(runs, 3 if quick else 5, 1)
+    rows.append(("Panda", f"collision, {label}, B={B:.0e}, method='spheres' in_collision(Q)", t["kt"] / B,
+                 t["pin"] / B, "pin computeCollisions loop (exact)"))
+    if vamp is None:
+        return
+    rows.append(("Panda", f"collision, {label}, B={B:.0e}, method='spheres' in_collision(Q)", t["kt"] / B,
+                 t["vamp"] / B, "VAMP panda.validate loop (its spheres)"))
+    rows.append(("Panda", f"collision, {label}, B={B:.0e}, exact in_collision(Q)", exact_time := interleave(
+        {"kt": lambda: exact.in_collision(Q)}, 3 if quick else 5, 1)["kt"] / B, t["vamp"] / B,
+        "VAMP panda.validate loop (its spheres)"))
+    from benchmarks._loaded import busy_processes
+    from kinetree.engine._threads import available_cores
+
+    with busy_processes(available_cores()):
+        t_busy = interleave({"kt": lambda: spheres.in_collision(Q), "vamp": runs["vamp"]}, 3 if quick else 5, 1)
+    rows.append(("Panda", f"collision, {label}, B={B:.0e}, {available_cores()} busy processes: method='spheres'",
+                 t_busy["kt"] / B, t_busy["vamp"] / B, "VAMP panda.validate loop, same load"))
+    truth = np.asarray(exact.in_collision(Qv))
+    ours = np.asarray(spheres.in_collision(Qv))
+    theirs = ~np.array([validate(q, env) for q in qs])
+    notes.append(f"Panda {label}, fingers open (VAMP's): exact {truth.mean():.1%} in collision; method='spheres' "
+                 f"{ours.mean():.1%}, free where exact collides {int(np.sum(truth & ~ours))} (never allowed), "
+                 f"collision where exact is free {np.sum(ours & ~truth) / max(1, np.sum(~truth)):.1%} of the free; "
+                 f"VAMP {theirs.mean():.1%}, free where exact collides {int(np.sum(truth & ~theirs))} "
+                 f"({np.sum(truth & ~theirs) / max(1, truth.sum()):.1%} of the collisions), collision where exact is "
+                 f"free {np.sum(theirs & ~truth) / max(1, np.sum(~truth)):.1%}; exact kinetree {exact_time * 1e6:.2f} µs")
 
 
 def _at(x: float, y: float) -> np.ndarray:

@@ -61,10 +61,11 @@ struct Model {
     // (total, 4), placed for configuration `stamp[k] == gen`.
     struct Scratch {
         std::vector<double> W, c, S;
-        std::vector<int64_t> stamp;
+        std::vector<int64_t> stamp, near_a, near_b;  // near_*: indices of one cover's spheres (covers_touch)
         int64_t gen = 0;
         explicit Scratch(const Model& m)
-            : W(12 * m.shapes.size()), c(6 * m.shapes.size()), S(m.cover.size()), stamp(m.shapes.size(), -1) {}
+            : W(12 * m.shapes.size()), c(6 * m.shapes.size()), S(m.cover.size()), stamp(m.shapes.size(), -1),
+              near_a(m.largest_cover()), near_b(m.largest_cover()) {}
     };
 
     void add(std::shared_ptr<coal::CollisionGeometry> g, int64_t on, const Rows3& T, const Rows3& c, double r,
@@ -88,6 +89,12 @@ struct Model {
         kind.push_back(shape_kind);
         dims.insert(dims.end(), d, d + 3);
         cover_start.push_back(cover_start.back());
+    }
+
+    size_t largest_cover() const {
+        int64_t most = 0;
+        for (size_t k = 0; k + 1 < cover_start.size(); ++k) most = std::max(most, cover_start[k + 1] - cover_start[k]);
+        return static_cast<size_t>(most);
     }
 
     // Shape k's cover: rows (m, 4) of x, y, z, r in its frame (replacing any it had).
@@ -202,8 +209,9 @@ struct Model {
             }
             case 1: return std::max(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - h[0], 0.0);
             case 2: {
-                const double a = std::max(std::hypot(x[0], x[1]) - h[0], 0.0), b = std::max(std::fabs(x[2]) - h[1], 0.0);
-                return std::hypot(a, b);
+                const double a = std::max(std::sqrt(x[0] * x[0] + x[1] * x[1]) - h[0], 0.0),
+                             b = std::max(std::fabs(x[2]) - h[1], 0.0);
+                return std::sqrt(a * a + b * b);  // (not std::hypot: its care for overflow costs a call)
             }
             default: {
                 const double z = x[2] - std::clamp(x[2], -h[1], h[1]);
@@ -213,29 +221,42 @@ struct Model {
     }
 
     // Whether shape i's cover touches shape j's (or j itself, an obstacle primitive, solid), within the padding.
+    // Only the spheres of each cover that reach the other shape's bounding sphere are paired.
     bool covers_touch(int64_t i, int64_t j, Scratch& sc) const {
         const double* Si = placed(i, sc);
-        const int64_t ni = cover_start[i + 1] - cover_start[i];
-        const double* cj = sc.c.data() + 3 * j;
-        const double Rj = radius[j];
-        const bool solid_j = link[j] < 0 && kind[j] < 4;
-        const double* Sj = solid_j ? nullptr : placed(j, sc);
-        const int64_t nj = cover_start[j + 1] - cover_start[j];
-        for (int64_t a = 0; a < ni; ++a) {
-            const double* s = Si + 4 * a;
-            const double ex = s[0] - cj[0], ey = s[1] - cj[1], ez = s[2] - cj[2], er = s[3] + Rj + padding;
-            if (ex * ex + ey * ey + ez * ez > er * er) continue;  // this sphere is clear of j's bounding sphere
-            if (solid_j) {
+        const int64_t n_i = near(Si, cover_start[i + 1] - cover_start[i], j, sc, sc.near_a.data());
+        if (n_i == 0) return false;
+        if (link[j] < 0 && kind[j] < 4) {  // an obstacle primitive: against its solid, exactly
+            for (int64_t a = 0; a < n_i; ++a) {
+                const double* s = Si + 4 * sc.near_a[a];
                 if (primitive_gap(j, s, sc.W.data()) <= s[3] + padding) return true;
-                continue;
             }
-            for (int64_t b = 0; b < nj; ++b) {
-                const double* t = Sj + 4 * b;
+            return false;
+        }
+        const double* Sj = placed(j, sc);
+        const int64_t n_j = near(Sj, cover_start[j + 1] - cover_start[j], i, sc, sc.near_b.data());
+        for (int64_t a = 0; a < n_i; ++a) {
+            const double* s = Si + 4 * sc.near_a[a];
+            for (int64_t b = 0; b < n_j; ++b) {
+                const double* t = Sj + 4 * sc.near_b[b];
                 const double dx = s[0] - t[0], dy = s[1] - t[1], dz = s[2] - t[2], r = s[3] + t[3] + padding;
                 if (dx * dx + dy * dy + dz * dz <= r * r) return true;
             }
         }
         return false;
+    }
+
+    // How many of the m placed spheres S reach shape k's bounding sphere (padded); their indices into out.
+    int64_t near(const double* S, int64_t m, int64_t k, const Scratch& sc, int64_t* out) const {
+        const double* ck = sc.c.data() + 3 * k;
+        const double Rk = radius[k] + padding;
+        int64_t count = 0;
+        for (int64_t a = 0; a < m; ++a) {
+            const double* s = S + 4 * a;
+            const double ex = s[0] - ck[0], ey = s[1] - ck[1], ez = s[2] - ck[2], er = s[3] + Rk;
+            if (ex * ex + ey * ey + ez * ez <= er * er) out[count++] = a;
+        }
+        return count;
     }
 
     // Whether two oriented boxes (rotations Ra, Rb row-major, world centres ca, cb, half extents ha, hb; box

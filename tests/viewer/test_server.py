@@ -186,3 +186,63 @@ def test_cli_view_expression():
                                                "--exit-after", "0.2"])
     assert result.exit_code == 0, result.output
     assert "viewing expression at" in result.output
+
+
+_ARM = """<robot name="arm">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="arm">
+    <visual><origin xyz="0.5 0 0"/><geometry><box size="1 0.1 0.1"/></geometry></visual>
+    <collision><origin xyz="0.5 0 0"/><geometry><box size="1 0.1 0.1"/></geometry></collision>
+  </link>
+  <joint name="swing" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+def test_obstacles_are_shown_and_colliding_links_turn_red_as_the_sliders_move(tmp_path):
+    from kinetree.collision import Scene
+
+    pytest.importorskip("coal")
+    path = tmp_path / "arm.urdf"
+    path.write_text(_ARM)
+    T = np.eye(4)
+    T[:3, 3] = (0.0, 0.7, 0.2)  # a post the arm meets at swing = π/2
+    scene = Scene().with_box("post", (0.2, 0.2, 0.6), T)
+    with Viewer(ModelSource(path), port=_port(), watch=False, scene=scene) as viewer:
+        overlay = viewer.collisions
+        assert set(overlay._obstacles) == {"post"} and viewer._check_collisions.value
+        arm = [h for h, _ in overlay._links["arm"]]
+        assert "free" in viewer._collision_line.content and "mm" in viewer._collision_line.content
+        viewer.set_sliders({"swing": 1.5708})
+        assert overlay.pairs == [("arm", "post")]
+        assert "in collision" in viewer._collision_line.content and "`arm`–`post`" in viewer._collision_line.content
+        assert all(tuple(h.color) == (230, 26, 26) for h in arm)
+        assert tuple(overlay._obstacles["post"][0].color) == (230, 26, 26)
+        viewer.set_sliders({"swing": 0.0})
+        assert overlay.pairs == [] and all(tuple(h.color) != (230, 26, 26) for h in arm)
+        viewer._check_collisions.value = False
+        viewer.set_sliders({"swing": 1.5708})
+        assert overlay.pairs == [] and viewer._collision_line.content == ""
+        assert all(tuple(h.color) != (230, 26, 26) for h in arm)
+
+
+def test_cli_view_takes_a_scene_and_an_srdf(tmp_path, capsys):
+    from tests.cli._helpers import run
+
+    pytest.importorskip("coal")
+    path = tmp_path / "arm.urdf"
+    path.write_text(_ARM)
+    scene = tmp_path / "scene.yaml"
+    scene.write_text("world:\n  collision_objects:\n    - id: post\n      primitives:\n        - type: box\n"
+                     "          dimensions: [0.2, 0.2, 0.6]\n      primitive_poses:\n"
+                     "        - position: [0, 0.7, 0.2]\n          orientation: [0, 0, 0, 1]\n")
+    srdf = tmp_path / "arm.srdf"
+    srdf.write_text('<robot name="arm"><disable_collisions link1="base" link2="arm" reason="Adjacent"/></robot>')
+    result = CliRunner().invoke(view_command, [str(path), "--scene", str(scene), "--srdf", str(srdf),
+                                               "--port", str(_port()), "--exit-after", "0.5", "--no-watch"])
+    assert result.exit_code == 0, result.output
+    assert "viewing arm at http://127.0.0.1:" in result.output
+    code, _, err = run(capsys, "view", str(path), "--scene", str(tmp_path / "none.yaml"), "--port", str(_port()),
+                       "--exit-after", "0.1")
+    assert code == 2 and "none.yaml: cannot read the scene" in err and "Traceback" not in err

@@ -21,14 +21,25 @@ __all__ = ["render", "view"]
 @click.option("--port", type=click.IntRange(0, 65535), default=8080, show_default=True, help="Port (the next free one if it is taken).")
 @click.option("--open", "open_browser", is_flag=True, help="Open the page in the default browser.")
 @click.option("--no-watch", is_flag=True, help="Do not reload MODEL when it changes.")
+@click.option("--scene", "scene_file", type=click.Path(dir_okay=False),
+              help="Obstacles to show (a MoveIt planning-scene YAML); the links in collision turn red.")
+@click.option("--srdf", type=click.Path(dir_okay=False),
+              help="The SRDF whose disabled pairs the collision checks leave out (turns the checks on).")
 @click.option("--exit-after", type=float, default=None, hidden=True, help="Stop after SECONDS (for tests).")
 def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_watch: bool,
-         **source: Any) -> None:
+         scene_file: str | None, srdf: str | None, **source: Any) -> None:
     """Serve the robot in the browser: joint sliders, collision and frame toggles, the selected link's
-    pose. MODEL files are watched: save an edit and the page reloads it (a broken edit shows its
+    pose; with --scene or --srdf, the obstacles and the links in collision in red as the sliders move.
+    MODEL files are watched: save an edit and the page reloads it (a broken edit shows its
     diagnostics). Bound to 127.0.0.1 unless --host says otherwise; stops on Ctrl-C."""
     from kinetree.viewer._reload import ModelSource
     from kinetree.viewer._server import Viewer
+
+    scene = None
+    if scene_file is not None:
+        from kinetree.collision import Scene
+
+        scene = Scene.from_moveit(scene_file)
 
     if source["model"] is not None and source["expr"] is None and source["planar"] is None:
         from kinetree._load import resolve_source
@@ -39,7 +50,8 @@ def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_
                                   package_roots=tuple(source["package_roots"]))
     else:
         target = robot_from_options(**source)
-    viewer = Viewer(target, host=host, port=port, package_roots=source["package_roots"], watch=not no_watch)
+    viewer = Viewer(target, host=host, port=port, package_roots=source["package_roots"], watch=not no_watch,
+                    scene=scene, srdf=srdf)
     try:
         if viewer.diagnostics:
             click.echo(viewer.diagnostics, err=True)

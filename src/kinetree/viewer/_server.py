@@ -3,7 +3,8 @@
 ``Viewer`` serves one page (bound to 127.0.0.1 unless told otherwise) with the robot's visual geometry,
 toggles for collision geometry and link frames, a slider per joint coordinate, "random" and "zero"
 buttons, the selected link's pose and an IK handle for it (drag the gizmo, the sliders follow), and the
-diagnostics of a broken edit. Needs the ``view`` extra.
+diagnostics of a broken edit; with a ``scene`` (and an ``srdf``), the obstacles, and the links in
+collision drawn red as the sliders move (:mod:`kinetree.viewer._collisions`). Needs the ``view`` extra.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.model import default_end_link
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
+from kinetree.viewer._collisions import CollisionOverlay
 from kinetree.viewer._ik_handle import IKHandle
 from kinetree.viewer._page import reload_line, set_page_title, status_html, tab_title
 from kinetree.viewer._readout import pose_markdown
@@ -51,12 +53,14 @@ class Viewer:
     With a ``ModelSource`` and ``watch=True`` a background thread polls the files every
     ``poll_interval`` seconds and reloads; a broken edit keeps the last good robot and shows its
     diagnostics in the page (``diagnostics``); each reload says what it did on stderr. ``page_title`` is
-    the browser tab's title, ``kinetree — ROBOT``.
+    the browser tab's title, ``kinetree — ROBOT``. ``scene`` (a :class:`kinetree.collision.Scene`) and
+    ``srdf`` (a path): the obstacles drawn, and collision checks on from the start (``collisions``).
     """
 
     def __init__(self, robot: Any, *, host: str = "127.0.0.1", port: int = 8080,
                  package_roots: Sequence[str | os.PathLike[str]] = (), watch: bool = True,
-                 poll_interval: float = 0.3, max_faces: int = DEFAULT_MAX_FACES) -> None:
+                 poll_interval: float = 0.3, max_faces: int = DEFAULT_MAX_FACES, scene: Any = None,
+                 srdf: str | os.PathLike[str] | None = None) -> None:
         viser = _viser()
         t0 = time.perf_counter()
         self._lock = threading.RLock()
@@ -76,6 +80,7 @@ class Viewer:
         self._batch = False
         self._selected: str | None = None
         self.ik_handle = IKHandle(self)
+        self.collisions = CollisionOverlay(self, scene, srdf)
 
         self.server = viser.ViserServer(host=host, port=port, label="kinetree", verbose=False)
         self._gui()
@@ -162,6 +167,10 @@ class Viewer:
         self._status = gui.add_html("", visible=False)
         self._show_collision = gui.add_checkbox("collision geometry", False)
         self._show_frames = gui.add_checkbox("link frames", False)
+        on = self.collisions.scene is not None or self.collisions.srdf is not None
+        self._check_collisions = gui.add_checkbox("check collisions (red: in collision)", on)
+        self._collision_line = gui.add_markdown("")
+        self._check_collisions.on_update(lambda _: self._update_poses())
         self._show_collision.on_update(lambda _: self._toggle_collision())
         self._show_frames.on_update(lambda _: self._toggle_frames())
         buttons = gui.add_button_group("configuration", ("zero", "random"))
@@ -204,6 +213,8 @@ class Viewer:
             for w in self.scene.warnings:
                 print(f"kinetree view: warning: {w}", file=sys.stderr)
             self._clear_scene()
+            self.collisions.clear()
+            self.collisions.draw_obstacles()
             self._specs = slider_specs(robot)
             values = carry_over_values(old_values, self._specs)
             self._make_sliders(values)
@@ -277,6 +288,7 @@ class Viewer:
                 side="double" if g.is_placeholder or kind == "collision" else "front",
                 wxyz=wxyz, position=g.T_link_geometry[:3, 3])
             link = g.link
+            self.collisions.register(link, handle, _rgb(g.rgba))
             handle.on_click(lambda _, link=link: self._select(link))
             handles.append(handle)
             if g.is_placeholder:
@@ -331,6 +343,7 @@ class Viewer:
                     frame.position = T[:3, 3]
                     frame.wxyz = wxyz
             self._update_readout(Ts)
+            self._collision_line.content = self.collisions.update(self.q, bool(self._check_collisions.value))
 
     def _update_readout(self, Ts_root_link: np.ndarray) -> None:
         link = self._selected
@@ -356,17 +369,19 @@ class Viewer:
 
 def view(robot: Any, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
          package_roots: Sequence[str | os.PathLike[str]] = (), strict: bool = True,
-         args: dict[str, object] | None = None) -> Viewer:
+         args: dict[str, object] | None = None, scene: Any = None,
+         srdf: str | os.PathLike[str] | None = None) -> Viewer:
     """Show ``robot`` in the browser: a :class:`~kinetree.Robot`, or a path / bundled robot name, which is
     then watched and reloaded when it changes. Prints the URL. ``block`` (default: unless in Jupyter)
-    serves until Ctrl-C; otherwise returns the running :class:`Viewer`."""
+    serves until Ctrl-C; otherwise returns the running :class:`Viewer`. ``scene``, ``srdf``: obstacles
+    and collision checks (:class:`Viewer`)."""
     from kinetree.model import Robot
 
     if not isinstance(robot, (Robot, ModelSource)):
         from kinetree._load import resolve_source
 
         robot = ModelSource(resolve_source(robot), strict, dict(args or {}), tuple(str(r) for r in package_roots))
-    viewer = Viewer(robot, host=host, port=port, package_roots=package_roots)
+    viewer = Viewer(robot, host=host, port=port, package_roots=package_roots, scene=scene, srdf=srdf)
     print(f"kinetree: viewing at {viewer.url}", flush=True)
     if block is None:
         block = "ipykernel" not in sys.modules
