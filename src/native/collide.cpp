@@ -168,10 +168,10 @@ struct Model {
         const double dx = c[3 * i] - c[3 * j], dy = c[3 * i + 1] - c[3 * j + 1], dz = c[3 * i + 2] - c[3 * j + 2];
         const double reach = radius[i] + radius[j] + padding;
         if (dx * dx + dy * dy + dz * dz > reach * reach) return false;  // the spheres apart: so are the shapes
-        if (spheres) return covers_touch(i, j, sc);
         if (boxes_apart(W + 12 * i, bc + 3 * i, box.data() + 6 * i + 3, W + 12 * j, bc + 3 * j, box.data() + 6 * j + 3,
                         padding))
             return false;
+        if (spheres) return covers_touch(i, j, sc);
         coal::CollisionRequest request;
         request.security_margin = padding;
         coal::CollisionResult result;
