@@ -10,8 +10,8 @@ move (a shape on the root link's rigid body against an obstacle) is decided once
 ``padding`` (metres, ≥ 0) inflates the robot: a pair closer than ``padding`` is in collision.
 
 ``method="spheres"`` answers by each robot shape's sphere cover instead (:mod:`kinetree.collision._spheres`:
-spheres holding every surface point, built once): a pair collides when its bounding spheres overlap and the
-covers touch (a cover against an obstacle box, sphere, cylinder or capsule is tested against the solid
+spheres holding every surface point, built once): a pair collides when its bounding spheres overlap, its
+bounding boxes overlap (:mod:`kinetree.collision._bounds`) and the covers touch (a cover against an obstacle box, sphere, cylinder or capsule is tested against the solid
 itself, exactly). It never says free where the exact test finds a collision, and may say collision where the
 exact test finds the shapes a little apart (by less than the covers poke out, about 1 cm on the Panda).
 """
@@ -25,6 +25,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, require
+from kinetree.collision._bounds import boxes_apart, local_box
 from kinetree.collision._scene import Scene
 from kinetree.collision._shapes import Shape, robot_shapes
 from kinetree.collision._spheres import cover_gap, placed, sphere_cover
@@ -156,7 +157,9 @@ class Checker:
         if self._native is None:
             with self._lock:
                 if self._native is None:
-                    object.__setattr__(self, "_native", _native_model(self) or False)
+                    from kinetree.collision._compiled import native_model
+
+                    object.__setattr__(self, "_native", native_model(self) or False)
         return self._native or None
 
     def _poses(self, q: Any) -> tuple[np.ndarray, tuple[int, ...]]:
@@ -201,7 +204,10 @@ class Checker:
         static = self._static_answers().get((i, j))
         if static is not None:
             return static
-        if self._covers is not None:
+        if self._covers is not None:  # boxes apart: so are the shapes (as the compiled core decides)
+            every = self.shapes + self.obstacles
+            if boxes_apart(T[i], local_box(every[i]), T[j], local_box(every[j]), self.padding):
+                return False
             return self._cover_gap(T, i, j) <= self.padding
         coal, objects = self._coal()
         return self._collide(coal, objects, T, i, j)
@@ -224,11 +230,13 @@ class Checker:
         """``True`` when any checked pair is in collision at ``q (nq,)``; ``(*batch,)`` bools for a batch."""
         model = self._compiled() if len(self.pairs) else None
         if model is not None:
+            from kinetree.collision._compiled import run_native
+
             q = self.robot.check_configuration(q)
             batch = q.shape[:-1]
             if any(self._static_answers().values()):  # the robot's base hits the scene: every q collides
                 return np.ones(batch, dtype=bool) if batch else True
-            out = _run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)), self.threads)
+            out = run_native(model, self.robot.fk(q.reshape(-1, self.robot.nq)), self.threads)
             return out.reshape(batch) if batch else bool(out[0])
         T, batch = self._poses(q)
         if not len(self.pairs):
@@ -269,7 +277,8 @@ class Checker:
         """The smallest signed distance over the checked pairs at one configuration ``q (nq,)`` and its
         pair: ≥ 0 when free, minus the penetration depth when not (padding not subtracted); ``(inf, None)``
         without pairs. With ``method="spheres"``, a lower bound of the distance instead: per pair the larger
-        of the bounding spheres' and the covers' gaps (≤ 0 where the covers touch, but not a depth)."""
+        of the bounding spheres' and the covers' gaps (≤ 0 where the covers touch, but not a depth); exact
+        for a pair whose bounding boxes are apart, or that cannot move."""
         T, batch = self._poses(q)
         if batch:
             raise ConfigurationError(f"distance takes one configuration (nq,), got a batch of shape {batch}")
@@ -282,7 +291,9 @@ class Checker:
             if lower[p] > best:
                 break
             i, j = (int(x) for x in self.pairs[p])
-            if self._covers is not None and (i, j) not in self._static_answers():
+            every = self.shapes + self.obstacles
+            if (self._covers is not None and (i, j) not in self._static_answers()
+                    and not boxes_apart(T[0, i], local_box(every[i]), T[0, j], local_box(every[j]), self.padding)):
                 d = max(float(lower[p]), self._cover_gap(T[0], i, j))
                 if d < best:
                     best, best_pair = d, (names[i], names[j])
@@ -294,63 +305,6 @@ class Checker:
             if d < best:
                 best, best_pair = d, (names[i], names[j])
         return best, best_pair
-
-
-def _native_model(checker: Checker) -> Any:
-    try:
-        from kinetree import _collide
-    except ImportError:
-        return None
-    model = _collide.Model()
-    kinds = {"box": 0, "sphere": 1, "cylinder": 2, "capsule": 3}
-    links = checker._link_index + [-1] * len(checker.obstacles)  # obstacles: fixed in the root frame
-    for s, link in zip(checker.shapes + checker.obstacles, links):
-        T, center = np.ascontiguousarray(s.T_parent_shape, dtype=float), s._local_center()[None].copy()
-        if s.kind in kinds:
-            size = tuple(s.size) + (0.0,) * (3 - len(s.size))
-            model.add_primitive(kinds[s.kind], *size, link, T, center, s.radius)
-        else:
-            model.add_mesh(np.ascontiguousarray(s.vertices, dtype=float), np.ascontiguousarray(s.faces, dtype=np.int64),
-                           link, T, center, s.radius)
-    moving = np.ones(len(checker.pairs), dtype=bool)
-    moving[checker._fixed] = False  # decided once (_static_answers): never in the batch loop
-    model.set_pairs(np.ascontiguousarray(checker.pairs[moving]), checker.padding)
-    if checker._covers is not None:
-        for k, cover in enumerate(checker._covers):
-            if cover is not None:
-                model.set_cover(k, np.ascontiguousarray(cover, dtype=float))
-        model.spheres = True
-    return model
-
-
-def _run_native(model: Any, Ts: np.ndarray, threads: int | None = None) -> np.ndarray:
-    """``(B,)`` bools: the native model's answers for link poses ``Ts (B, n_links, 4, 4)``, on up to
-    ``threads`` of the idle cores (None: every core)."""
-    from kinetree import _collide
-    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
-
-    out = np.zeros(len(Ts), dtype=np.uint8)
-    n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
-    threads = idle_cores(threads or available_cores()) if n_chunks > 1 else 1
-    err = (model.check_range(Ts, out, 0, n_chunks) if threads <= 1
-           else run_claimed(lambda state: model.check_claim(Ts, out, state), n_chunks, threads))
-    if err:  # the checker passed poses its model does not fit: a bug, never silent
-        raise AssertionError(f"kinetree: the native collision model refused link poses of shape {Ts.shape}")
-    return out.view(bool)
-
-
-def _run_hits(model: Any, Ts: np.ndarray, n_pairs: int) -> np.ndarray:
-    """``(B, n_pairs)`` bools: every pair's answer for link poses ``Ts (B, n_links, 4, 4)``, on the engine's
-    threads."""
-    from kinetree import _collide
-    from kinetree.engine._threads import available_cores, idle_cores, run_claimed
-
-    hit = np.zeros((len(Ts), n_pairs), dtype=np.uint8)
-    n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
-    err = run_claimed(lambda state: model.hits_claim(Ts, hit, state), n_chunks, idle_cores(available_cores()))
-    if err:
-        raise AssertionError(f"kinetree: the native collision model refused link poses of shape {Ts.shape}")
-    return hit.view(bool)
 
 
 def _fixed_pairs(robot: Any, shapes: tuple, pairs: np.ndarray) -> np.ndarray:

@@ -21,7 +21,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from kinetree.collision._checker import Checker, _rebuild, _run_hits
+from kinetree.collision._checker import Checker, _rebuild
+from kinetree.collision._compiled import run_hits
 from kinetree.collision._shapes import robot_shapes
 
 __all__ = ["DEFAULT_SAMPLES", "write_srdf"]
@@ -103,7 +104,7 @@ def _hits(checker: Checker, q: np.ndarray) -> np.ndarray:
     """``(B, n_pairs)`` bool: every pair's answer at each configuration of ``q (B, nq)``."""
     model = checker._compiled()
     if model is not None:
-        return _run_hits(model, checker.robot.fk(q), len(checker.pairs))
+        return run_hits(model, checker.robot.fk(q), len(checker.pairs))
     return _hits_python(checker, q)
 
 
