@@ -178,3 +178,35 @@ def test_moveit_scene_errors(tmp_path):
         Scene().with_sphere("s", 1.0, np.diag([2.0, 1, 1, 1]))
     with pytest.raises(SceneError, match="unique"):
         Scene().with_sphere("s", 1.0).with_sphere("s", 2.0)
+
+
+def test_moveit_frames_fixed_frame_transforms_and_links(tmp_path):
+    """``header.frame_id``: a frame of the scene's ``fixed_frame_transforms``, the root link, a link fixed to
+    it, or ``world`` (the planning frame); a moving link or an unknown frame is refused with the valid ones."""
+    robot = kinetree.load(_write_urdf(tmp_path, ARM.replace(
+        '<joint name="j1"', '<link name="mount"/><joint name="m" type="fixed"><parent link="base"/>'
+        '<child link="mount"/><origin xyz="0 0 2"/></joint>\n  <joint name="j1"').format(tool='<sphere radius="0.05"/>')))
+
+    def scene(frame: str, fixed: str = "") -> Scene:
+        text = ("world:\n  collision_objects:\n    - id: ball\n      header: {frame_id: \"" + frame + "\"}\n"
+                "      primitives:\n        - type: sphere\n          dimensions: [0.1]\n"
+                "      primitive_poses:\n        - position: [1, 0, 0]\n          orientation: [0, 0, 0, 1]\n" + fixed)
+        return Scene.from_moveit(_write(tmp_path, text))
+
+    shelf = ("fixed_frame_transforms:\n  - child_frame_id: shelf\n    transform:\n      translation: [0, 3, 0]\n"
+             "      rotation: [0, 0, 0.7071067811865476, 0.7071067811865476]\n")
+    assert scene("shelf", shelf)["ball"].T_parent_shape[:3, 3] == pytest.approx((0, 4, 0))  # rotated by 90° about z
+    for frame, at in (("", (1, 0, 0)), ("world", (1, 0, 0)), ("/base", (1, 0, 0)), ("mount", (1, 0, 2))):
+        obstacle = Checker(robot, scene=scene(frame)).obstacles[0]
+        assert obstacle.T_parent_shape[:3, 3] == pytest.approx(at) and obstacle.frame == "", frame
+    with pytest.raises(SceneError, match=r"scene\.yaml:\d+: obstacle 'ball': frame 'upper' moves with the robot: "
+                                         r"attached objects are not supported.*'world', 'base', 'mount'"):
+        Checker(robot, scene=scene("upper"))
+    with pytest.raises(SceneError, match=r"frame 'mont' is not a link of the robot.*did you mean 'mount'"):
+        Checker(robot, scene=scene("mont"))
+
+
+def _write_urdf(tmp_path, text: str) -> Path:
+    path = tmp_path / "arm.urdf"
+    path.write_text(text)
+    return path

@@ -27,26 +27,13 @@ import numpy as np
 from kinetree._errors import ConfigurationError, require
 from kinetree.collision._bounds import boxes_apart, local_box
 from kinetree.collision._scene import Scene
-from kinetree.collision._shapes import Shape, robot_shapes
+from kinetree.collision._shapes import Shape, rigid_bodies, robot_shapes
 from kinetree.collision._spheres import cover_gap, placed, sphere_cover
 from kinetree.collision._srdf import Srdf, read_srdf
 
 __all__ = ["METHODS", "Checker"]
 
 METHODS = ("exact", "spheres")
-
-
-def _bodies(robot: Any) -> dict[str, str]:
-    """Each link's rigid body: the link at the top of its chain of fixed joints."""
-    body: dict[str, str] = {}
-    for name in robot.link_names:
-        top = name
-        joint = robot.parent_joint(top)
-        while joint is not None and joint.type.value == "fixed":
-            top = joint.parent
-            joint = robot.parent_joint(top)
-        body[name] = top
-    return body
 
 
 def _coal_geometry(coal: Any, shape: Shape) -> Any:
@@ -93,11 +80,11 @@ class Checker:
             raise ValueError(f"padding must be a finite number ≥ 0 (metres), got {padding!r}")
         if srdf is not None and not isinstance(srdf, Srdf):
             srdf = read_srdf(srdf, robot.link_names)
-        scene = Scene() if scene is None else scene
+        scene = Scene() if scene is None else scene.in_root_frame(robot)
         shapes = robot_shapes(robot, package_roots=package_roots, meshes=meshes)
         obstacles = tuple(_expand_points(o) for o in scene.obstacles)
         obstacles = tuple(s for group in obstacles for s in group)
-        body = _bodies(robot)
+        body = rigid_bodies(robot)
         pairs = []
         for i, a in enumerate(shapes):
             for j in range(i + 1, len(shapes)):
@@ -310,7 +297,7 @@ class Checker:
 def _fixed_pairs(robot: Any, shapes: tuple, pairs: np.ndarray) -> np.ndarray:
     """``(k,)`` the indices of the pairs that cannot move: a shape on the root link's rigid body against an
     obstacle (read-only)."""
-    body = _bodies(robot)
+    body = rigid_bodies(robot)
     root = body[robot.root_link]
     n = len(shapes)
     out = np.array([p for p, (i, j) in enumerate(pairs) if j >= n and body[shapes[i].owner] == root], dtype=np.int64)

@@ -99,6 +99,26 @@ def _mesh(file: str, node: Any, what: str) -> tuple[np.ndarray, np.ndarray]:
     return vertices, faces
 
 
+def _fixed_frames(file: str, data: Any) -> dict[str, np.ndarray]:
+    """``fixed_frame_transforms``: each ``child_frame_id``'s pose in the planning frame."""
+    out: dict[str, np.ndarray] = {}
+    for node in (data.get("fixed_frame_transforms") or []) if isinstance(data, dict) else []:
+        child = node.get("child_frame_id") if isinstance(node, dict) else None
+        transform = node.get("transform") if isinstance(node, dict) else None
+        if not isinstance(child, str) or not isinstance(transform, dict):
+            raise SceneError(f"{_at(file, node)}: a fixed frame transform has child_frame_id and transform")
+        pose = _with_line({"position": transform.get("translation", [0, 0, 0]),
+                           "orientation": transform.get("rotation", [0, 0, 0, 1])}, transform)
+        out[child.lstrip("/")] = _pose_of(file, pose, f"fixed frame {child!r}")
+    return out
+
+
+def _with_line(values: dict, node: Any) -> _Map:
+    m = _Map(values)
+    m.line = getattr(node, "line", 0)
+    return m
+
+
 def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
     """Every collision object of the planning scene at ``path`` (see :mod:`kinetree.collision._scene`);
     an object of several shapes gives obstacles ``id``, ``id/1``, ``id/2``, …"""
@@ -108,6 +128,7 @@ def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
     objects = world.get("collision_objects", []) if isinstance(world, dict) else None
     if not isinstance(objects, list):
         raise SceneError(f"{_at(file, data)}: a MoveIt planning scene has world: collision_objects: [...]")
+    frames = _fixed_frames(file, data)
     shapes: list[Shape] = []
     for k, obj in enumerate(objects):
         if not isinstance(obj, dict):
@@ -116,7 +137,15 @@ def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
         if not isinstance(oid, str) or not oid:
             raise SceneError(f"{_at(file, obj)}: collision object {k} has no id")
         what = f"collision object {oid!r}"
+        header = obj.get("header")
+        frame = header.get("frame_id", "") if isinstance(header, dict) else ""
+        if not isinstance(frame, str):
+            raise SceneError(f"{_at(file, header)}: {what}: header.frame_id must be a frame's name, got {frame!r}")
+        frame = frame.lstrip("/")
+        T_frame = frames.get(frame)
         T_object = _pose_of(file, obj["pose"], what) if "pose" in obj else np.eye(4)
+        if T_frame is not None:  # a frame of the scene's own: posed in the planning frame
+            T_object, frame = T_frame @ T_object, ""
         pieces: list[tuple[str, tuple[float, ...], np.ndarray, Any]] = []
         primitives, poses = obj.get("primitives") or [], obj.get("primitive_poses") or []
         if len(primitives) != len(poses):
@@ -136,7 +165,7 @@ def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
             name = oid if i == 0 else f"{oid}/{i}"
             vertices, faces = mesh if mesh is not None else (None, None)
             shapes.append(Shape(name, 0, kind, size, T, vertices, faces, label=kind,  # type: ignore[arg-type]
-                                line=getattr(obj, "line", 0)))
+                                line=getattr(obj, "line", 0), frame=frame, file=file))
     try:
         return Scene(tuple(shapes))
     except SceneError as e:

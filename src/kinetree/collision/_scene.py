@@ -5,19 +5,21 @@ its siblings return a new scene with one more obstacle. ``Scene.from_moveit(path
 planning-scene YAML (the MotionBenchMaker format): ``world.collision_objects``, each with ``primitives`` and
 ``primitive_poses`` (box ``[x, y, z]``, sphere ``[r]``, cylinder ``[height, radius]``) and ``meshes`` and
 ``mesh_poses`` (``vertices`` and ``triangles``), an optional object ``pose`` the shape poses are relative
-to, orientations as ``[x, y, z, w]``. Poses are read in the robot's root frame (the planning frame).
+to, orientations as ``[x, y, z, w]``, and an optional ``header.frame_id``: a frame of the scene's
+``fixed_frame_transforms``, or a robot link (resolved against the robot by :meth:`Scene.in_root_frame`,
+which a :class:`~kinetree.collision.Checker` calls); without one, the planning frame, the robot's root.
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from kinetree._errors import KinetreeError, did_you_mean
-from kinetree.collision._shapes import Shape, read_mesh
+from kinetree.collision._shapes import Shape, read_mesh, rigid_bodies
 from kinetree.spatial import homogeneous, quat_xyzw_to_matrix
 
 __all__ = ["Scene", "SceneError"]
@@ -124,6 +126,32 @@ class Scene:
             raise SceneError(f"{what}: the points must be finite")
         return self._with(Shape(name, 0, "points", _positive(radius, 1, what, "radius"), np.eye(4),
                                 np.ascontiguousarray(p), label=f"{len(p)} points"))
+
+    def in_root_frame(self, robot: Any) -> Scene:
+        """The scene with every obstacle posed in ``robot``'s root frame: one given in a link's frame (a
+        MoveIt ``header.frame_id``) moved by that link's pose, which must not move (the root link, a link
+        fixed to it); ``world`` is the planning frame, the root's, unless the robot has a link of that name.
+        :class:`SceneError` for a frame the robot has no link for, or a link that moves."""
+        if not any(o.frame for o in self.obstacles):
+            return self
+        body = rigid_bodies(robot)
+        fixed = [name for name in robot.link_names if body[name] == body[robot.root_link]]
+        Ts = robot.fk(robot.neutral_configuration())
+        out = []
+        for o in self.obstacles:
+            frame = o.frame.lstrip("/")
+            if not frame or (frame == "world" and frame not in body):
+                T_root_frame = np.eye(4)
+            elif frame in body and body[frame] == body[robot.root_link]:
+                T_root_frame = Ts[robot.link_index(frame)]
+            else:
+                where = f"{o.file}:{o.line}: " if o.file else ""
+                why = ("moves with the robot: attached objects are not supported, give the object in a fixed frame"
+                       if frame in body else "is not a link of the robot")
+                raise SceneError(f"{where}obstacle {o.owner!r}: frame {frame!r} {why}; frames that do not move: "
+                                 + ", ".join(map(repr, ["world", *fixed])) + did_you_mean(frame, ["world", *fixed]))
+            out.append(replace(o, T_parent_shape=T_root_frame @ o.T_parent_shape, frame=""))
+        return Scene(tuple(out))
 
     @classmethod
     def from_moveit(cls, path: str | os.PathLike[str]) -> Scene:

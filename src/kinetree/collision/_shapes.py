@@ -24,7 +24,7 @@ from kinetree.io.urdf._resolve import base_dir_of_file, missing_mesh_message, re
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
 
-__all__ = ["MeshError", "Shape", "ShapeKind", "robot_shapes"]
+__all__ = ["MeshError", "Shape", "ShapeKind", "rigid_bodies", "robot_shapes"]
 
 ShapeKind = Literal["box", "sphere", "cylinder", "capsule", "mesh", "points"]
 MESH_MODES = ("error", "ignore")
@@ -40,7 +40,9 @@ class Shape:
     and a capsule's (radius, length) about z (a capsule's length without its caps); a point cloud's
     (radius,). ``vertices (n, 3)`` and ``faces (m, 3)``: a mesh's triangles (a point cloud: its points,
     no faces). ``owner``: the link (or obstacle) name; ``index``: its position among the owner's shapes;
-    ``line``: the URDF line of the ``<collision>`` (0 when none)."""
+    ``line``: the line of the ``<collision>`` (or scene object) in its file (0 when none); ``frame``: an
+    obstacle's frame when it is not the robot's root frame (a MoveIt ``header.frame_id``; resolved by
+    :meth:`Scene.in_root_frame`); ``file``: the scene file it was read from ("" when none)."""
 
     owner: str
     index: int
@@ -51,6 +53,8 @@ class Shape:
     faces: np.ndarray | None = None
     label: str = ""
     line: int = 0
+    frame: str = ""
+    file: str = ""
     radius: float = field(init=False)
 
     def __post_init__(self) -> None:
@@ -84,6 +88,19 @@ class Shape:
             return 0.0
         extra = self.size[0] if self.kind == "points" else 0.0
         return float(np.max(np.linalg.norm(self.vertices - self._local_center(), axis=1)) + extra)
+
+
+def rigid_bodies(robot: Any) -> dict[str, str]:
+    """Each link's rigid body: the link at the top of its chain of fixed joints."""
+    body: dict[str, str] = {}
+    for name in robot.link_names:
+        top = name
+        joint = robot.parent_joint(top)
+        while joint is not None and joint.type.value == "fixed":
+            top = joint.parent
+            joint = robot.parent_joint(top)
+        body[name] = top
+    return body
 
 
 def _origin(origin: Any) -> np.ndarray:
