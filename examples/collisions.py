@@ -60,6 +60,11 @@ hits = checker.in_collision(Q)  # one call, every configuration, on every idle c
 print(f"{hits.mean():.1%} of 10,000 random configurations collide")
 assert all(checker.in_collision(Q[b]) == hits[b] for b in range(20))
 
+fast = Checker(robot, scene=scene, method="spheres")  # sphere covers: may say collision early, never free early
+rough = fast.in_collision(Q)
+print(f"spheres: {rough.mean():.1%} collide; free by the spheres but not exactly: {int(np.sum(hits & ~rough))}")
+assert not np.any(hits & ~rough)
+
 arm = PlanarChain.from_structure("RRR", [1.0, 0.8, 0.4])  # the lecture's planar arm among two polygons
 planar = PlanarChecker(arm, [[(1.5, -1.0), (2.0, -1.0), (2.0, 1.0), (1.5, 1.0)], [(-1, 1), (-0.5, 1), (-0.7, 2)]])
 print("planar 3R stretched:", planar.colliding_links([0.0, 0.0, 0.0]))
