@@ -16,7 +16,7 @@ from kinetree.collision import Checker, Scene, Shape, robot_shapes
 from kinetree.collision._spheres import ROUNDING, sphere_cover
 
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree
-from tests.collision.test_world_pinocchio import ROBOT_FILES, TABLE, _scene
+from tests.collision.test_world_pinocchio import ROBOT_FILES, TABLE, _scene, _spec
 
 trimesh = pytest.importorskip("trimesh")
 
@@ -126,13 +126,6 @@ def test_spheres_never_miss_a_collision_in_the_table_scene_or_with_the_robot_its
     assert 0.05 < theirs <= ours < 0.99
     theirs, ours = _never_free_where_the_oracle_collides(name, [], 300, 6)
     assert theirs <= ours
-
-
-_unit = st.floats(0.0, 0.999)
-_spec = st.tuples(st.sampled_from(["box", "sphere", "cylinder", "capsule"]),
-                  st.tuples(*[st.floats(0.02, 0.5)] * 3),
-                  st.tuples(st.floats(-0.8, 0.8), st.floats(-0.8, 0.8), st.floats(-0.2, 1.1)),
-                  st.tuples(_unit, _unit, _unit))
 
 
 @settings(max_examples=10, deadline=None)
