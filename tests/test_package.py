@@ -17,10 +17,10 @@ SRC = Path(kinetree.__file__).parent
 PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.joints", "kinetree.engine", "kinetree.model",
           "kinetree.io", "kinetree.io.urdf", "kinetree.planar", "kinetree.fk", "kinetree.robots", "kinetree.cli",
           "kinetree.mobility", "kinetree.spaces", "kinetree.symbolic", "kinetree.viz", "kinetree.viewer",
-          "kinetree.collision"]
+          "kinetree.collision", "kinetree.planning"]
 
 #: Layers, lowest first: a module may import kinetree modules of its own layer or below only.
-LAYERS = ["_errors", "_lazy", "spatial", "joints", "engine", "model", "robots", "io", "_load", "planar", "fk", "ik", "collision", "symbolic", "mobility", "spaces", "viz", "viewer",
+LAYERS = ["_errors", "_lazy", "spatial", "joints", "engine", "model", "robots", "io", "_load", "planar", "fk", "ik", "collision", "planning", "symbolic", "mobility", "spaces", "viz", "viewer",
           "cli", "__init__", "__main__"]
 #: The sanctioned upward imports: the named constructors Robot.from_urdf / from_expression / from_dh /
 #: from_planar call the readers above the model, inside the classmethod. Kinematics never goes upward:

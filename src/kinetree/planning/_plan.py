@@ -1,0 +1,233 @@
+"""``plan(validity, start, goal, …)``: a collision-free path, each of its edges valid (proven, with a Checker).
+
+The search runs over the planned coordinates (:class:`~kinetree.planning._space.Space`), the states and edges
+valid by :class:`~kinetree.planning._validity.Validity`; then (``simplify``) random shortcuts and a smoothing
+pass; then, with ``max_step``, every edge cut into steps of at most that (max norm). A start or goal that is not
+valid, a walled-off goal, ``time_limit`` or ``max_iterations`` give ``solved=False`` with the reason, never a
+path that is not valid.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+import numpy as np
+
+from kinetree._errors import ConfigurationError
+from kinetree.planning._rrt import rrt, rrt_connect
+from kinetree.planning._simplify import length, resample_states, shortcut_states, smooth_states
+from kinetree.planning._space import Space
+from kinetree.planning._validity import Validity
+
+__all__ = ["PLANNERS", "PlanResult", "plan", "resample", "shortcut"]
+
+PLANNERS = ("rrt_connect", "rrt")
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """``solved``; ``path (K, nq)``: the configurations, ``path[0]`` the start and ``path[-1]`` the goal
+    exactly (``(0, nq)`` unsolved); ``iterations``: the search's extensions; ``time``: seconds in all
+    (``planning_time`` searching, ``simplify_time`` simplifying); ``reason``: why not solved ("" when it is);
+    ``length``: the path's length over the planned coordinates; ``checks``: configurations checked;
+    ``joints``: the planned joints (``path[:, index]`` their coordinates)."""
+
+    solved: bool
+    path: np.ndarray
+    iterations: int
+    time: float
+    reason: str = ""
+    planning_time: float = 0.0
+    simplify_time: float = 0.0
+    length: float = 0.0
+    checks: int = 0
+    joints: tuple[str, ...] = ()
+    index: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+
+    def __bool__(self) -> bool:
+        return self.solved
+
+
+def _rng(rng: Any) -> np.random.Generator:
+    if rng is None:
+        return np.random.default_rng(0)
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
+        return np.random.default_rng(int(rng))
+    raise ConfigurationError(f"rng must be None, a non-negative int seed or a numpy Generator, got {rng!r}")
+
+
+def _positive(name: str, value: Any, integer: bool = False) -> Any:
+    ok = isinstance(value, (int, np.integer)) and not isinstance(value, bool) if integer else \
+        isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    if not ok or not np.isfinite(value) or value <= 0:
+        raise ConfigurationError(f"{name} must be a positive {'integer' if integer else 'number'}, got {value!r}")
+    return value
+
+
+def _configuration(space: Space, q: Any, what: str) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    nq = len(space.base)
+    if q.shape != (nq,):
+        raise ConfigurationError(f"the {what} must be one configuration of shape ({nq},), got shape {q.shape}")
+    return q
+
+
+def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Sequence[str] | None = None,
+         planner: str = "rrt_connect", goal_bias: float = 0.05, range: float | None = None,  # noqa: A002
+         max_step: float | None = None, time_limit: float = 5.0, max_iterations: int = 100_000,
+         simplify: bool = True, shortcut_iterations: int = 100, clearance: float = 0.001, resolution: float = 0.01,
+         vectorized: bool = False, rng: Any = None) -> PlanResult:
+    """A path from ``start`` to ``goal`` (each ``(nq,)``) valid by ``validity``: a
+    :class:`kinetree.collision.Checker` (the robot's revolute, continuous and prismatic joints planned, or only
+    ``joints``; every segment proven free, :mod:`kinetree.planning._validity`), or a callable ``q -> bool``
+    (True: valid) with ``limits=(lower, upper)`` (edges sampled every ``resolution``; ``vectorized``: it takes
+    ``(B, nq)`` and returns ``(B,)``). ``planner``: one of
+    :data:`PLANNERS`; ``range``: the longest extension (default a fifth of the limits' diagonal);
+    ``goal_bias``: RRT's chance of sampling the goal; ``max_step``: the largest step between returned
+    waypoints (max norm); ``clearance`` (m): the finest interval of the proof (an edge closer than about this
+    to an obstacle is refused); ``rng``:
+    None (seed 0), an int seed or a Generator — the same arguments give the same path."""
+    t0 = time.perf_counter()
+    from kinetree.collision import Checker
+
+    if planner not in PLANNERS:
+        raise ConfigurationError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    time_limit = _positive("time_limit", time_limit)
+    max_iterations = _positive("max_iterations", max_iterations, integer=True)
+    if max_step is not None:
+        max_step = _positive("max_step", max_step)
+    if not 0.0 <= goal_bias <= 1.0:
+        raise ConfigurationError(f"goal_bias must be a probability in [0, 1], got {goal_bias!r}")
+    generator = _rng(rng)
+    if isinstance(validity, Checker):
+        start_q = _configuration(Space.of(validity.robot, np.zeros(validity.robot.nq)), start, "start")
+        space = Space.of(validity.robot, start_q, joints)
+    elif callable(validity):
+        if limits is None:
+            raise ConfigurationError("a validity callable needs limits=(lower, upper): where to sample")
+        space = Space.box(*limits)
+        start_q = _configuration(space, start, "start")
+    else:
+        raise ConfigurationError("validity must be a kinetree.collision.Checker or a callable q -> bool (True: "
+                                 f"valid) with limits=(lower, upper), got {type(validity).__name__}")
+    goal_q = _configuration(space, goal, "goal")
+    check = Validity(space, validity, clearance=clearance, resolution=resolution, vectorized=vectorized)
+    fixed = np.ones(len(space.base), dtype=bool)
+    fixed[space.index] = False
+    if np.any(fixed & (goal_q != start_q)):
+        k = int(np.flatnonzero(fixed & (goal_q != start_q))[0])
+        raise ConfigurationError(f"the goal differs from the start in coordinate {k}, which is not planned "
+                                 f"(planned: {', '.join(space.names)})")
+    x_start, x_goal = space.planned(start_q), space.planned(goal_q)
+    done = dict(joints=space.names, index=space.index)
+
+    def unsolved(reason: str, iterations: int = 0, searching: float = 0.0) -> PlanResult:
+        return PlanResult(False, np.empty((0, len(space.base))), iterations, time.perf_counter() - t0, reason,
+                          searching, 0.0, 0.0, check.calls, **done)
+
+    for x, what in ((x_start, "start"), (x_goal, "goal")):
+        reason = check.why_not(x, what)
+        if reason:
+            return unsolved(reason)
+    r_start, r_goal = check.clearance_radius(x_start), check.clearance_radius(x_goal)
+    if range is None:
+        range = 0.2 * float(np.linalg.norm(space.upper - space.lower)) or 1.0  # noqa: A001
+    range = _positive("range", range)  # noqa: A001
+    deadline = t0 + time_limit
+    t_search = time.perf_counter()
+    if planner == "rrt_connect":
+        states, iterations = rrt_connect(check, x_start, x_goal, generator, range, max_iterations, deadline,
+                                         r_start, r_goal)
+    else:
+        states, iterations = rrt(check, x_start, x_goal, generator, range, max_iterations, deadline, r_start,
+                                 r_goal, goal_bias)
+    searching = time.perf_counter() - t_search
+    if states is None:
+        why = (f"no path within time_limit={time_limit} s" if time.perf_counter() > deadline
+               else f"no path within max_iterations={max_iterations}")
+        return unsolved(why + f" ({iterations} iterations)", iterations, searching)
+    t_simplify = time.perf_counter()
+    if simplify:
+        states = shortcut_states(check, states, generator, shortcut_iterations, (r_start, r_goal))
+        states = smooth_states(check, states, 3, (r_start, r_goal))
+    resampled = resample_states(check, states, max_step)
+    if not check.proven and len(resampled) > len(states) and not check.free(resampled).all():
+        # a callable's edges are only sampled: a new waypoint between two samples may not be valid
+        return unsolved(f"a waypoint resampled to max_step={max_step} is not valid: an edge passed between "
+                        f"its samples (lower resolution={resolution})", iterations, searching)
+    states = resampled
+    simplifying = time.perf_counter() - t_simplify
+    path = space.full(states)
+    path[0], path[-1] = start_q, goal_q
+    path.setflags(write=False)
+    return PlanResult(True, path, iterations, time.perf_counter() - t0, "", searching, simplifying,
+                      length(check, states), check.calls, **done)
+
+
+def _path(path: Any, nq: int | None = None) -> np.ndarray:
+    path = np.asarray(path, dtype=float)
+    if path.ndim != 2 or len(path) < 1 or (nq is not None and path.shape[1] != nq) or not np.all(np.isfinite(path)):
+        want = f"(K, {nq})" if nq is not None else "(K, n)"
+        raise ConfigurationError(f"a path is {want} finite configurations, K ≥ 1; got shape {path.shape}")
+    return path
+
+
+def _space_of(validity: Any, path: np.ndarray, limits: Any, joints: Sequence[str] | None) -> Space:
+    from kinetree.collision import Checker
+
+    if isinstance(validity, Checker):
+        return Space.of(validity.robot, path[0], joints)
+    if callable(validity):
+        lower, upper = (path.min(axis=0), path.max(axis=0)) if limits is None else limits
+        return Space.box(lower, upper)
+    raise ConfigurationError("validity must be a kinetree.collision.Checker or a callable q -> bool (True: "
+                             f"valid), got {type(validity).__name__}")
+
+
+def shortcut(validity: Any, path: Any, *, max_iterations: int = 100, max_step: float | None = None,
+             rng: Any = None, smooth: bool = True, joints: Sequence[str] | None = None, limits: Any = None,
+             clearance: float = 0.001, resolution: float = 0.01, vectorized: bool = False) -> np.ndarray:
+    """``(K', nq)``: ``path (K, nq)`` shortened by random shortcuts, each new edge valid by ``validity`` (as
+    :func:`plan`'s), then (``smooth``) smoothed, then with ``max_step`` resampled; its ends kept exactly.
+    The coordinates not planned (``joints``) must not change along the path."""
+    path = _path(path)
+    space = _space_of(validity, path, limits, joints)
+    path = _path(path, len(space.base))
+    check = Validity(space, validity, clearance=clearance, resolution=resolution, vectorized=vectorized)
+    states = space.planned(path)
+    ends = (check.clearance_radius(states[0]), check.clearance_radius(states[-1]))
+    generator = _rng(rng)
+    states = shortcut_states(check, states, generator, _positive("max_iterations", max_iterations, integer=True),
+                             ends)
+    if smooth:
+        states = smooth_states(check, states, 3, ends)
+    states = resample_states(check, states, None if max_step is None else _positive("max_step", max_step))
+    out = space.full(states) if space.robot is not None else states
+    out[0], out[-1] = path[0], path[-1]
+    return out
+
+
+def resample(path: Any, max_step: float, *, robot: Any = None) -> np.ndarray:
+    """``(K', nq)``: every edge of ``path (K, nq)`` cut into equal steps of at most ``max_step`` (max norm;
+    with ``robot``, its continuous joints the short way round); the waypoints kept exactly."""
+    path = _path(path)
+    max_step = _positive("max_step", max_step)
+    if robot is None:
+        space = Space.box(path.min(axis=0), path.max(axis=0))
+    else:
+        space = Space.of(robot, path[0])
+        path = _path(path, robot.nq)
+    states = resample_states(_Plain(space), space.planned(path), max_step)
+    out = space.full(states) if robot is not None else states
+    return out
+
+
+class _Plain:
+    """A stand-in Validity for resampling (only ``space`` is read)."""
+
+    def __init__(self, space: Space) -> None:
+        self.space = space
