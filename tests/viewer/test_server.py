@@ -246,3 +246,18 @@ def test_cli_view_takes_a_scene_and_an_srdf(tmp_path, capsys):
     code, _, err = run(capsys, "view", str(path), "--scene", str(tmp_path / "none.yaml"), "--port", str(_port()),
                        "--exit-after", "0.1")
     assert code == 2 and "none.yaml: cannot read the scene" in err and "Traceback" not in err
+
+
+def test_a_path_plays_on_a_time_slider(tmp_path):
+    path_file = tmp_path / "arm.urdf"
+    path_file.write_text(_ARM)
+    path = np.array([[0.0], [1.0], [-0.5]])
+    with Viewer(ModelSource(path_file), port=_port(), watch=False, path=path) as viewer:
+        player = viewer.player
+        player.show(1.5)
+        assert np.allclose(viewer.q, [0.25])  # half-way from waypoint 1 to 2
+        player.seconds = 0.2
+        player.play(block=True)
+        assert np.allclose(viewer.q, [-0.5]) and player.slider.value == 2
+    with pytest.raises(kinetree.ConfigurationError, match=r"a path to play is \(K, 1\) configurations"):
+        Viewer(ModelSource(path_file), port=_port(), watch=False, path=np.zeros((3, 2))).close()

@@ -291,6 +291,7 @@ def _register() -> None:
     from kinetree.cli._dof import dof
     from kinetree.cli._ik import ik
     from kinetree.cli._jacobian import jacobian
+    from kinetree.cli._plan import plan_command
     from kinetree.cli._spaces import SPACES_COMMANDS
     from kinetree.cli._viewer import render, view
 
@@ -299,6 +300,7 @@ def _register() -> None:
     cli.add_command(srdf)
     cli.add_command(jacobian)
     cli.add_command(ik)
+    cli.add_command(plan_command)
     cli.add_command(view)
     cli.add_command(render)
     for command in SPACES_COMMANDS:  # workspace, plot, animate, cspace

@@ -25,9 +25,11 @@ __all__ = ["render", "view"]
               help="Obstacles to show (a MoveIt planning-scene YAML); the links in collision turn red.")
 @click.option("--srdf", type=click.Path(dir_okay=False),
               help="The SRDF whose disabled pairs the collision checks leave out (turns the checks on).")
+@click.option("--path", "path_file", type=click.Path(dir_okay=False),
+              help="A planned path to play on a time slider (the JSON of kinetree plan -o).")
 @click.option("--exit-after", type=float, default=None, hidden=True, help="Stop after SECONDS (for tests).")
 def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_watch: bool,
-         scene_file: str | None, srdf: str | None, **source: Any) -> None:
+         scene_file: str | None, srdf: str | None, path_file: str | None, **source: Any) -> None:
     """Serve the robot in the browser: joint sliders, collision and frame toggles, the selected link's
     pose; with --scene or --srdf, the obstacles and the links in collision in red as the sliders move.
     MODEL files are watched: save an edit and the page reloads it (a broken edit shows its
@@ -40,6 +42,11 @@ def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_
         from kinetree.collision import Scene
 
         scene = Scene.from_moveit(scene_file)
+    path = None
+    if path_file is not None:
+        from kinetree.viewer._path_player import read_path
+
+        path = read_path(path_file)
 
     if source["model"] is not None and source["expr"] is None and source["planar"] is None:
         from kinetree._load import resolve_source
@@ -51,7 +58,7 @@ def view(host: str, port: int, open_browser: bool, exit_after: float | None, no_
     else:
         target = robot_from_options(**source)
     viewer = Viewer(target, host=host, port=port, package_roots=source["package_roots"], watch=not no_watch,
-                    scene=scene, srdf=srdf)
+                    scene=scene, srdf=srdf, path=path)
     try:
         if viewer.diagnostics:
             click.echo(viewer.diagnostics, err=True)

@@ -19,12 +19,13 @@ __all__ = ["ModelSource", "Viewer", "view"]
 _LAZY = {
     "ModelSource": "kinetree.viewer._reload",
     "Viewer": "kinetree.viewer._server",
-    "view": "kinetree.viewer._server",
+    "view": "kinetree.viewer._view",
 }
 
 if TYPE_CHECKING:
     from kinetree.viewer._reload import ModelSource
-    from kinetree.viewer._server import Viewer, view
+    from kinetree.viewer._server import Viewer
+    from kinetree.viewer._view import view
 
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)

@@ -22,6 +22,7 @@ from kinetree.model import default_end_link
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._collisions import CollisionOverlay
+from kinetree.viewer._path_player import PathPlayer
 from kinetree.viewer._ik_handle import IKHandle
 from kinetree.viewer._page import reload_line, set_page_title, status_html, tab_title
 from kinetree.viewer._readout import pose_markdown
@@ -31,7 +32,7 @@ from kinetree.viewer._sliders import (
     SliderSpec, carry_over_values, configuration_from_sliders, slider_specs,
 )
 
-__all__ = ["Viewer", "view"]
+__all__ = ["Viewer"]
 
 
 def _viser():  # noqa: ANN202
@@ -54,13 +55,14 @@ class Viewer:
     ``poll_interval`` seconds and reloads; a broken edit keeps the last good robot and shows its
     diagnostics in the page (``diagnostics``); each reload says what it did on stderr. ``page_title`` is
     the browser tab's title, ``kinetree — ROBOT``. ``scene`` (a :class:`kinetree.collision.Scene`) and
-    ``srdf`` (a path): the obstacles drawn, and collision checks on from the start (``collisions``).
+    ``srdf`` (a path): the obstacles drawn, and collision checks on from the start (``collisions``); ``path``
+    ``(K, nq)``: a planned path on a time slider with a play button (``player``).
     """
 
     def __init__(self, robot: Any, *, host: str = "127.0.0.1", port: int = 8080,
                  package_roots: Sequence[str | os.PathLike[str]] = (), watch: bool = True,
                  poll_interval: float = 0.3, max_faces: int = DEFAULT_MAX_FACES, scene: Any = None,
-                 srdf: str | os.PathLike[str] | None = None) -> None:
+                 srdf: str | os.PathLike[str] | None = None, path: Any = None) -> None:
         viser = _viser()
         t0 = time.perf_counter()
         self._lock = threading.RLock()
@@ -92,6 +94,11 @@ class Viewer:
                 self._show_status(event.diagnostics, failed=True)
         else:
             self._install(robot, {}, tuple(str(d) for d in getattr(robot.source, "diagnostics", ())))
+        try:
+            self.player = PathPlayer(self, path) if path is not None else None
+        except KinetreeError:
+            self.server.stop()  # nothing keeps serving a viewer that was never returned
+            raise
         self.ready_seconds = time.perf_counter() - t0
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
@@ -152,7 +159,7 @@ class Viewer:
             self._thread.join(timeout=5)
         self.server.stop()
 
-    def __enter__(self) -> "Viewer":
+    def __enter__(self) -> Viewer:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -365,33 +372,3 @@ class Viewer:
                 print(f"kinetree view: {message}", file=sys.stderr, flush=True)
                 with self._lock:
                     self._show_status(message, failed=True)
-
-
-def view(robot: Any, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
-         package_roots: Sequence[str | os.PathLike[str]] = (), strict: bool = True,
-         args: dict[str, object] | None = None, scene: Any = None,
-         srdf: str | os.PathLike[str] | None = None) -> Viewer:
-    """Show ``robot`` in the browser: a :class:`~kinetree.Robot`, or a path / bundled robot name, which is
-    then watched and reloaded when it changes. Prints the URL. ``block`` (default: unless in Jupyter)
-    serves until Ctrl-C; otherwise returns the running :class:`Viewer`. ``scene``, ``srdf``: obstacles
-    and collision checks (:class:`Viewer`)."""
-    from kinetree.model import Robot
-
-    if not isinstance(robot, (Robot, ModelSource)):
-        from kinetree._load import resolve_source
-
-        robot = ModelSource(resolve_source(robot), strict, dict(args or {}), tuple(str(r) for r in package_roots))
-    viewer = Viewer(robot, host=host, port=port, package_roots=package_roots, scene=scene, srdf=srdf)
-    print(f"kinetree: viewing at {viewer.url}", flush=True)
-    if block is None:
-        block = "ipykernel" not in sys.modules
-    if block:
-        try:
-            while True:
-                time.sleep(1.0)
-        except KeyboardInterrupt:
-            pass
-        finally:
-            viewer.close()
-    return viewer
-
