@@ -114,3 +114,45 @@ def test_bad_starts_goals_and_requests_say_why(cage, tmp_path):
     with pytest.raises(RequestError, match=r"request\.yaml:\d+: joint 'panda_jiont5' is not a joint of the robot.*"
                                            r"did you mean 'panda_joint5'"):
         Request.from_moveit(bad).configurations(robot)
+
+
+def test_a_goal_given_as_a_pose_is_reached_by_a_collision_free_ik_solution(cage):
+    robot, checker, oracle = cage
+    start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    T = robot.fk(goal, "panda_hand")
+    result = plan(checker, start, T, link="panda_hand", joints=joints, rng=1, time_limit=30)
+    assert result.solved, result.reason
+    assert np.allclose(robot.fk(result.path[-1], "panda_hand"), T, atol=1e-6)
+    assert not oracle.in_collision(result.path[-1]) and np.array_equal(result.path[0], start)
+    with pytest.raises(Exception, match="needs link="):
+        plan(checker, start, T, joints=joints)
+
+
+def test_time_parametrize_follows_the_segments_within_the_limits(cage):
+    pytest.importorskip("toppra")
+    robot, checker, _ = cage
+    start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    result = plan(checker, start, goal, joints=joints, rng=0, time_limit=30)
+    trajectory = result.time_parametrize(acceleration=2.0)
+    v = result.velocity_limits
+    assert v == pytest.approx([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])  # the URDF's
+    assert trajectory.duration > 0 and np.all(np.diff(trajectory.times) > 0)
+    assert np.all(np.abs(trajectory.velocities[:, result.index]) <= v * (1 + 1e-3))
+    assert np.all(np.abs(trajectory.accelerations[:, result.index]) <= 2.0 * (1 + 1e-3))
+    for w in result.path:  # every waypoint met, at rest
+        k = int(np.argmin(np.linalg.norm(trajectory.positions - w, axis=1)))
+        assert np.allclose(trajectory.positions[k], w, atol=1e-12)
+        assert np.allclose(trajectory.velocities[k], 0, atol=1e-6)
+    # between waypoints it stays on the straight segment
+    for q in trajectory.positions[:: max(1, len(trajectory.times) // 50)]:
+        d = [_off_segment(q, a, b) for a, b in zip(result.path[:-1], result.path[1:])]
+        assert min(d) < 1e-6
+    assert np.allclose(trajectory.at(trajectory.duration), goal)
+    with pytest.raises(Exception, match="acceleration must be a positive number or 7"):
+        result.time_parametrize(acceleration=[1.0, 2.0])
+
+
+def _off_segment(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    d = b - a
+    t = float(np.clip(np.dot(q - a, d) / max(np.dot(d, d), 1e-300), 0.0, 1.0))
+    return float(np.linalg.norm(q - (a + t * d)))

@@ -45,9 +45,24 @@ class PlanResult:
     checks: int = 0
     joints: tuple[str, ...] = ()
     index: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    velocity_limits: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     def __bool__(self) -> bool:
         return self.solved
+
+    def time_parametrize(self, velocity: Any = None, acceleration: Any = 1.0, dt: float = 0.01) -> Any:
+        """A time-optimal :class:`~kinetree.planning._timing.Trajectory` along the path's segments (each at
+        rest at its ends) within ``velocity`` (default the URDF's velocity limits of the planned joints) and
+        ``acceleration`` (rad/s², m/s²; one number or one per planned joint); needs toppra."""
+        from kinetree.planning._timing import time_parametrize
+
+        if not self.solved:
+            raise ConfigurationError(f"an unsolved plan has no path to time ({self.reason})")
+        if velocity is None:
+            velocity = self.velocity_limits
+            if not len(velocity) or not np.all(np.isfinite(velocity) & (velocity > 0)):
+                raise ConfigurationError("the planned joints have no velocity limits: give velocity=")
+        return time_parametrize(self.path, self.index, velocity, acceleration, dt)
 
 
 def _rng(rng: Any) -> np.random.Generator:
@@ -80,7 +95,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
          planner: str = "rrt_connect", goal_bias: float = 0.05, range: float | None = None,  # noqa: A002
          max_step: float | None = None, time_limit: float = 5.0, max_iterations: int = 100_000,
          simplify: bool = True, shortcut_iterations: int = 100, clearance: float = 0.001, resolution: float = 0.01,
-         vectorized: bool = False, rng: Any = None) -> PlanResult:
+         vectorized: bool = False, rng: Any = None, link: str | None = None, ik_solutions: int = 16) -> PlanResult:
     """A path from ``start`` to ``goal`` (each ``(nq,)``) valid by ``validity``: a
     :class:`kinetree.collision.Checker` (the robot's revolute, continuous and prismatic joints planned, or only
     ``joints``; every segment proven free, :mod:`kinetree.planning._validity`), or a callable ``q -> bool``
@@ -90,7 +105,9 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
     ``goal_bias``: RRT's chance of sampling the goal; ``max_step``: the largest step between returned
     waypoints (max norm); ``clearance`` (m): the finest interval of the proof (an edge closer than about this
     to an obstacle is refused); ``rng``:
-    None (seed 0), an int seed or a Generator — the same arguments give the same path."""
+    None (seed 0), an int seed or a Generator — the same arguments give the same path. A ``goal`` of shape
+    ``(4, 4)`` is a pose ``T_root_link`` for ``link``: up to ``ik_solutions`` collision-free IK solutions
+    are tried, the nearest to the start first, until one connects (:mod:`kinetree.planning._goals`)."""
     t0 = time.perf_counter()
     from kinetree.collision import Checker
 
@@ -114,8 +131,14 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
     else:
         raise ConfigurationError("validity must be a kinetree.collision.Checker or a callable q -> bool (True: "
                                  f"valid) with limits=(lower, upper), got {type(validity).__name__}")
-    goal_q = _configuration(space, goal, "goal")
     check = Validity(space, validity, clearance=clearance, resolution=resolution, vectorized=vectorized)
+    if np.shape(goal) == (4, 4) or link is not None:  # a pose (a configuration is (nq,))
+        return _plan_to_pose(check, space, start_q, goal, link, ik_solutions, t0, time_limit,
+                             dict(planner=planner, goal_bias=goal_bias, range=range, max_step=max_step,
+                                  max_iterations=max_iterations, simplify=simplify,
+                                  shortcut_iterations=shortcut_iterations, rng=generator),
+                             validity, joints, clearance, resolution)
+    goal_q = _configuration(space, goal, "goal")
     fixed = np.ones(len(space.base), dtype=bool)
     fixed[space.index] = False
     if np.any(fixed & (goal_q != start_q)):
@@ -123,7 +146,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         raise ConfigurationError(f"the goal differs from the start in coordinate {k}, which is not planned "
                                  f"(planned: {', '.join(space.names)})")
     x_start, x_goal = space.planned(start_q), space.planned(goal_q)
-    done = dict(joints=space.names, index=space.index)
+    done = dict(joints=space.names, index=space.index, velocity_limits=_velocities(space))
 
     def unsolved(reason: str, iterations: int = 0, searching: float = 0.0) -> PlanResult:
         return PlanResult(False, np.empty((0, len(space.base))), iterations, time.perf_counter() - t0, reason,
@@ -166,6 +189,48 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
     path.setflags(write=False)
     return PlanResult(True, path, iterations, time.perf_counter() - t0, "", searching, simplifying,
                       length(check, states), check.calls, **done)
+
+
+def _velocities(space: Space) -> np.ndarray:
+    """The URDF's velocity limit of each planned joint (inf where none is given)."""
+    if space.robot is None:
+        return np.full(space.n, np.inf)
+    joints = {j.name: j for j in space.robot.joints}
+    out = []
+    for name in space.names:
+        limits = joints[name].limits
+        v = getattr(limits, "velocity", None) if limits is not None else None
+        out.append(float(v) if v is not None and v > 0 else np.inf)
+    return np.array(out)
+
+
+def _plan_to_pose(check: Validity, space: Space, start_q: np.ndarray, T: Any, link: str | None, count: int,
+                  t0: float, time_limit: float, options: dict, validity: Any, joints: Any, clearance: float,
+                  resolution: float) -> PlanResult:
+    """Plan to the nearest collision-free IK solution of ``link`` at ``T`` that connects."""
+    from kinetree.planning._goals import pose_goals
+
+    goals = pose_goals(check, space, start_q, T, link, _positive("ik_solutions", count, integer=True))
+    if not goals:
+        return PlanResult(False, np.empty((0, len(space.base))), 0, time.perf_counter() - t0,
+                          f"no collision-free IK solution of {link!r} at the pose among {count} tried", joints=space.names,
+                          index=space.index)
+    tried, iterations = [], 0
+    for k, goal in enumerate(goals):
+        left = time_limit - (time.perf_counter() - t0)
+        if left <= 0:
+            break
+        result = plan(validity, start_q, goal, joints=joints, time_limit=left, clearance=clearance,
+                      resolution=resolution, **options)
+        iterations += result.iterations
+        if result.solved:
+            return PlanResult(True, result.path, iterations, time.perf_counter() - t0, "", result.planning_time,
+                              result.simplify_time, result.length, check.calls + result.checks, result.joints,
+                              result.index, result.velocity_limits)
+        tried.append(f"solution {k}: {result.reason}")
+    return PlanResult(False, np.empty((0, len(space.base))), iterations, time.perf_counter() - t0,
+                      f"none of {len(goals)} IK solutions connected within time_limit={time_limit} s ("
+                      + "; ".join(tried[:3]) + ")", joints=space.names, index=space.index)
 
 
 def _path(path: Any, nq: int | None = None) -> np.ndarray:
