@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))  # (sys.path: src, then the repository)
 
 import kinetree
-from benchmarks import _collision, _ik, _loaded, _peers
+from benchmarks import _collision, _ik, _loaded, _peers, _planning
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -302,12 +302,20 @@ def main(argv=None) -> int:
     ap.add_argument("--only-ik", action="store_true", help="only the IK table")
     ap.add_argument("--no-collision", action="store_true", help="skip the collision rows")
     ap.add_argument("--only-collision", action="store_true", help="only the collision rows")
+    ap.add_argument("--no-planning", action="store_true", help="skip the motion-planning table")
+    ap.add_argument("--only-planning", action="store_true", help="only the motion-planning table")
     args = ap.parse_args(argv)
-    rows, notes, ik = [], [], []
+    rows, notes, ik, planning = [], [], [], []
     with contextlib.nullcontext() if args.peer_noise else _peers.quiet(notes):
-        _measure(args, rows, notes, ik)
-    colds = [] if args.no_cold or args.only_ik or args.only_loaded or args.only_collision else cold(args.quick)
-    text = report(rows, notes, colds, args.quick, ik)
+        if args.only_planning:
+            _planning.planning_rows(args.quick, planning, notes)
+        else:
+            _measure(args, rows, notes, ik)
+            if not (args.no_planning or args.only_ik or args.only_loaded or args.only_collision):
+                _planning.planning_rows(args.quick, planning, notes)
+    colds = ([] if args.no_cold or args.only_ik or args.only_loaded or args.only_collision or args.only_planning
+             else cold(args.quick))
+    text = report(rows, notes, colds, args.quick, ik, planning)
     out = args.out if args.out is not None or args.quick else ROOT / "benchmarks" / "results.md"
     if out is not None:
         Path(out).write_text(text)
@@ -354,7 +362,7 @@ def ik_cases(quick, ik, notes) -> None:
         _ik.ik_rows("planar 5R (x, y, φ)", path, kinetree.load(path), robot.link_names[-1], n, quick, ik, notes)
 
 
-def report(rows, notes, colds, quick, ik=()) -> str:
+def report(rows, notes, colds, quick, ik=(), planning=()) -> str:
     lines = ["# kinetree benchmarks", "", f"Machine: {machine()}.", "",
              (f"`python benchmarks/run.py{' --quick' if quick else ''}`, {time.strftime('%Y-%m-%d %H:%M')}. "
               "Medians; per-configuration times for batches; ratio = peer / kinetree (> 1: kinetree faster). "
@@ -368,6 +376,12 @@ def report(rows, notes, colds, quick, ik=()) -> str:
                    "and rotation error ≤ 1e-6 (m, rad) by kinetree's FK at the returned q; per-target times one "
                    "call per target unless the row says batched (2 threads)."),
                   ""] + _ik.ik_table(ik)
+    if planning:
+        lines += ["", "## Motion planning", "",
+                  ("The Panda in the MotionBenchMaker cage, the same problems for every planner (benchmarks/_planning.py); "
+                   "times per problem, solved ones, one process, 2 threads for kinetree's checks."), "",
+                  "| planner | problems | solved | median | 95th percentile |", "|---|---|---|---|---|"]
+        lines += [f"| {label} | {n} | {ok} | {fmt(med)} | {fmt(p95)} |" for label, n, ok, med, p95 in planning]
     if colds:
         lines += ["", "| fresh process | wall time (median) |", "|---|---|"]
         lines += [f"| {label} | {fmt(s)} |" for label, s in colds]

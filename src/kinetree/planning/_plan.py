@@ -101,7 +101,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
     ``joints``; every segment proven free, :mod:`kinetree.planning._validity`), or a callable ``q -> bool``
     (True: valid) with ``limits=(lower, upper)`` (edges sampled every ``resolution``; ``vectorized``: it takes
     ``(B, nq)`` and returns ``(B,)``). ``planner``: one of
-    :data:`PLANNERS`; ``range``: the longest extension (default a fifth of the limits' diagonal);
+    :data:`PLANNERS`; ``range``: the longest extension (default a fifth of the widest joint range);
     ``goal_bias``: RRT's chance of sampling the goal; ``max_step``: the largest step between returned
     waypoints (max norm); ``clearance`` (m): the finest interval of the proof (an edge closer than about this
     to an obstacle is refused); ``rng``:
@@ -157,8 +157,8 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         if reason:
             return unsolved(reason)
     r_start, r_goal = check.clearance_radius(x_start), check.clearance_radius(x_goal)
-    if range is None:
-        range = 0.2 * float(np.linalg.norm(space.upper - space.lower)) or 1.0  # noqa: A001
+    if range is None:  # a fifth of the widest joint range
+        range = 0.2 * float(np.max(space.upper - space.lower, initial=0.0)) or 1.0  # noqa: A001
     range = _positive("range", range)  # noqa: A001
     deadline = t0 + time_limit
     t_search = time.perf_counter()

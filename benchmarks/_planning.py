@@ -1,0 +1,173 @@
+"""Motion planning side by side (benchmarks/run.py): kinetree, VAMP and OMPL + Pinocchio on the same problems.
+
+The problems are the MotionBenchMaker cage of ``tests/data/moveit`` (its request) and goals drawn in it: the
+request's start, and goal configurations uniform within the arm's limits that are free by the exact meshes
+and by VAMP's spheres. kinetree plans with ``Checker`` (the meshes, every edge proven free), VAMP with its own
+Panda spheres (``rrtc``; its simplification separately), OMPL's RRTConnect with a Pinocchio + coal validity
+checker at its default motion resolution (what a Python user assembles today). Every kinetree path is then
+checked by Pinocchio + coal along every segment every 0.002 rad.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+import kinetree
+
+MOVEIT = Path(__file__).resolve().parents[1] / "tests" / "data" / "moveit"
+
+
+def _problems(robot, checker, vamp_env, n: int):  # noqa: ANN001, ANN202
+    from kinetree.planning import Request
+
+    start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    out = [(start, goal)]
+    rng = np.random.default_rng(11)
+    idx = np.array([robot.q_slice(j).start for j in joints])
+    while len(out) < n:
+        g = start.copy()
+        g[idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx])
+        if checker.in_collision(g) or (vamp_env is not None and not _vamp_valid(g, vamp_env)):
+            continue
+        out.append((start, g))
+    return out, joints
+
+
+def _vamp_valid(q, env) -> bool:  # noqa: ANN001
+    import vamp
+
+    return bool(vamp.panda.validate(np.asarray(q[:7], dtype=np.float32), env))
+
+
+def _ompl(model, geom, srdf_pairs, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
+    """OMPL RRTConnect over the arm with a Pinocchio + coal validity callback."""
+    import pinocchio as pin
+    from ompl import base as ob
+    from ompl import geometric as og
+
+    from tests.fk.test_pinocchio_corpus import _pin_q
+
+    data, gdata = model.createData(), pin.GeometryData(geom)
+    space = ob.RealVectorStateSpace(len(idx))
+    bounds = ob.RealVectorBounds(len(idx))
+    for k in range(len(idx)):
+        bounds.setLow(k, float(lower[k]))
+        bounds.setHigh(k, float(upper[k]))
+    space.setBounds(bounds)
+    setup = og.SimpleSetup(space)
+
+    def valid(state) -> bool:  # noqa: ANN001
+        q = start.copy()
+        q[idx] = [state[k] for k in range(len(idx))]
+        return not pin.computeCollisions(model, data, geom, gdata, _pin_q(model, robot, q), True)
+
+    setup.setStateValidityChecker(valid)
+    setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
+
+    def solve(goal, limit: float) -> tuple[bool, float]:  # noqa: ANN001
+        s, g = space.allocState(), space.allocState()
+        for k, i in enumerate(idx):
+            s[k], g[k] = float(start[i]), float(goal[i])
+        setup.clear()
+        setup.setStartAndGoalStates(s, g)
+        t = time.perf_counter()
+        solved = setup.solve(limit)
+        return bool(solved) and setup.haveExactSolutionPath(), time.perf_counter() - t
+
+    return solve
+
+
+def planning_rows(quick: bool, rows: list, notes: list) -> None:
+    import pinocchio as pin
+
+    from kinetree.collision import Checker, Scene
+    from kinetree.planning import plan
+
+    from benchmarks._collision import _vamp_environment
+    from benchmarks.run import corpus_path
+    from tests.collision._oracle import Oracle
+
+    urdf = corpus_path("panda_description/urdf/panda.urdf")
+    robots = next(p for p in urdf.parents if p.name == "robots" and p.parent.name == "example-robot-data")
+    share, srdf = robots.parent.parent, robots / "panda_description/srdf/panda.srdf"
+    robot = kinetree.load(urdf)
+    scene = Scene.from_moveit(MOVEIT / "cage_panda_scene.yaml")
+    checker = Checker(robot, srdf=srdf, scene=scene, package_roots=[share])
+    try:
+        import vamp
+        env = _vamp_environment(scene)
+    except ImportError:
+        vamp, env = None, None
+        notes.append("VAMP not installed (pip install ../shared/wheels/vamp_planner-*.whl): no VAMP planning rows")
+    n = 4 if quick else 20
+    problems, joints = _problems(robot, checker, env, n)
+    idx = np.array([robot.q_slice(j).start for j in joints])
+    import coal
+
+    oracle = Oracle(robot, urdf, srdf, [(o.owner, coal.Box(*o.size), o.T_parent_shape) for o in scene.obstacles])
+    kt, kt_raw, bad_paths = [], [], 0
+    for k, (s, g) in enumerate(problems):
+        r = plan(checker, s, g, joints=joints, rng=k, time_limit=30)
+        raw = plan(checker, s, g, joints=joints, rng=k, time_limit=30, simplify=False)
+        kt.append((r.solved, r.time))
+        kt_raw.append((raw.solved, raw.planning_time))
+        if r.solved:
+            dense = _dense(r.path, 0.002)
+            bad_paths += any(oracle.in_collision(q) for q in dense)
+    _row(rows, "kinetree plan (exact meshes, edges proven), with simplification", kt)
+    _row(rows, "kinetree plan, search only", kt_raw)
+    if vamp is not None:
+        vr, planner, plan_settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+        v, v_simp = [], []
+        for s, g in problems:
+            sampler = vamp.panda.halton()
+            t = time.perf_counter()
+            res = planner(s[:7].tolist(), g[:7].tolist(), env, plan_settings, sampler)
+            t_plan = time.perf_counter() - t
+            t = time.perf_counter()
+            if res.solved:
+                vr.simplify(res.path, env, simp_settings, sampler)
+            v.append((bool(res.solved), t_plan))
+            v_simp.append((bool(res.solved), t_plan + time.perf_counter() - t))
+        _row(rows, "VAMP rrtc (its spheres), search only", v)
+        _row(rows, "VAMP rrtc + simplify", v_simp)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            model = pin.buildModelFromUrdf(str(urdf))
+            geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(share)])
+        n_robot = len(geom.geometryObjects)
+        geom.addAllCollisionPairs()
+        pin.removeCollisionPairs(model, geom, str(srdf))
+        for o in scene.obstacles:
+            T = o.T_parent_shape
+            kk = geom.addGeometryObject(pin.GeometryObject(o.owner, 0, pin.SE3(T[:3, :3], T[:3, 3]), coal.Box(*o.size)))
+            for i in range(n_robot):
+                geom.addCollisionPair(pin.CollisionPair(i, kk))
+        solve = _ompl(model, geom, None, robot.lower_limits[idx], robot.upper_limits[idx], robot, idx, problems[0][0])
+        o = [solve(g, 10.0 if quick else 30.0) for _, g in problems[: max(2, n // 4)]]
+        _row(rows, f"OMPL RRTConnect + Pinocchio/coal validity ({len(o)} problems)", o)
+    except ImportError as e:
+        notes.append(f"OMPL not installed ({e}): no OMPL rows")
+    notes.append(f"planning: {len(problems)} Panda problems in the MotionBenchMaker cage (the request's, and goals "
+                 f"drawn free by the meshes and VAMP's spheres); kinetree paths with a collision by Pinocchio + coal "
+                 f"every 0.002 rad: {bad_paths}")
+
+
+def _dense(path: np.ndarray, step: float) -> np.ndarray:
+    out = [path[:1]]
+    for a, b in zip(path[:-1], path[1:]):
+        m = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+        out.append(a + (np.arange(1, m + 1) / m)[:, None] * (b - a))
+    return np.concatenate(out)
+
+
+def _row(rows: list, label: str, results: list) -> None:
+    solved = [t for ok, t in results if ok]
+    med = float(np.median(solved)) if solved else float("nan")
+    p95 = float(np.percentile(solved, 95)) if solved else float("nan")
+    rows.append((label, len(results), sum(ok for ok, _ in results), med, p95))
