@@ -7,7 +7,10 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["native_model", "run_hits", "run_native"]
+__all__ = ["SMALL_BATCH_CHUNKS", "native_model", "run_hits", "run_native"]
+
+#: batches of fewer chunks (of kinetree._collide.CHUNK configurations) run on the calling thread alone
+SMALL_BATCH_CHUNKS = 8
 
 
 def native_model(checker: Any) -> Any:
@@ -46,7 +49,8 @@ def run_native(model: Any, Ts: np.ndarray, threads: int | None = None) -> np.nda
 
     out = np.zeros(len(Ts), dtype=np.uint8)
     n_chunks = (len(Ts) + _collide.CHUNK - 1) // _collide.CHUNK
-    threads = idle_cores(threads or available_cores()) if n_chunks > 1 else 1
+    # a small batch (a planner's edge) on this thread: handing it to others costs more than it saves
+    threads = idle_cores(threads or available_cores()) if n_chunks >= SMALL_BATCH_CHUNKS else 1
     err = (model.check_range(Ts, out, 0, n_chunks) if threads <= 1
            else run_claimed(lambda state: model.check_claim(Ts, out, state), n_chunks, threads))
     if err:  # the checker passed poses its model does not fit: a bug, never silent
