@@ -30,13 +30,25 @@ def _reach(checker: Any) -> dict[str, float]:
     return out
 
 
+def _offset(j: Any, c: Any, robot: Any, space: Any) -> float:
+    """How far joint ``j``'s child frame can be from its parent's origin (a prismatic joint's largest travel
+    added; a planar or floating joint's translation at the start)."""
+    extra = 0.0
+    if j.type.value == "prismatic" and c.nq:
+        q = c.multiplier * np.array([robot.lower_limits[c.start], robot.upper_limits[c.start]]) + c.offset
+        extra = float(np.max(np.abs(q))) if np.all(np.isfinite(q)) else np.inf
+    elif j.type.value in ("planar", "floating") and c.nq:
+        n_trans = 2 if j.type.value == "planar" else 3
+        extra = float(np.linalg.norm(space.base[c.start:c.start + n_trans]))
+    return float(np.linalg.norm(j.T_parent_joint[:3, 3])) + extra
+
+
 def motion_bounds(space: Any, checker: Any) -> np.ndarray:
     """``(n_links_with_shapes, n)``: the per-unit motion bound of every link that has collision shapes, for
     each planned coordinate of ``space`` (module docstring)."""
     robot = space.robot
     coord = {c.name: c for c in robot.coordinates}
     column = {int(start): k for k, start in enumerate(space.index)}
-    lower, upper = robot.lower_limits, robot.upper_limits
     rows = []
     for link, reach in _reach(checker).items():
         chain = []  # the joints from the root to link, root first
@@ -45,17 +57,7 @@ def motion_bounds(space: Any, checker: Any) -> np.ndarray:
             chain.append(joint)
             joint = robot.parent_joint(joint.parent)
         chain.reverse()
-        offsets = []  # how far each joint's child frame can be from its parent's origin
-        for j in chain:
-            c = coord[j.name]
-            extra = 0.0
-            if j.type.value == "prismatic" and c.nq:
-                q = c.multiplier * np.array([lower[c.start], upper[c.start]]) + c.offset
-                extra = float(np.max(np.abs(q))) if np.all(np.isfinite(q)) else np.inf
-            elif j.type.value in ("planar", "floating") and c.nq:
-                n_trans = 2 if j.type.value == "planar" else 3
-                extra = float(np.linalg.norm(space.base[c.start:c.start + n_trans]))
-            offsets.append(float(np.linalg.norm(j.T_parent_joint[:3, 3])) + extra)
+        offsets = [_offset(j, coord[j.name], robot, space) for j in chain]
         row = np.zeros(space.n)
         for i, j in enumerate(chain):
             c = coord[j.name]
@@ -78,3 +80,4 @@ def displacement(bounds: np.ndarray, delta: np.ndarray) -> np.ndarray:
     if not len(bounds):
         return np.zeros(np.shape(delta)[:-1])
     return (np.abs(np.asarray(delta)) @ bounds.T).max(axis=-1)
+
