@@ -156,3 +156,22 @@ def _off_segment(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     d = b - a
     t = float(np.clip(np.dot(q - a, d) / max(np.dot(d, d), 1e-300), 0.0, 1.0))
     return float(np.linalg.norm(q - (a + t * d)))
+
+
+def test_many_problems_on_dask_give_what_each_gives_alone(cage):
+    distributed = pytest.importorskip("distributed")
+    from kinetree.planning import plan_many
+    from kinetree.planning._many import _one
+
+    robot, checker, _ = cage
+    start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    near = [start.copy(), start.copy()]
+    near[0][0] += 0.4
+    near[1][2] -= 0.3
+    problems = [(start, g) for g in near]
+    options = dict(joints=joints, time_limit=20)
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
+        remote = plan_many(checker, problems, client=client, rng=3, **options)
+    alone = [_one(checker, s, g, 3, i, options) for i, (s, g) in enumerate(problems)]
+    assert all(r.solved for r in remote)
+    assert all(np.array_equal(a.path, b.path) for a, b in zip(remote, alone))

@@ -131,3 +131,20 @@ def test_resample_keeps_waypoints_and_bounds_the_step():
     for w in path:
         assert np.any(np.all(out == w, axis=1))
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+
+
+def test_many_problems_at_once_give_what_each_gives_alone():
+    from kinetree.planning import plan_many
+    from kinetree.planning._many import _one
+
+    problems = [_problem(seed)[1:] for seed in range(3)]
+    checker = _problem(0)[0]
+    valid = lambda Q: ~checker.in_collision(Q)  # noqa: E731 - one checker for the three (the first problem's)
+    problems = [(s, g) for s, g in problems if not checker.in_collision(s) and not checker.in_collision(g)]
+    options = dict(limits=LIMITS, vectorized=True, time_limit=20)
+    together = plan_many(valid, problems, threads=2, rng=5, **options)
+    alone = [_one(valid, s, g, 5, i, options) for i, (s, g) in enumerate(problems)]
+    assert [r.solved for r in together] == [r.solved for r in alone]
+    assert all(np.array_equal(a.path, b.path) for a, b in zip(together, alone))
+    with pytest.raises(ConfigurationError, match="rng must be a non-negative int key"):
+        plan_many(valid, problems, rng=np.random.default_rng(0), **options)

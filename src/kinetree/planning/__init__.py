@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 from kinetree._lazy import lazy_exports
 
-__all__ = ["PLANNERS", "PlanResult", "Request", "RequestError", "plan", "resample", "shortcut"]
+__all__ = ["PLANNERS", "PlanResult", "Request", "RequestError", "plan", "plan_many", "resample", "shortcut"]
 
 _LAZY = {
     "PLANNERS": "kinetree.planning._plan",
@@ -16,12 +16,14 @@ _LAZY = {
     "plan": "kinetree.planning._plan",
     "resample": "kinetree.planning._plan",
     "shortcut": "kinetree.planning._plan",
+    "plan_many": "kinetree.planning._many",
     "Request": "kinetree.planning._request",
     "RequestError": "kinetree.planning._request",
 }
 
 if TYPE_CHECKING:
     from kinetree.planning._plan import PLANNERS, PlanResult, plan, resample, shortcut
+    from kinetree.planning._many import plan_many
     from kinetree.planning._request import Request, RequestError
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)
