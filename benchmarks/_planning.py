@@ -118,8 +118,36 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
         if r.solved:
             dense = _dense(r.path, 0.002)
             bad_paths += any(oracle.in_collision(q) for q in dense)
+    sequential = sum(t for _, t in kt)
     _row(rows, "kinetree plan (exact meshes, edges proven), with simplification", kt)
     _row(rows, "kinetree plan, search only", kt_raw)
+    from benchmarks._loaded import busy_processes
+    from kinetree.engine._threads import available_cores
+    from kinetree.planning import plan_many
+
+    t = time.perf_counter()
+    many = plan_many(checker, problems, joints=joints, time_limit=30)
+    wall = time.perf_counter() - t
+    rows.append((f"kinetree plan_many, {len(problems)} problems on {available_cores()} threads: wall time per "
+                 f"problem (one after another: {sequential / len(problems) * 1e3:.0f} ms)",
+                 len(many), sum(r.solved for r in many), wall / len(many), float("nan")))
+    if vamp is not None:  # VAMP's first call sets itself up: not timed
+        vr, planner, plan_settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+        planner(problems[0][0][:7].tolist(), problems[0][1][:7].tolist(), env, plan_settings, vamp.panda.halton())
+    with busy_processes(available_cores()):
+        loaded = [plan(checker, s, g, joints=joints, rng=k, time_limit=30) for k, (s, g) in enumerate(problems)]
+        loaded_vamp = None
+        if vamp is not None:
+            vr, planner, plan_settings, _ = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+            loaded_vamp = []
+            for s, g in problems:
+                t = time.perf_counter()
+                res = planner(s[:7].tolist(), g[:7].tolist(), env, plan_settings, vamp.panda.halton())
+                loaded_vamp.append((bool(res.solved), time.perf_counter() - t))
+    _row(rows, f"kinetree plan with simplification, {available_cores()} busy processes",
+         [(r.solved, r.time) for r in loaded])
+    if loaded_vamp is not None:
+        _row(rows, f"VAMP rrtc, {available_cores()} busy processes", loaded_vamp)
     if vamp is not None:
         vr, planner, plan_settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
         v, v_simp = [], []

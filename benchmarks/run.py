@@ -381,7 +381,8 @@ def report(rows, notes, colds, quick, ik=(), planning=()) -> str:
                   ("The Panda in the MotionBenchMaker cage, the same problems for every planner (benchmarks/_planning.py); "
                    "times per problem, solved ones, one process, 2 threads for kinetree's checks."), "",
                   "| planner | problems | solved | median | 95th percentile |", "|---|---|---|---|---|"]
-        lines += [f"| {label} | {n} | {ok} | {fmt(med)} | {fmt(p95)} |" for label, n, ok, med, p95 in planning]
+        lines += [f"| {label} | {n} | {ok} | {fmt(med) if med == med else '—'} | {fmt(p95) if p95 == p95 else '—'} |"
+                  for label, n, ok, med, p95 in planning]
     if colds:
         lines += ["", "| fresh process | wall time (median) |", "|---|---|"]
         lines += [f"| {label} | {fmt(s)} |" for label, s in colds]
