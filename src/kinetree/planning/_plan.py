@@ -175,8 +175,9 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         return unsolved(why + f" ({iterations} iterations)", iterations, searching)
     t_simplify = time.perf_counter()
     if simplify:
-        states = shortcut_states(check, states, generator, shortcut_iterations, (r_start, r_goal))
-        states = smooth_states(check, states, 3, (r_start, r_goal))
+        # within what is left of time_limit: a shorter path is kept, never one past the deadline
+        states = shortcut_states(check, states, generator, shortcut_iterations, (r_start, r_goal), deadline)
+        states = smooth_states(check, states, 3, (r_start, r_goal), deadline)
     resampled = resample_states(check, states, max_step)
     if not check.proven and len(resampled) > len(states) and not check.free(resampled).all():
         # a callable's edges are only sampled: a new waypoint between two samples may not be valid

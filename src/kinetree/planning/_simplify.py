@@ -9,6 +9,8 @@ edges are valid (and the path is no longer); :func:`resample` cuts every edge in
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from kinetree.planning._validity import Validity
@@ -28,11 +30,12 @@ def _radii(path: np.ndarray, i: int, j: int, ends: tuple[float, float]) -> tuple
 
 
 def shortcut_states(validity: Validity, path: np.ndarray, rng: np.random.Generator, max_iterations: int,
-                    ends: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
-    """Random shortcuts (module docstring); ``ends``: the radii known free about the start and the goal."""
+                    ends: tuple[float, float] = (0.0, 0.0), deadline: float = np.inf) -> np.ndarray:
+    """Random shortcuts (module docstring); ``ends``: the radii known free about the start and the goal; none
+    begun after ``deadline`` (``time.perf_counter``)."""
     path = np.array(path, dtype=float)
     for _ in range(max_iterations):
-        if len(path) < 3:
+        if len(path) < 3 or time.perf_counter() > deadline:
             break
         i, j = sorted(rng.choice(len(path), size=2, replace=False))
         if j - i < 2:
@@ -43,13 +46,16 @@ def shortcut_states(validity: Validity, path: np.ndarray, rng: np.random.Generat
 
 
 def smooth_states(validity: Validity, path: np.ndarray, passes: int = 3,
-                  ends: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
-    """The smoothing pass (module docstring), ``passes`` times over the interior waypoints."""
+                  ends: tuple[float, float] = (0.0, 0.0), deadline: float = np.inf) -> np.ndarray:
+    """The smoothing pass (module docstring), ``passes`` times over the interior waypoints, no waypoint
+    moved after ``deadline``."""
     path = np.array(path, dtype=float)
     space = validity.space
     for _ in range(passes):
         moved = False
         for k in range(1, len(path) - 1):
+            if time.perf_counter() > deadline:
+                return path
             a, b, c = path[k - 1], path[k], path[k + 1]
             middle = a + space.delta(a, c) / 2
             new = b + space.delta(b, middle) / 2
