@@ -20,7 +20,9 @@ CASES = {"Panda": ("panda_description/urdf/panda.urdf", "panda_description/srdf/
          "Talos": ("talos_data/robots/talos_reduced.urdf", "talos_data/srdf/talos.srdf")}
 
 
-def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+def pinocchio_geometry(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+    """Pinocchio's model and collision model: the URDF's COLLISION geometry, all pairs less the SRDF's, and
+    every obstacle of ``scene`` (boxes, spheres, cylinders) against every robot geometry."""
     import coal
     import pinocchio as pin
 
@@ -38,6 +40,13 @@ def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN
         k = geom.addGeometryObject(pin.GeometryObject(o.owner, 0, pin.SE3(T[:3, :3], T[:3, 3]), shape))
         for i in range(n):
             geom.addCollisionPair(pin.CollisionPair(i, k))
+    return model, geom
+
+
+def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+    import pinocchio as pin
+
+    model, geom = pinocchio_geometry(urdf, srdf, share, scene)
     data, gdata, gdata_contact = model.createData(), pin.GeometryData(geom), pin.GeometryData(geom)
     for request in gdata_contact.collisionRequests:
         request.enable_contact = True

@@ -11,7 +11,6 @@ checked by Pinocchio + coal along every segment every 0.002 rad.
 from __future__ import annotations
 
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -82,8 +81,6 @@ def _ompl(model, geom, srdf_pairs, lower, upper, robot, idx, start):  # noqa: AN
 
 
 def planning_rows(quick: bool, rows: list, notes: list) -> None:
-    import pinocchio as pin
-
     from kinetree.collision import Checker, Scene
     from kinetree.planning import plan
 
@@ -164,18 +161,9 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
         _row(rows, "VAMP rrtc (its spheres), search only", v)
         _row(rows, "VAMP rrtc + simplify", v_simp)
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            model = pin.buildModelFromUrdf(str(urdf))
-            geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(share)])
-        n_robot = len(geom.geometryObjects)
-        geom.addAllCollisionPairs()
-        pin.removeCollisionPairs(model, geom, str(srdf))
-        for o in scene.obstacles:
-            T = o.T_parent_shape
-            kk = geom.addGeometryObject(pin.GeometryObject(o.owner, 0, pin.SE3(T[:3, :3], T[:3, 3]), coal.Box(*o.size)))
-            for i in range(n_robot):
-                geom.addCollisionPair(pin.CollisionPair(i, kk))
+        from benchmarks._collision import pinocchio_geometry
+
+        model, geom = pinocchio_geometry(urdf, srdf, share, scene)
         solve = _ompl(model, geom, None, robot.lower_limits[idx], robot.upper_limits[idx], robot, idx, problems[0][0])
         o = [solve(g, 10.0 if quick else 30.0) for _, g in problems[: max(2, n // 4)]]
         _row(rows, f"OMPL RRTConnect + Pinocchio/coal validity ({len(o)} problems)", o)

@@ -55,12 +55,17 @@ def _radius(tree: Tree, i: int) -> float:
     return tree.r if i == 0 else 0.0
 
 
-def extend(tree: Tree, x: np.ndarray, validity: Validity, range_: float) -> tuple[int, int]:
-    """Move ``tree`` towards ``x`` by one step: ``(TRAPPED | ADVANCED | REACHED, the new state's index)``."""
+def _towards(tree: Tree, x: np.ndarray, validity: Validity) -> tuple[int, np.ndarray, np.ndarray, float]:
+    """The state of ``tree`` nearest ``x``: ``(its index, it, the step to x, the step's length)``."""
     near = tree.nearest(validity, x)
     a = tree.states[near]
     d = validity.space.delta(a, x)
-    length = float(np.linalg.norm(d))
+    return near, a, d, float(np.linalg.norm(d))
+
+
+def extend(tree: Tree, x: np.ndarray, validity: Validity, range_: float) -> tuple[int, int]:
+    """Move ``tree`` towards ``x`` by one step: ``(TRAPPED | ADVANCED | REACHED, the new state's index)``."""
+    near, a, d, length = _towards(tree, x, validity)
     if length == 0.0:
         return REACHED, near
     if length <= range_:
@@ -76,10 +81,7 @@ def connect(tree: Tree, x: np.ndarray, validity: Validity, range_: float, r_x: f
     """Extend ``tree`` towards ``x`` (a state of the other tree, free within ``r_x``) until it reaches it or
     is trapped."""
     while True:
-        near = tree.nearest(validity, x)
-        a = tree.states[near]
-        d = validity.space.delta(a, x)
-        length = float(np.linalg.norm(d))
+        near, a, d, length = _towards(tree, x, validity)
         if length == 0.0:
             return REACHED, near
         if length <= range_:
