@@ -30,7 +30,7 @@ class Validity:
     """Edges of ``space`` valid by ``validity`` (module docstring); ``calls`` counts the configurations
     asked."""
 
-    def __init__(self, space: Space, validity: Any, *, clearance: float = 0.001, levels: int = 5,
+    def __init__(self, space: Space, validity: Any, *, clearance: float = 0.001, levels: int = 6,
                  resolution: float = 0.01, vectorized: bool = False) -> None:
         from kinetree.collision import Checker
 
