@@ -13,7 +13,7 @@ from kinetree.cli._source import robot_from_options, source_options
 __all__ = ["plan_command"]
 
 
-@click.command("plan")
+@click.command("plan", short_help="Plan a collision-free path, every segment proven free.")
 @source_options
 @click.option("--request", "request_file", type=click.Path(dir_okay=False),
               help="A MoveIt motion-plan request YAML: its start state and joint goal (MotionBenchMaker).")
