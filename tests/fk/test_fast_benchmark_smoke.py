@@ -27,7 +27,7 @@ def test_benchmark_quick_report(tmp_path, monkeypatch, capfd):
     before = results.read_bytes()
     monkeypatch.setattr(_peers, "others", _noisy_peers)  # the real peers are slow to import; run.py runs them
     monkeypatch.setattr(run, "interleave", lambda fns, repeats, inner: run.__dict__["_interleave_once"](fns))
-    assert run.main(["--quick", "--robots", "UR5", "--no-cold", "--no-ik"]) == 0
+    assert run.main(["--quick", "--robots", "UR5", "--no-cold", "--no-ik", "--no-planning"]) == 0
     out, err = capfd.readouterr()
     assert results.read_bytes() == before
     assert "| UR5 | single config, all links |" in out and "×" in out
@@ -45,7 +45,7 @@ def test_benchmark_out_writes_the_report(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(run, "bench_robot", one_row)
     out = tmp_path / "quick.md"
-    assert run.main(["--quick", "--robots", "UR5", "--no-cold", "--no-ik", "--out", str(out)]) == 0
+    assert run.main(["--quick", "--robots", "UR5", "--no-cold", "--no-ik", "--no-planning", "--out", str(out)]) == 0
     text = out.read_text()
     assert "| UR5 | a measure | 1 µs | a peer | 2 µs | 2.00× |" in text
     assert capsys.readouterr().out == text + "\n"
