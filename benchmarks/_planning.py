@@ -36,6 +36,83 @@ def _problems(robot, checker, vamp_env, n: int):  # noqa: ANN001, ANN202
     return out, joints
 
 
+def _at(x: float, y: float, z: float, yaw: float = 0.0) -> np.ndarray:
+    T = np.eye(4)
+    c, s = np.cos(yaw), np.sin(yaw)
+    T[:2, :2] = [[c, -s], [s, c]]
+    T[:3, 3] = (x, y, z)
+    return T
+
+
+def _scenes():  # noqa: ANN202
+    """MotionBenchMaker-style scenes beside the cage: a table with things on it, and a shelf of three boards."""
+    from kinetree.collision import Scene
+
+    table = (Scene().with_box("table", (0.8, 1.2, 0.04), _at(0.65, 0.0, 0.28))
+             .with_box("crate", (0.2, 0.25, 0.18), _at(0.55, -0.3, 0.39, 0.3))
+             .with_box("book", (0.15, 0.22, 0.05), _at(0.75, 0.25, 0.325, -0.4))
+             .with_cylinder("can", 0.04, 0.14, _at(0.5, 0.15, 0.37))
+             .with_cylinder("bottle", 0.035, 0.26, _at(0.8, -0.05, 0.43)))
+    shelf = Scene()
+    for k, z in enumerate((0.25, 0.6, 0.95)):
+        shelf = shelf.with_box(f"board{k}", (0.35, 0.9, 0.025), _at(0.75, 0.0, z))
+    shelf = (shelf.with_box("left", (0.35, 0.025, 1.0), _at(0.75, -0.45, 0.6))
+             .with_box("right", (0.35, 0.025, 1.0), _at(0.75, 0.45, 0.6))
+             .with_box("back", (0.025, 0.9, 1.0), _at(0.93, 0.0, 0.6)))
+    return {"table": table, "shelf": shelf}
+
+
+def scene_rows(robot, srdf, share, quick: bool, rows: list, notes: list) -> None:  # noqa: ANN001
+    """kinetree against VAMP on random free start–goal pairs in the table and shelf scenes."""
+    import coal
+
+    from kinetree.collision import Checker
+    from kinetree.planning import plan
+
+    from benchmarks._collision import _vamp_environment
+    from tests.collision._oracle import Oracle
+
+    try:
+        import vamp
+    except ImportError:
+        vamp = None
+    arm = [f"panda_joint{i}" for i in range(1, 8)]
+    idx = np.array([robot.q_slice(j).start for j in arm])
+    for name, scene in _scenes().items():
+        checker = Checker(robot, srdf=srdf, scene=scene, package_roots=[share])
+        env = _vamp_environment(scene) if vamp is not None else None
+        rng = np.random.default_rng(5)
+        problems = []
+        while len(problems) < (2 if quick else 10):
+            pair = []
+            while len(pair) < 2:
+                q = robot.neutral_configuration()
+                q[idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx])
+                if not checker.in_collision(q) and (env is None or _vamp_valid(q, env)):
+                    pair.append(q)
+            problems.append(tuple(pair))
+        shapes = {"box": lambda o: coal.Box(*o.size), "cylinder": lambda o: coal.Cylinder(*o.size)}
+        oracle = Oracle(robot, srdf.parents[1] / "urdf/panda.urdf", srdf,
+                        [(o.owner, shapes[o.kind](o), o.T_parent_shape) for o in scene.obstacles])
+        kt, bad = [], 0
+        for k, (a, b) in enumerate(problems):
+            r = plan(checker, a, b, joints=arm, rng=k, time_limit=30)
+            kt.append((r.solved, r.time))
+            if r.solved:
+                bad += any(oracle.in_collision(q) for q in _dense(r.path, 0.002))
+        _row(rows, f"{name}: kinetree plan, with simplification", kt)
+        notes.append(f"planning, {name} scene: {len(problems)} random free start–goal pairs; kinetree paths with a "
+                     f"collision by Pinocchio + coal every 0.002 rad: {bad}")
+        if vamp is not None:
+            _, planner, settings, _ = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+            v = []
+            for a, b in problems:
+                t = time.perf_counter()
+                res = planner(a[:7].tolist(), b[:7].tolist(), env, settings, vamp.panda.halton())
+                v.append((bool(res.solved), time.perf_counter() - t))
+            _row(rows, f"{name}: VAMP rrtc (its spheres), search only", v)
+
+
 def _vamp_valid(q, env) -> bool:  # noqa: ANN001
     import vamp
 
@@ -169,6 +246,7 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
         _row(rows, f"OMPL RRTConnect + Pinocchio/coal validity ({len(o)} problems)", o)
     except ImportError as e:
         notes.append(f"OMPL not installed ({e}): no OMPL rows")
+    scene_rows(robot, srdf, share, quick, rows, notes)
     notes.append(f"planning: {len(problems)} Panda problems in the MotionBenchMaker cage (the request's, and goals "
                  f"drawn free by the meshes and VAMP's spheres); kinetree paths with a collision by Pinocchio + coal "
                  f"every 0.002 rad: {bad_paths}")
