@@ -15,6 +15,8 @@ included; ``vectorized=True`` asks it for a batch ``(B, nq) -> (B,)`` at once.
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from typing import Any, Callable
 
 import numpy as np
@@ -142,8 +144,32 @@ class Validity:
         return False
 
 
+_PADDED: OrderedDict[int, tuple[Any, dict[float, Any]]] = OrderedDict()  # id(checker) -> (it, {padding: copy})
+_PADDED_CHECKERS = 8  # checkers whose padded copies are kept (each copy builds its native model once)
+_LOCK = threading.Lock()
+
+
 def _with_padding(checker: Any, padding: float) -> Any:
-    """The same checker, its padding ``padding`` (sharing the shapes, pairs and covers; a new native model)."""
+    """The same checker, its padding ``padding`` (sharing the shapes, pairs and covers; its own native model),
+    kept for the next plan with this checker (the copies are values of the checker and the padding alone)."""
+    with _LOCK:
+        entry = _PADDED.get(id(checker))
+        if entry is not None and entry[0] is checker and padding in entry[1]:
+            _PADDED.move_to_end(id(checker))
+            return entry[1][padding]
+    padded = _padded_copy(checker, padding)
+    with _LOCK:
+        entry = _PADDED.get(id(checker))
+        if entry is None or entry[0] is not checker:
+            entry = _PADDED[id(checker)] = (checker, {})
+        entry[1][padding] = padded
+        _PADDED.move_to_end(id(checker))
+        while len(_PADDED) > _PADDED_CHECKERS:
+            _PADDED.popitem(last=False)
+    return padded
+
+
+def _padded_copy(checker: Any, padding: float) -> Any:
     from kinetree.collision._checker import _rebuild
 
     padded = _rebuild(checker.robot, checker.shapes, checker.obstacles, np.array(checker.pairs), padding,
