@@ -24,16 +24,58 @@ def _problems(robot, checker, vamp_env, n: int):  # noqa: ANN001, ANN202
     from kinetree.planning import Request
 
     start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
-    out = [(start, goal)]
     rng = np.random.default_rng(11)
     idx = np.array([robot.q_slice(j).start for j in joints])
-    while len(out) < n:
-        g = start.copy()
-        g[idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx])
-        if checker.in_collision(g) or (vamp_env is not None and not _vamp_valid(g, vamp_env)):
-            continue
-        out.append((start, g))
-    return out, joints
+    return [(start, goal)] + [(start, _free(robot, idx, checker, vamp_env, rng, start)) for _ in range(n - 1)], joints
+
+
+def _free(robot, idx, checker, vamp_env, rng, base):  # noqa: ANN001, ANN202
+    """``base`` with the coordinates ``idx`` drawn uniform in their limits until free by the meshes and VAMP."""
+    while True:
+        q = np.array(base, dtype=float)
+        q[idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx])
+        if not checker.in_collision(q) and (vamp_env is None or _vamp_valid(q, vamp_env)):
+            return q
+
+
+def _oracle(robot, urdf, srdf, scene):  # noqa: ANN001, ANN202
+    """Pinocchio + coal for the robot among the scene's boxes and cylinders."""
+    import coal
+
+    from tests.collision._oracle import Oracle
+
+    shapes = {"box": lambda o: coal.Box(*o.size), "cylinder": lambda o: coal.Cylinder(*o.size)}
+    return Oracle(robot, urdf, srdf, [(o.owner, shapes[o.kind](o), o.T_parent_shape) for o in scene.obstacles])
+
+
+def _kinetree(checker, problems, joints, oracle, **options):  # noqa: ANN001, ANN202
+    """``([(solved, seconds), …], [PlanResult, …], paths with a collision by the oracle every 0.002 rad)``
+    (``oracle`` None: not checked, 0)."""
+    from kinetree.planning import plan
+
+    results = [plan(checker, s, g, joints=joints, rng=k, time_limit=30, **options) for k, (s, g) in enumerate(problems)]
+    bad = sum(any(oracle.in_collision(q) for q in _dense(r.path, 0.002)) for r in results
+              if r.solved and oracle is not None)
+    return [(r.solved, r.time) for r in results], results, bad
+
+
+def _vamp(vamp, env, problems, simplify: bool = False):  # noqa: ANN001, ANN202
+    """VAMP's rrtc on ``problems``: ``[(solved, seconds searching), …]`` and, with ``simplify``, the same with
+    its simplification added."""
+    vr, planner, settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+    search, simplified = [], []
+    for s, g in problems:
+        sampler = vamp.panda.halton()
+        t = time.perf_counter()
+        res = planner(s[:7].tolist(), g[:7].tolist(), env, settings, sampler)
+        t_plan = time.perf_counter() - t
+        search.append((bool(res.solved), t_plan))
+        if simplify:
+            t = time.perf_counter()
+            if res.solved:
+                vr.simplify(res.path, env, simp_settings, sampler)
+            simplified.append((bool(res.solved), t_plan + time.perf_counter() - t))
+    return search, simplified
 
 
 def _at(x: float, y: float, z: float, yaw: float = 0.0) -> np.ndarray:
@@ -62,15 +104,11 @@ def _scenes():  # noqa: ANN202
     return {"table": table, "shelf": shelf}
 
 
-def scene_rows(robot, srdf, share, quick: bool, rows: list, notes: list) -> None:  # noqa: ANN001
+def scene_rows(robot, urdf, srdf, share, quick: bool, rows: list, notes: list) -> None:  # noqa: ANN001
     """kinetree against VAMP on random free start–goal pairs in the table and shelf scenes."""
-    import coal
-
     from kinetree.collision import Checker
-    from kinetree.planning import plan
 
     from benchmarks._collision import _vamp_environment
-    from tests.collision._oracle import Oracle
 
     try:
         import vamp
@@ -82,35 +120,16 @@ def scene_rows(robot, srdf, share, quick: bool, rows: list, notes: list) -> None
         checker = Checker(robot, srdf=srdf, scene=scene, package_roots=[share])
         env = _vamp_environment(scene) if vamp is not None else None
         rng = np.random.default_rng(5)
-        problems = []
-        while len(problems) < (2 if quick else 10):
-            pair = []
-            while len(pair) < 2:
-                q = robot.neutral_configuration()
-                q[idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx])
-                if not checker.in_collision(q) and (env is None or _vamp_valid(q, env)):
-                    pair.append(q)
-            problems.append(tuple(pair))
-        shapes = {"box": lambda o: coal.Box(*o.size), "cylinder": lambda o: coal.Cylinder(*o.size)}
-        oracle = Oracle(robot, srdf.parents[1] / "urdf/panda.urdf", srdf,
-                        [(o.owner, shapes[o.kind](o), o.T_parent_shape) for o in scene.obstacles])
-        kt, bad = [], 0
-        for k, (a, b) in enumerate(problems):
-            r = plan(checker, a, b, joints=arm, rng=k, time_limit=30)
-            kt.append((r.solved, r.time))
-            if r.solved:
-                bad += any(oracle.in_collision(q) for q in _dense(r.path, 0.002))
+        base = robot.neutral_configuration()
+        problems = [tuple(_free(robot, idx, checker, env, rng, base) for _ in range(2))
+                    for _ in range(2 if quick else 10)]
+        kt, _, bad = _kinetree(checker, problems, arm, _oracle(robot, urdf, srdf, scene))
         _row(rows, f"{name}: kinetree plan, with simplification", kt)
         notes.append(f"planning, {name} scene: {len(problems)} random free start–goal pairs; kinetree paths with a "
                      f"collision by Pinocchio + coal every 0.002 rad: {bad}")
         if vamp is not None:
-            _, planner, settings, _ = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
-            v = []
-            for a, b in problems:
-                t = time.perf_counter()
-                res = planner(a[:7].tolist(), b[:7].tolist(), env, settings, vamp.panda.halton())
-                v.append((bool(res.solved), time.perf_counter() - t))
-            _row(rows, f"{name}: VAMP rrtc (its spheres), search only", v)
+            _vamp(vamp, env, problems[:1])  # its first call in a scene sets itself up: not timed
+            _row(rows, f"{name}: VAMP rrtc (its spheres), search only", _vamp(vamp, env, problems)[0])
 
 
 def _vamp_valid(q, env) -> bool:  # noqa: ANN001
@@ -119,7 +138,7 @@ def _vamp_valid(q, env) -> bool:  # noqa: ANN001
     return bool(vamp.panda.validate(np.asarray(q[:7], dtype=np.float32), env))
 
 
-def _ompl(model, geom, srdf_pairs, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
+def _ompl(model, geom, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
     """OMPL RRTConnect over the arm with a Pinocchio + coal validity callback."""
     import pinocchio as pin
     from ompl import base as ob
@@ -163,7 +182,6 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
 
     from benchmarks._collision import _vamp_environment
     from benchmarks.run import corpus_path
-    from tests.collision._oracle import Oracle
 
     urdf = corpus_path("panda_description/urdf/panda.urdf")
     robots = next(p for p in urdf.parents if p.name == "robots" and p.parent.name == "example-robot-data")
@@ -180,21 +198,11 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
     n = 4 if quick else 20
     problems, joints = _problems(robot, checker, env, n)
     idx = np.array([robot.q_slice(j).start for j in joints])
-    import coal
-
-    oracle = Oracle(robot, urdf, srdf, [(o.owner, coal.Box(*o.size), o.T_parent_shape) for o in scene.obstacles])
-    kt, kt_raw, bad_paths = [], [], 0
-    for k, (s, g) in enumerate(problems):
-        r = plan(checker, s, g, joints=joints, rng=k, time_limit=30)
-        raw = plan(checker, s, g, joints=joints, rng=k, time_limit=30, simplify=False)
-        kt.append((r.solved, r.time))
-        kt_raw.append((raw.solved, raw.planning_time))
-        if r.solved:
-            dense = _dense(r.path, 0.002)
-            bad_paths += any(oracle.in_collision(q) for q in dense)
+    kt, _, bad_paths = _kinetree(checker, problems, joints, _oracle(robot, urdf, srdf, scene))
+    _, raw, _ = _kinetree(checker, problems, joints, None, simplify=False)
     sequential = sum(t for _, t in kt)
     _row(rows, "kinetree plan (exact meshes, edges proven), with simplification", kt)
-    _row(rows, "kinetree plan, search only", kt_raw)
+    _row(rows, "kinetree plan, search only", [(r.solved, r.planning_time) for r in raw])
     from benchmarks._loaded import busy_processes
     from kinetree.engine._threads import available_cores
     from kinetree.planning import plan_many
@@ -206,47 +214,28 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
                  f"problem (one after another: {sequential / len(problems) * 1e3:.0f} ms)",
                  len(many), sum(r.solved for r in many), wall / len(many), float("nan")))
     if vamp is not None:  # VAMP's first call sets itself up: not timed
-        vr, planner, plan_settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
-        planner(problems[0][0][:7].tolist(), problems[0][1][:7].tolist(), env, plan_settings, vamp.panda.halton())
+        _vamp(vamp, env, problems[:1])
     with busy_processes(available_cores()):
         loaded = [plan(checker, s, g, joints=joints, rng=k, time_limit=30) for k, (s, g) in enumerate(problems)]
-        loaded_vamp = None
-        if vamp is not None:
-            vr, planner, plan_settings, _ = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
-            loaded_vamp = []
-            for s, g in problems:
-                t = time.perf_counter()
-                res = planner(s[:7].tolist(), g[:7].tolist(), env, plan_settings, vamp.panda.halton())
-                loaded_vamp.append((bool(res.solved), time.perf_counter() - t))
+        loaded_vamp = _vamp(vamp, env, problems)[0] if vamp is not None else None
     _row(rows, f"kinetree plan with simplification, {available_cores()} busy processes",
          [(r.solved, r.time) for r in loaded])
     if loaded_vamp is not None:
         _row(rows, f"VAMP rrtc, {available_cores()} busy processes", loaded_vamp)
     if vamp is not None:
-        vr, planner, plan_settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
-        v, v_simp = [], []
-        for s, g in problems:
-            sampler = vamp.panda.halton()
-            t = time.perf_counter()
-            res = planner(s[:7].tolist(), g[:7].tolist(), env, plan_settings, sampler)
-            t_plan = time.perf_counter() - t
-            t = time.perf_counter()
-            if res.solved:
-                vr.simplify(res.path, env, simp_settings, sampler)
-            v.append((bool(res.solved), t_plan))
-            v_simp.append((bool(res.solved), t_plan + time.perf_counter() - t))
+        v, v_simp = _vamp(vamp, env, problems, simplify=True)
         _row(rows, "VAMP rrtc (its spheres), search only", v)
         _row(rows, "VAMP rrtc + simplify", v_simp)
     try:
         from benchmarks._collision import pinocchio_geometry
 
         model, geom = pinocchio_geometry(urdf, srdf, share, scene)
-        solve = _ompl(model, geom, None, robot.lower_limits[idx], robot.upper_limits[idx], robot, idx, problems[0][0])
+        solve = _ompl(model, geom, robot.lower_limits[idx], robot.upper_limits[idx], robot, idx, problems[0][0])
         o = [solve(g, 10.0 if quick else 30.0) for _, g in problems[: max(2, n // 4)]]
         _row(rows, f"OMPL RRTConnect + Pinocchio/coal validity ({len(o)} problems)", o)
     except ImportError as e:
         notes.append(f"OMPL not installed ({e}): no OMPL rows")
-    scene_rows(robot, srdf, share, quick, rows, notes)
+    scene_rows(robot, urdf, srdf, share, quick, rows, notes)
     notes.append(f"planning: {len(problems)} Panda problems in the MotionBenchMaker cage (the request's, and goals "
                  f"drawn free by the meshes and VAMP's spheres); kinetree paths with a collision by Pinocchio + coal "
                  f"every 0.002 rad: {bad_paths}")

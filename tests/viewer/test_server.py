@@ -208,10 +208,11 @@ def test_obstacles_are_shown_and_colliding_links_turn_red_as_the_sliders_move(tm
     path.write_text(_ARM)
     T = np.eye(4)
     T[:3, 3] = (0.0, 0.7, 0.2)  # a post the arm meets at swing = π/2
-    scene = Scene().with_box("post", (0.2, 0.2, 0.6), T)
+    scene = Scene().with_box("post", (0.2, 0.2, 0.6), T).with_points("cloud", [[2, 2, 0], [2, 2.2, 0]], 0.05)
     with Viewer(ModelSource(path), port=_port(), watch=False, scene=scene) as viewer:
         overlay = viewer.collisions
-        assert set(overlay._obstacles) == {"post"} and viewer._check_collisions.value
+        assert set(overlay._obstacles) == {"post", "cloud"} and viewer._check_collisions.value
+        assert len(overlay._obstacles["cloud"]) == 1  # a point cloud is one mesh of balls
         arm = [h for h, _ in overlay._links["arm"]]
         assert "free" in viewer._collision_line.content and "mm" in viewer._collision_line.content
         viewer.set_sliders({"swing": 1.5708})

@@ -50,7 +50,7 @@ class CollisionOverlay:
     def draw_obstacles(self) -> None:
         if self.scene is None or self._obstacles:
             return
-        for o, mesh in zip(self.scene.obstacles, obstacle_meshes(_one_mesh_each(self.scene))):
+        for o, mesh in zip(self.scene.obstacles, obstacle_meshes(self.scene)):
             handle = self.viewer.server.scene.add_mesh_simple(
                 f"/obstacles/{_safe(o.owner)}", mesh.vertices, mesh.faces, color=_OBSTACLE,
                 opacity=float(OBSTACLE_RGBA[3]), flat_shading=False, side="double")
@@ -104,26 +104,6 @@ class CollisionOverlay:
                 for handle in handles:
                     handle.color = _RED if name in obstacles else _OBSTACLE
         self._red = set(links)
-
-
-def _one_mesh_each(scene: Any) -> Any:
-    """The scene with each point cloud as one mesh obstacle (its balls merged), so that meshes and
-    obstacles pair one to one."""
-    from kinetree.collision import Scene
-    from kinetree.viz._shapes import sphere_mesh
-
-    out = []
-    for o in scene.obstacles:
-        if o.kind != "points":
-            out.append(o)
-            continue
-        ball = sphere_mesh(o.size[0], segments=8)
-        n = len(ball.vertices)
-        vertices = np.concatenate([ball.vertices + p for p in o.vertices]) if len(o.vertices) else ball.vertices[:0]
-        faces = np.concatenate([ball.faces + k * n for k in range(len(o.vertices))]) if len(o.vertices) else \
-            ball.faces[:0]
-        out.append(type(o)(o.owner, 0, "mesh", (1.0, 1.0, 1.0), np.eye(4), vertices, faces, label=o.label))
-    return Scene(tuple(out))
 
 
 def _safe(name: str) -> str:

@@ -112,8 +112,8 @@ OBSTACLE_RGBA = (0.35, 0.55, 0.85, 0.35)
 
 
 def obstacle_meshes(scene: Any) -> list[Any]:
-    """Each obstacle of a :class:`kinetree.collision.Scene` as a triangle mesh in the root frame (a point
-    cloud: a small sphere per point)."""
+    """Each obstacle of a :class:`kinetree.collision.Scene` as one triangle mesh in the root frame, in the
+    scene's order (a point cloud: a small sphere per point, merged into one mesh)."""
     from kinetree.viz._shapes import TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh
 
     out = []
@@ -130,8 +130,9 @@ def obstacle_meshes(scene: Any) -> list[Any]:
             mesh = TriangleMesh(np.asarray(o.vertices), np.asarray(o.faces))
         else:  # points
             ball = sphere_mesh(o.size[0], segments=8)
-            for p in o.vertices:
-                out.append(TriangleMesh(ball.vertices + p, ball.faces))
+            n = len(o.vertices)
+            out.append(TriangleMesh((ball.vertices[None] + np.asarray(o.vertices)[:, None]).reshape(-1, 3),
+                                    (ball.faces[None] + len(ball.vertices) * np.arange(n)[:, None, None]).reshape(-1, 3)))
             continue
         out.append(mesh.transformed(o.T_parent_shape))
     return out
