@@ -210,3 +210,22 @@ def _write_urdf(tmp_path, text: str) -> Path:
     path = tmp_path / "arm.urdf"
     path.write_text(text)
     return path
+
+
+def test_with_padding_answers_as_a_checker_built_with_it_and_is_kept(arm):
+    scene = Scene().with_box("wall", (0.1, 2.0, 1.0), np.eye(4) @ np.diag([1, 1, 1, 1]) + _shift(1.2, 0, 0))
+    checker = Checker(arm, scene=scene)
+    padded = checker.with_padding(0.05)
+    assert padded is checker.with_padding(0.05) and checker.with_padding(0.0) is checker
+    built = Checker(arm, scene=scene, padding=0.05)
+    Q = arm.random_configuration(np.random.default_rng(0), (400,))
+    assert np.array_equal(padded.in_collision(Q), built.in_collision(Q))
+    assert padded.padding == 0.05 and padded.pairs is checker.pairs
+    with pytest.raises(ValueError, match="padding must be a finite number ≥ 0"):
+        checker.with_padding(-1.0)
+
+
+def _shift(x: float, y: float, z: float) -> np.ndarray:
+    T = np.zeros((4, 4))
+    T[:3, 3] = (x, y, z)
+    return T

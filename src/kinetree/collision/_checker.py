@@ -66,7 +66,7 @@ class Checker:
 
     __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "names",
                  "_link_index", "_T_link_shape", "_centers", "_radii", "_covers", "_fixed", "_objects", "_static",
-                 "_native", "_lock")
+                 "_native", "_padded", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
@@ -115,7 +115,7 @@ class Checker:
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
                             ("padding", padding), ("method", method), ("srdf", srdf), ("threads", threads),
                             *derived.items(), ("_objects", None), ("_static", None), ("_native", None),
-                            ("_lock", threading.Lock())):
+                            ("_padded", {}), ("_lock", threading.Lock())):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -184,6 +184,25 @@ class Checker:
                 with self._lock:
                     object.__setattr__(self, "_static", answers)
         return self._static
+
+    def with_padding(self, padding: float) -> Checker:
+        """The same checker at another ``padding`` (m, ≥ 0), sharing its shapes, pairs and covers, with its own
+        native model; kept with this one, so asking again is free. The pairs that cannot move keep this
+        checker's answers (they never move, so no padding for motion applies to them)."""
+        padding = float(padding)
+        if not np.isfinite(padding) or padding < 0:
+            raise ValueError(f"padding must be a finite number ≥ 0 (metres), got {padding!r}")
+        if padding == self.padding:
+            return self
+        with self._lock:
+            copy = self._padded.get(padding)
+        if copy is None:
+            copy = _rebuild(self.robot, self.shapes, self.obstacles, self.pairs, padding, self.method,
+                            self.srdf, self.threads, self._covers)
+            object.__setattr__(copy, "_static", dict(self._static_answers()))
+            with self._lock:
+                copy = self._padded.setdefault(padding, copy)
+        return copy
 
     def _touch(self, T: np.ndarray, i: int, j: int) -> bool:
         """Whether shapes ``i`` and ``j`` collide at ``T (n_shapes, 4, 4)`` by this checker's method (after

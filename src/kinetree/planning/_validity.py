@@ -15,8 +15,6 @@ included; ``vectorized=True`` asks it for a batch ``(B, nq) -> (B,)`` at once.
 
 from __future__ import annotations
 
-import threading
-from collections import OrderedDict
 from typing import Any, Callable
 
 import numpy as np
@@ -49,7 +47,6 @@ class Validity:
                 raise ConfigurationError("the checker is for another robot than the one planned")
             self.checker = validity
             self.bounds = motion_bounds(space, validity)
-            self._padded: dict[int, Any] = {}
             self.fn: Callable[[np.ndarray], bool] | None = None
         elif callable(validity):
             self.checker = None
@@ -65,10 +62,8 @@ class Validity:
         return self.checker is not None
 
     def _at_level(self, k: int) -> Any:
-        """The checker with its padding grown by level ``k``'s interval length."""
-        if k not in self._padded:
-            self._padded[k] = _with_padding(self.checker, self.checker.padding + self.length(k))
-        return self._padded[k]
+        """The checker with its padding grown by level ``k``'s interval length (kept with the checker)."""
+        return self.checker.with_padding(self.checker.padding + self.length(k))
 
     def length(self, k: int) -> float:
         """Level ``k``'s interval length (displacement, m): ``clearance · 2**(levels − k)``."""
@@ -142,38 +137,3 @@ class Validity:
                 return False
             starts = np.concatenate([starts, starts + L / 2])  # each failed interval halved
         return False
-
-
-_PADDED: OrderedDict[int, tuple[Any, dict[float, Any]]] = OrderedDict()  # id(checker) -> (it, {padding: copy})
-_PADDED_CHECKERS = 8  # checkers whose padded copies are kept (each copy builds its native model once)
-_LOCK = threading.Lock()
-
-
-def _with_padding(checker: Any, padding: float) -> Any:
-    """The same checker, its padding ``padding`` (sharing the shapes, pairs and covers; its own native model),
-    kept for the next plan with this checker (the copies are values of the checker and the padding alone)."""
-    with _LOCK:
-        entry = _PADDED.get(id(checker))
-        if entry is not None and entry[0] is checker and padding in entry[1]:
-            _PADDED.move_to_end(id(checker))
-            return entry[1][padding]
-    padded = _padded_copy(checker, padding)
-    with _LOCK:
-        entry = _PADDED.get(id(checker))
-        if entry is None or entry[0] is not checker:
-            entry = _PADDED[id(checker)] = (checker, {})
-        entry[1][padding] = padded
-        _PADDED.move_to_end(id(checker))
-        while len(_PADDED) > _PADDED_CHECKERS:
-            _PADDED.popitem(last=False)
-    return padded
-
-
-def _padded_copy(checker: Any, padding: float) -> Any:
-    from kinetree.collision._checker import _rebuild
-
-    padded = _rebuild(checker.robot, checker.shapes, checker.obstacles, np.array(checker.pairs), padding,
-                      checker.method, checker.srdf, checker.threads, checker._covers)
-    # the base against the scene never moves: its answer stays the one at the checker's own padding
-    object.__setattr__(padded, "_static", dict(checker._static_answers()))
-    return padded
