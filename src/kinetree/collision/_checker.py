@@ -11,9 +11,10 @@ move (a shape on the root link's rigid body against an obstacle) is decided once
 
 ``method="spheres"`` answers by each robot shape's sphere cover instead (:mod:`kinetree.collision._spheres`:
 spheres holding every surface point, built once): a pair collides when its bounding spheres overlap, its
-bounding boxes overlap (:mod:`kinetree.collision._bounds`) and the covers touch (a cover against an obstacle box, sphere, cylinder or capsule is tested against the solid
-itself, exactly). It never says free where the exact test finds a collision, and may say collision where the
-exact test finds the shapes a little apart (by less than the covers poke out, about 1 cm on the Panda).
+bounding boxes overlap (:mod:`kinetree.collision._bounds`) and the covers touch (a cover against an obstacle
+box, sphere, cylinder or capsule is tested against the solid itself, exactly). It never says free where the
+exact test finds a collision, and may say collision where the exact test finds the shapes a little apart (by
+less than the covers poke out, about 1 cm on the Panda).
 """
 
 from __future__ import annotations
@@ -65,8 +66,8 @@ class Checker:
     shapes: never misses a collision, may report one up to the covers' bulge early; module docstring)."""
 
     __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "names",
-                 "_link_index", "_T_link_shape", "_centers", "_radii", "_covers", "_fixed", "_objects", "_static",
-                 "_native", "_padded", "_lock")
+                 "_link_index", "_T_link_shape", "_centers", "_radii", "_covers", "_boxes", "_fixed", "_objects",
+                 "_static", "_native", "_padded", "_lock")
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
@@ -110,6 +111,7 @@ class Checker:
             "_centers": np.array([s._local_center() for s in every]).reshape(-1, 3),
             "_radii": np.array([s.radius for s in every]),
             "_covers": covers if method == "spheres" else None,
+            "_boxes": tuple(local_box(x) for x in every) if method == "spheres" else None,
             "_fixed": _fixed_pairs(robot, shapes, pairs),
         }
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
@@ -211,8 +213,7 @@ class Checker:
         if static is not None:
             return static
         if self._covers is not None:  # boxes apart: so are the shapes (as the compiled core decides)
-            every = self.shapes + self.obstacles
-            if boxes_apart(T[i], local_box(every[i]), T[j], local_box(every[j]), self.padding):
+            if boxes_apart(T[i], self._boxes[i], T[j], self._boxes[j], self.padding):
                 return False
             return self._cover_gap(T, i, j) <= self.padding
         coal, objects = self._coal()
@@ -297,9 +298,8 @@ class Checker:
             if lower[p] > best:
                 break
             i, j = (int(x) for x in self.pairs[p])
-            every = self.shapes + self.obstacles
             if (self._covers is not None and (i, j) not in self._static_answers()
-                    and not boxes_apart(T[0, i], local_box(every[i]), T[0, j], local_box(every[j]), self.padding)):
+                    and not boxes_apart(T[0, i], self._boxes[i], T[0, j], self._boxes[j], self.padding)):
                 d = max(float(lower[p]), self._cover_gap(T[0], i, j))
                 if d < best:
                     best, best_pair = d, (names[i], names[j])
