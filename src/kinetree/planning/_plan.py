@@ -83,9 +83,8 @@ def _positive(name: str, value: Any, integer: bool = False) -> Any:
     return value
 
 
-def _configuration(space: Space, q: Any, what: str) -> np.ndarray:
+def _configuration(nq: int, q: Any, what: str) -> np.ndarray:
     q = np.asarray(q, dtype=float)
-    nq = len(space.base)
     if q.shape != (nq,):
         raise ConfigurationError(f"the {what} must be one configuration of shape ({nq},), got shape {q.shape}")
     return q
@@ -121,13 +120,13 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         raise ConfigurationError(f"goal_bias must be a probability in [0, 1], got {goal_bias!r}")
     generator = _rng(rng)
     if isinstance(validity, Checker):
-        start_q = _configuration(Space.of(validity.robot, np.zeros(validity.robot.nq)), start, "start")
+        start_q = _configuration(validity.robot.nq, start, "start")
         space = Space.of(validity.robot, start_q, joints)
     elif callable(validity):
         if limits is None:
             raise ConfigurationError("a validity callable needs limits=(lower, upper): where to sample")
         space = Space.box(*limits)
-        start_q = _configuration(space, start, "start")
+        start_q = _configuration(len(space.base), start, "start")
     else:
         raise ConfigurationError("validity must be a kinetree.collision.Checker or a callable q -> bool (True: "
                                  f"valid) with limits=(lower, upper), got {type(validity).__name__}")
@@ -138,7 +137,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
                                   max_iterations=max_iterations, simplify=simplify,
                                   shortcut_iterations=shortcut_iterations, rng=generator),
                              validity, joints, clearance, resolution)
-    goal_q = _configuration(space, goal, "goal")
+    goal_q = _configuration(len(space.base), goal, "goal")
     fixed = np.ones(len(space.base), dtype=bool)
     fixed[space.index] = False
     if np.any(fixed & (goal_q != start_q)):
