@@ -94,6 +94,27 @@ def test_an_edge_said_free_is_free_all_along(cage):
             assert not any(oracle.in_collision(q) for q in dense)
 
 
+def test_the_radius_known_free_about_an_end_is_at_most_half_its_clearance(cage):
+    robot, checker, _ = cage
+    start, _, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    space = Space.of(robot, start, joints)
+    check = Validity(space, checker)
+    rng = np.random.default_rng(8)
+    seen = set()
+    for x in [space.planned(start)] + list(space.sample(rng, 60)):
+        if not check.free(x[None])[0]:
+            continue
+        d, _ = checker.distance(space.full(x))
+        r = check.clearance_radius(x)
+        assert 0.0 <= r <= d / 2 + 1e-12, (r, d)
+        if d > check.clearance:  # free at the rung below d: at most a factor 2 lost, the top rung the most
+            assert r >= min(d / 4, check.length(0) / 2) - 1e-9, (r, d)
+        else:  # below the finest rung: half the distance itself
+            assert r == pytest.approx(max(0.0, d / 2))
+        seen.add(r == check.length(0) / 2)
+    assert seen == {True, False}  # both a far end (the top rung) and a near one were met
+
+
 def test_bad_starts_goals_and_requests_say_why(cage, tmp_path):
     robot, checker, _ = cage
     start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)

@@ -49,6 +49,7 @@ def motion_bounds(space: Any, checker: Any) -> np.ndarray:
     robot = space.robot
     coord = {c.name: c for c in robot.coordinates}
     column = {int(start): k for k, start in enumerate(space.index)}
+    offset: dict[str, float] = {}  # each joint's, computed once
     rows = []
     for link, reach in _reach(checker).items():
         chain = []  # the joints from the root to link, root first
@@ -57,7 +58,10 @@ def motion_bounds(space: Any, checker: Any) -> np.ndarray:
             chain.append(joint)
             joint = robot.parent_joint(joint.parent)
         chain.reverse()
-        offsets = [_offset(j, coord[j.name], robot, space) for j in chain]
+        for j in chain:
+            if j.name not in offset:
+                offset[j.name] = _offset(j, coord[j.name], robot, space)
+        offsets = [offset[j.name] for j in chain]
         row = np.zeros(space.n)
         for i, j in enumerate(chain):
             c = coord[j.name]

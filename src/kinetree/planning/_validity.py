@@ -95,6 +95,8 @@ class Validity:
             return f"the {what}: {out}"
         if self.fn is not None:
             return "" if self.free(x[None])[0] else f"the {what} is not valid (the validity callable says so)"
+        if self.free(np.asarray(x, dtype=float)[None])[0]:
+            return ""
         pairs = self.checker.colliding_pairs(self.space.full(x))
         if pairs:
             shown = ", ".join(f"{a}–{b}" for a, b in pairs[:4]) + (" …" if len(pairs) > 4 else "")
@@ -102,10 +104,15 @@ class Validity:
         return ""
 
     def clearance_radius(self, x: np.ndarray) -> float:
-        """How far (displacement, m) about the free start or goal ``x`` every configuration is free: half
-        its clearance (0 for a callable)."""
+        """How far (displacement, m) about the free start or goal ``x`` every configuration is known free:
+        half a lower bound of its clearance (0 for a callable). The bound is the largest level padding at which
+        ``x`` is free, one check per level; below the finest, the checker's distance."""
         if self.checker is None:
             return 0.0
+        x = np.asarray(x, dtype=float)
+        for k in range(self.levels + 1):  # the paddings, largest first
+            if self.free(x[None], level=k)[0]:
+                return self.length(k) / 2
         d, _ = self.checker.distance(self.space.full(x))
         return max(0.0, (float(d) - self.checker.padding) / 2)
 
