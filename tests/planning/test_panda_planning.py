@@ -196,3 +196,24 @@ def test_many_problems_on_dask_give_what_each_gives_alone(cage):
     alone = [_one(checker, s, g, 3, i, options) for i, (s, g) in enumerate(problems)]
     assert all(r.solved for r in remote)
     assert all(np.array_equal(a.path, b.path) for a, b in zip(remote, alone))
+
+
+def test_a_sphere_checker_plans_paths_free_by_the_meshes_and_says_when_its_covers_bulge(cage):
+    robot, checker, oracle = cage
+    spheres = Checker(robot, srdf=ROBOTS / SRDF, scene=Scene.from_moveit(MOVEIT / "cage_panda_scene.yaml"),
+                      package_roots=[SHARE], method="spheres")
+    start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
+    space = Space.of(robot, start, joints)
+    rng = np.random.default_rng(21)
+    ends = []
+    while len(ends) < 2:  # free by the covers (so by the meshes too)
+        q = space.full(space.sample(rng, 1)[0])
+        if not spheres.in_collision(q):
+            ends.append(q)
+    result = plan(spheres, *ends, joints=joints, rng=1, time_limit=30)
+    assert result.solved, result.reason
+    dense = _dense(result.path, 0.002)
+    assert not any(oracle.in_collision(q) for q in dense)
+    assert spheres.in_collision(start) and not checker.in_collision(start)  # the request's start is that close
+    reason = plan(spheres, start, goal, joints=joints).reason
+    assert "by the sphere covers" in reason and "method='exact'" in reason, reason
