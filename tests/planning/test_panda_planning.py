@@ -214,6 +214,7 @@ def test_a_sphere_checker_plans_paths_free_by_the_meshes_and_says_when_its_cover
     assert result.solved, result.reason
     dense = _dense(result.path, 0.002)
     assert not any(oracle.in_collision(q) for q in dense)
-    assert spheres.in_collision(start) and not checker.in_collision(start)  # the request's start is that close
+    assert spheres.in_collision(goal) and not checker.in_collision(goal)  # the request's goal is that close
     reason = plan(spheres, start, goal, joints=joints).reason
+    assert reason.startswith("the goal is in collision by the sphere covers"), reason
     assert "by the sphere covers" in reason and "method='exact'" in reason, reason
