@@ -1,11 +1,13 @@
 """Motion planning side by side (benchmarks/run.py): kinetree, VAMP and OMPL + Pinocchio on the same problems.
 
-The problems are the MotionBenchMaker cage of ``tests/data/moveit`` (its request) and goals drawn in it: the
-request's start, and goal configurations uniform within the arm's limits that are free by the exact meshes
-and by VAMP's spheres. kinetree plans with ``Checker`` (the meshes, every edge proven free), VAMP with its own
-Panda spheres (``rrtc``; its simplification separately), OMPL's RRTConnect with a Pinocchio + coal validity
-checker at its default motion resolution (what a Python user assembles today). Every kinetree path is then
-checked by Pinocchio + coal along every segment every 0.002 rad.
+The problems are the MotionBenchMaker cage of ``tests/data/moveit`` (its request, and goals drawn in it: the
+request's start, and goal configurations uniform within the arm's limits that are free by the exact meshes and
+by VAMP's spheres), then table, shelf and box problems for the Panda and the UR5
+(benchmarks/_planning_scenes.py). kinetree plans with a ``Checker`` two ways, every edge proven free: exact
+(the meshes) and ``method="spheres"`` (covers that hold the meshes, so proven free by the meshes too); VAMP with
+its own robots' spheres (``rrtc``; its simplification separately); OMPL's RRTConnect with a Pinocchio + coal
+validity checker at its default motion resolution (what a Python user assembles today). Every kinetree path is
+then checked by Pinocchio + coal along every segment every 0.002 rad.
 """
 
 from __future__ import annotations
@@ -59,15 +61,17 @@ def _kinetree(checker, problems, joints, oracle, **options):  # noqa: ANN001, AN
     return [(r.solved, r.time) for r in results], results, bad
 
 
-def _vamp(vamp, env, problems, simplify: bool = False):  # noqa: ANN001, ANN202
-    """VAMP's rrtc on ``problems``: ``[(solved, seconds searching), …]`` and, with ``simplify``, the same with
-    its simplification added."""
-    vr, planner, settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs("panda", "rrtc")
+def _vamp(vamp, robot_name, env, problems, arm=None, simplify: bool = False):  # noqa: ANN001, ANN202
+    """VAMP's rrtc for ``robot_name`` on ``problems``: ``[(solved, seconds searching), …]`` and, with
+    ``simplify``, the same with its simplification added (``arm``: which coordinates are planned; None: the
+    Panda's first seven)."""
+    vr, planner, settings, simp_settings = vamp.configure_robot_and_planner_with_kwargs(robot_name, "rrtc")
+    idx = list(range(7)) if arm is None else [arm.robot.q_slice(j).start for j in arm.joints]
     search, simplified = [], []
     for s, g in problems:
-        sampler = vamp.panda.halton()
+        sampler = vr.halton()
         t = time.perf_counter()
-        res = planner(s[:7].tolist(), g[:7].tolist(), env, settings, sampler)
+        res = planner(s[idx].tolist(), g[idx].tolist(), env, settings, sampler)
         t_plan = time.perf_counter() - t
         search.append((bool(res.solved), t_plan))
         if simplify:
@@ -78,58 +82,49 @@ def _vamp(vamp, env, problems, simplify: bool = False):  # noqa: ANN001, ANN202
     return search, simplified
 
 
-def _at(x: float, y: float, z: float, yaw: float = 0.0) -> np.ndarray:
-    T = np.eye(4)
-    c, s = np.cos(yaw), np.sin(yaw)
-    T[:2, :2] = [[c, -s], [s, c]]
-    T[:3, 3] = (x, y, z)
-    return T
-
-
-def _scenes():  # noqa: ANN202
-    """MotionBenchMaker-style scenes beside the cage: a table with things on it, and a shelf of three boards."""
-    from kinetree.collision import Scene
-
-    table = (Scene().with_box("table", (0.8, 1.2, 0.04), _at(0.65, 0.0, 0.28))
-             .with_box("crate", (0.2, 0.25, 0.18), _at(0.55, -0.3, 0.39, 0.3))
-             .with_box("book", (0.15, 0.22, 0.05), _at(0.75, 0.25, 0.325, -0.4))
-             .with_cylinder("can", 0.04, 0.14, _at(0.5, 0.15, 0.37))
-             .with_cylinder("bottle", 0.035, 0.26, _at(0.8, -0.05, 0.43)))
-    shelf = Scene()
-    for k, z in enumerate((0.25, 0.6, 0.95)):
-        shelf = shelf.with_box(f"board{k}", (0.35, 0.9, 0.025), _at(0.75, 0.0, z))
-    shelf = (shelf.with_box("left", (0.35, 0.025, 1.0), _at(0.75, -0.45, 0.6))
-             .with_box("right", (0.35, 0.025, 1.0), _at(0.75, 0.45, 0.6))
-             .with_box("back", (0.025, 0.9, 1.0), _at(0.93, 0.0, 0.6)))
-    return {"table": table, "shelf": shelf}
-
-
-def scene_rows(robot, urdf, srdf, share, quick: bool, rows: list, notes: list) -> None:  # noqa: ANN001
-    """kinetree against VAMP on random free start–goal pairs in the table and shelf scenes."""
+def scene_rows(robots: Path, quick: bool, rows: list, notes: list, totals: dict) -> None:
+    """kinetree (exact, and sphere covers) against VAMP on the Panda's and the UR5's table, shelf and box
+    problems (benchmarks/_planning_scenes.py); every kinetree path checked by the oracle."""
     from kinetree.collision import Checker
 
     from benchmarks._collision import _vamp_environment
+    from benchmarks._planning_scenes import arms, draw_problems, scenes, workdir
 
     try:
         import vamp
     except ImportError:
         vamp = None
-    arm = [f"panda_joint{i}" for i in range(1, 8)]
-    idx = np.array([robot.q_slice(j).start for j in arm])
-    for name, scene in _scenes().items():
-        checker = Checker(robot, srdf=srdf, scene=scene, package_roots=[share])
-        env = _vamp_environment(scene) if vamp is not None else None
-        rng = np.random.default_rng(5)
-        base = robot.neutral_configuration()
-        problems = [tuple(_free(robot, idx, checker, env, rng, base) for _ in range(2))
-                    for _ in range(2 if quick else 10)]
-        kt, _, bad = _kinetree(checker, problems, arm, _oracle(robot, urdf, srdf, scene))
-        _row(rows, f"{name}: kinetree plan, with simplification", kt)
-        notes.append(f"planning, {name} scene: {len(problems)} random free start–goal pairs; kinetree paths with a "
-                     f"collision by Pinocchio + coal every 0.002 rad: {bad}")
-        if vamp is not None:
-            _vamp(vamp, env, problems[:1])  # its first call in a scene sets itself up: not timed
-            _row(rows, f"{name}: VAMP rrtc (its spheres), search only", _vamp(vamp, env, problems)[0])
+    share = robots.parent.parent
+    for arm in arms(robots, workdir()):
+        for name, (scene, region) in scenes(arm).items():
+            exact = Checker(arm.robot, srdf=arm.srdf, scene=scene, package_roots=[share])
+            spheres = Checker(arm.robot, srdf=arm.srdf, scene=scene, package_roots=[share], method="spheres")
+            env = _vamp_environment(scene) if vamp is not None else None
+            problems = draw_problems(arm, exact, env, region, 2 if quick else 10, seed=5)
+            oracle = _oracle(arm.robot, arm.urdf, arm.srdf, scene)
+            label = f"{arm.name} {name}"
+            kt, _, bad = _kinetree(exact, problems, list(arm.joints), oracle)
+            _, raw, _ = _kinetree(exact, problems, list(arm.joints), None, simplify=False)
+            sp, sp_results, bad_sp = _kinetree(spheres, problems, list(arm.joints), oracle)
+            _row(rows, f"{label}: kinetree plan (exact meshes), with simplification", kt)
+            _row(rows, f"{label}: kinetree plan (exact meshes), search only", [(r.solved, r.planning_time) for r in raw])
+            _row(rows, f"{label}: kinetree plan (sphere covers), with simplification", sp)
+            for what, results, n_bad in (("exact", kt, bad), ("spheres", sp, bad_sp)):
+                totals.setdefault(what, [0, 0, 0])
+                totals[what][0] += len(results)
+                totals[what][1] += sum(ok for ok, _ in results)
+                totals[what][2] += n_bad
+            ends = sum(r.reason.startswith(("the start is in collision by the sphere",
+                                            "the goal is in collision by the sphere")) for r in sp_results)
+            notes.append(f"planning, {label}: {len(problems)} problems (start free, goal "
+                         f"{'with the hand in the pick region' if region is not None else 'free'}); kinetree paths "
+                         f"with a collision by Pinocchio + coal every 0.002 rad: {bad} exact, {bad_sp} spheres; sphere "
+                         f"covers calling an end colliding that the meshes call free: {ends}")
+            if vamp is not None:
+                _vamp(vamp, arm.vamp_name, env, problems[:1], arm)  # its first call in a scene sets itself up
+                v, v_simp = _vamp(vamp, arm.vamp_name, env, problems, arm, simplify=True)
+                _row(rows, f"{label}: VAMP rrtc (its spheres), search only", v)
+                _row(rows, f"{label}: VAMP rrtc + simplify", v_simp)
 
 
 def _vamp_valid(q, env) -> bool:  # noqa: ANN001
@@ -201,8 +196,14 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
     kt, _, bad_paths = _kinetree(checker, problems, joints, _oracle(robot, urdf, srdf, scene))
     _, raw, _ = _kinetree(checker, problems, joints, None, simplify=False)
     sequential = sum(t for _, t in kt)
-    _row(rows, "kinetree plan (exact meshes, edges proven), with simplification", kt)
-    _row(rows, "kinetree plan, search only", [(r.solved, r.planning_time) for r in raw])
+    _row(rows, "Panda cage: kinetree plan (exact meshes, edges proven), with simplification", kt)
+    _row(rows, "Panda cage: kinetree plan (exact meshes), search only", [(r.solved, r.planning_time) for r in raw])
+    spheres = Checker(robot, srdf=srdf, scene=scene, package_roots=[share], method="spheres")
+    sp, sp_results, bad_sp = _kinetree(spheres, problems, joints, _oracle(robot, urdf, srdf, scene))
+    _, sp_raw, _ = _kinetree(spheres, problems, joints, None, simplify=False)
+    _row(rows, "Panda cage: kinetree plan (sphere covers, edges proven), with simplification", sp)
+    _row(rows, "Panda cage: kinetree plan (sphere covers), search only", [(r.solved, r.planning_time) for r in sp_raw])
+    totals = {"exact": [len(kt), sum(ok for ok, _ in kt), bad_paths], "spheres": [len(sp), sum(ok for ok, _ in sp), bad_sp]}
     from benchmarks._loaded import busy_processes
     from kinetree.engine._threads import available_cores
     from kinetree.planning import plan_many
@@ -214,31 +215,42 @@ def planning_rows(quick: bool, rows: list, notes: list) -> None:
                  f"problem (one after another: {sequential / len(problems) * 1e3:.0f} ms)",
                  len(many), sum(r.solved for r in many), wall / len(many), float("nan")))
     if vamp is not None:  # VAMP's first call sets itself up: not timed
-        _vamp(vamp, env, problems[:1])
+        _vamp(vamp, "panda", env, problems[:1])
     with busy_processes(available_cores()):
         loaded = [plan(checker, s, g, joints=joints, rng=k, time_limit=30) for k, (s, g) in enumerate(problems)]
-        loaded_vamp = _vamp(vamp, env, problems)[0] if vamp is not None else None
-    _row(rows, f"kinetree plan with simplification, {available_cores()} busy processes",
+        loaded_vamp = _vamp(vamp, "panda", env, problems)[0] if vamp is not None else None
+        loaded_sp = [plan(spheres, s, g, joints=joints, rng=k, time_limit=30) for k, (s, g) in enumerate(problems)]
+    _row(rows, f"Panda cage: kinetree plan (exact) with simplification, {available_cores()} busy processes",
          [(r.solved, r.time) for r in loaded])
+    _row(rows, f"Panda cage: kinetree plan (spheres) with simplification, {available_cores()} busy processes",
+         [(r.solved, r.time) for r in loaded_sp])
     if loaded_vamp is not None:
-        _row(rows, f"VAMP rrtc, {available_cores()} busy processes", loaded_vamp)
+        _row(rows, f"Panda cage: VAMP rrtc, {available_cores()} busy processes", loaded_vamp)
     if vamp is not None:
-        v, v_simp = _vamp(vamp, env, problems, simplify=True)
-        _row(rows, "VAMP rrtc (its spheres), search only", v)
-        _row(rows, "VAMP rrtc + simplify", v_simp)
+        v, v_simp = _vamp(vamp, "panda", env, problems, simplify=True)
+        _row(rows, "Panda cage: VAMP rrtc (its spheres), search only", v)
+        _row(rows, "Panda cage: VAMP rrtc + simplify", v_simp)
     try:
         from benchmarks._collision import pinocchio_geometry
 
         model, geom = pinocchio_geometry(urdf, srdf, share, scene)
         solve = _ompl(model, geom, robot.lower_limits[idx], robot.upper_limits[idx], robot, idx, problems[0][0])
         o = [solve(g, 10.0 if quick else 30.0) for _, g in problems[: max(2, n // 4)]]
-        _row(rows, f"OMPL RRTConnect + Pinocchio/coal validity ({len(o)} problems)", o)
+        _row(rows, f"Panda cage: OMPL RRTConnect + Pinocchio/coal validity (the first {len(o)} problems)", o)
+        _row(rows, f"Panda cage: kinetree plan (exact), the same {len(o)} problems", kt[: len(o)])
+        _row(rows, f"Panda cage: kinetree plan (spheres), the same {len(o)} problems", sp[: len(o)])
     except ImportError as e:
         notes.append(f"OMPL not installed ({e}): no OMPL rows")
-    scene_rows(robot, urdf, srdf, share, quick, rows, notes)
+    ends = sum(r.reason.startswith(("the start is in collision by the sphere", "the goal is in collision by the sphere"))
+               for r in sp_results)
     notes.append(f"planning: {len(problems)} Panda problems in the MotionBenchMaker cage (the request's, and goals "
                  f"drawn free by the meshes and VAMP's spheres); kinetree paths with a collision by Pinocchio + coal "
-                 f"every 0.002 rad: {bad_paths}")
+                 f"every 0.002 rad: {bad_paths} exact, {bad_sp} spheres; sphere covers calling an end colliding that "
+                 f"the meshes call free: {ends}")
+    scene_rows(robots, quick, rows, notes, totals)
+    for what, (n_all, n_solved, n_bad) in totals.items():
+        notes.append(f"planning, every problem above, kinetree {what}: {n_solved}/{n_all} solved "
+                     f"({100 * n_solved / max(1, n_all):.1f} %), {n_bad} paths with a collision by the oracle")
 
 
 def _dense(path: np.ndarray, step: float) -> np.ndarray:

@@ -34,14 +34,21 @@ def shortcut_states(validity: Validity, path: np.ndarray, rng: np.random.Generat
     """Random shortcuts (module docstring); ``ends``: the radii known free about the start and the goal; none
     begun after ``deadline`` (``time.perf_counter``)."""
     path = np.array(path, dtype=float)
+    refused: set[tuple[bytes, bytes]] = set()  # edges found not valid: never asked again
     for _ in range(max_iterations):
-        if len(path) < 3 or time.perf_counter() > deadline:
-            break
-        i, j = sorted(rng.choice(len(path), size=2, replace=False))
-        if j - i < 2:
+        k = len(path)
+        if k < 3 or len(refused) >= (k - 1) * (k - 2) // 2 or time.perf_counter() > deadline:
+            break  # no waypoint left to drop, or every shortcut of this path already refused
+        i, j = sorted(rng.choice(k, size=2, replace=False))
+        key = (path[i].tobytes(), path[j].tobytes())
+        if j - i < 2 or key in refused:
             continue
         if validity.edge(path[i], path[j], *_radii(path, i, j, ends)):
             path = np.concatenate([path[: i + 1], path[j:]])
+            kept = {w.tobytes() for w in path}
+            refused = {r for r in refused if r[0] in kept and r[1] in kept}  # the pairs still on the path
+        else:
+            refused.add(key)
     return path
 
 
