@@ -1,7 +1,8 @@
 """Motion planning: the course's planning lab (a planar 5R arm among squares, validity a callable) and, when
-example-robot-data is installed, the Panda in the MotionBenchMaker cage with every edge proven free.
+example-robot-data is installed, the Panda in the MotionBenchMaker cage and reaching into a shelf (a goal
+pose for the hand), every edge proven free against the meshes.
 
-    python examples/planning.py [frames.png]   # with a file name: the Panda path drawn in four frames
+    python examples/planning.py [frames.png]   # with a file name: the shelf path drawn in four frames
 """
 
 import sys
@@ -58,6 +59,19 @@ try:
 except ImportError:
     print("toppra is not installed (pip install 'kinetree[planning]'): not timed")
 
+# --- into a shelf: the goal is a pose of the hand between the middle and the top board -------------------------
+shelf = Scene.from_moveit(moveit / "shelf_panda_scene.yaml")
+shelf_checker = Checker(robot, srdf=panda_dir / "srdf/panda.srdf", scene=shelf, package_roots=[share])
+T_root_hand = np.array([[0.0, 0.0, 1.0, 0.62], [0.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 0.0, 0.74], [0.0, 0.0, 0.0, 1.0]])
+ready = robot.neutral_configuration()
+ready[:7] = [0.0, -0.6, 0.0, -2.2, 0.0, 1.6, 0.8]
+into = plan(shelf_checker, ready, T_root_hand, link="panda_hand", joints=joints, rng=0, time_limit=30)
+reached = robot.fk(into.path[-1])[robot.link_index("panda_hand")]
+print(f"shelf: solved={into.solved} in {into.time:.2f} s, {len(into.path)} waypoints; the hand within "
+      f"{np.linalg.norm(reached[:3, 3] - T_root_hand[:3, 3]) * 1000:.2f} mm of the pose")
+assert into.solved, into.reason
+assert np.allclose(reached, T_root_hand, atol=1e-6)
+
 if len(sys.argv) > 1:  # four frames along the path, side by side
     import tempfile
 
@@ -67,15 +81,15 @@ if len(sys.argv) > 1:  # four frames along the path, side by side
 
     from kinetree.viz import render
 
-    s = np.linspace(0, len(result.path) - 1, 4)
+    s = np.linspace(0, len(into.path) - 1, 4)
     frames = []
     with tempfile.TemporaryDirectory() as tmp:
         for k, t in enumerate(s):
-            i = min(int(t), len(result.path) - 2)
-            q = result.path[i] + (t - i) * (result.path[i + 1] - result.path[i])
+            i = min(int(t), len(into.path) - 2)
+            q = into.path[i] + (t - i) * (into.path[i + 1] - into.path[i])
             name = Path(tmp) / f"frame{k}.png"
-            render(robot, name, q, package_roots=[share], size=(500, 500), obstacles=scene, azimuth=-150,
-                   elevation=20, title=f"waypoint {t:.1f} of {len(result.path) - 1}")
+            render(robot, name, q, package_roots=[share], size=(500, 500), obstacles=shelf, azimuth=-100,
+                   elevation=10, title=f"waypoint {t:.1f} of {len(into.path) - 1}")
             frames.append(plt.imread(name))
     fig, axes = plt.subplots(1, 4, figsize=(16, 4.2))
     for ax, image in zip(axes, frames):
