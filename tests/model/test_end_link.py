@@ -123,9 +123,11 @@ def test_a_robot_without_actuated_joints_is_its_root_or_the_only_frame_fixed_to_
 def test_the_bundled_robots_and_the_old_name():
     assert {n: default_end_link(kinetree.load(n)) for n in ("planar_3r", "lecture_chain", "scara", "urdf_exercise")} \
         == {"planar_3r": "gripper", "lecture_chain": "flange", "scara": "tool", "urdf_exercise": "tool"}
-    from kinetree.spaces import default_link
+    from kinetree import spaces
 
-    assert default_link is default_end_link
+    with pytest.warns(DeprecationWarning, match=r"kinetree\.spaces\.default_link is deprecated .* use "
+                                                 r"kinetree\.model\.default_end_link"):
+        assert spaces.default_link is default_end_link
 
 
 @pytest.mark.parametrize("kind", [JointType.CONTINUOUS, JointType.PLANAR, JointType.FLOATING])

@@ -11,7 +11,8 @@ import pytest
 import kinetree
 from kinetree._errors import ConfigurationError
 from kinetree.planar import PlanarChain
-from kinetree.spaces import OrientationConstraint, WorkspaceWarning, default_link, motion_plane, workspace
+from kinetree.model import default_end_link
+from kinetree.spaces import OrientationConstraint, WorkspaceWarning, motion_plane, workspace
 from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
 from kinetree.spaces._task import reach_bound
 from kinetree.spaces._workspace import default_resolution
@@ -109,8 +110,8 @@ def test_the_planar_rule():
 
 def test_default_link_is_the_default_end_link():
     """The rule is kinetree.model.default_end_link's (tests/model/test_end_link.py): a Panda's hand tcp."""
-    assert default_link(kinetree.load("planar_3r")) == "gripper"
-    assert default_link(panda()) == "panda_hand_tcp"
+    assert default_end_link(kinetree.load("planar_3r")) == "gripper"
+    assert default_end_link(panda()) == "panda_hand_tcp"
     assert workspace(panda(), samples=1_000, resolution=0.5).link == "panda_hand_tcp"
 
 

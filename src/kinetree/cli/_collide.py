@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import parse_q, robot_from_options, source_options
 
 __all__ = ["collide", "srdf"]
 
@@ -30,11 +30,10 @@ def collide(q_text: str | None, deg: bool, srdf: str | None, scene_file: str | N
             as_json: bool, **source: Any) -> None:
     """Self-collision and collisions with a scene at one configuration, exact against the URDF's
     <collision> geometry (needs kinetree[collision]); exit 1 when in collision."""
-    from kinetree.cli._main import _parse_q
     from kinetree.collision import Checker, Scene
 
     robot = robot_from_options(**source)
-    q = _parse_q(robot, q_text, deg)
+    q = parse_q(robot, q_text, deg)
     scene = Scene.from_moveit(scene_file) if scene_file else None
     checker = Checker(robot, srdf=srdf, scene=scene, package_roots=source["package_roots"], padding=padding)
     pairs = checker.colliding_pairs(q)

@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import end_link, is_mechanism, robot_from_options, source_options
+from kinetree.cli._source import end_link, is_mechanism, parse_q, robot_from_options, source_options
 
 __all__ = ["dof"]
 
@@ -32,11 +32,10 @@ def dof(link: str | None, q_text: str | None, tol: float, as_json: bool, **sourc
 
         result: Any = mobility(Mechanism.from_toml(source["model"]), tol=tol)
     else:
-        from kinetree.cli._main import _parse_q
         from kinetree.mobility import robot_dof
 
         robot = robot_from_options(**source)
         link = end_link(robot, link)
-        result = robot_dof(robot, link=link, q=None if q_text is None else _parse_q(robot, q_text), tol=tol,
+        result = robot_dof(robot, link=link, q=None if q_text is None else parse_q(robot, q_text), tol=tol,
                            method="reference")  # one answer: the exact reference
     click.echo(json.dumps(result.to_dict(), indent=2) if as_json else str(result))

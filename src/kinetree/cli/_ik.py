@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import end_link, robot_from_options, source_options
+from kinetree.cli._source import end_link, parse_q, robot_from_options, source_options
 
 __all__ = ["ik"]
 
@@ -41,7 +41,6 @@ def ik(link: str | None, xyz: str, rpy: str | None, quat: str | None, position_o
     import numpy as np
 
     from kinetree import ik as ik_
-    from kinetree.cli._main import _parse_q
     from kinetree.spatial import quat_xyzw_to_matrix, rpy_to_matrix
 
     if rpy is not None and quat is not None:
@@ -64,7 +63,7 @@ def ik(link: str | None, xyz: str, rpy: str | None, quat: str | None, position_o
         elif rpy is not None:
             T[:3, :3] = rpy_to_matrix(np.array(_numbers(rpy, 3, "--rpy")))
         target = T
-    q0 = None if q0_text is None else _parse_q(robot, q0_text)
+    q0 = None if q0_text is None else parse_q(robot, q0_text)
     r = ik_.solve(robot, target, link, q0=q0, seeds=seeds, position_only=position_only)
     names = [j.name for j in robot.joints if j.nq]
     values = {name: [float(v) for v in r.q[robot.q_slice(name)]] for name in names}

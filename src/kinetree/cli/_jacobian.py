@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import end_link, robot_from_options, source_options
+from kinetree.cli._source import end_link, parse_q, robot_from_options, source_options
 
 __all__ = ["jacobian"]
 
@@ -47,7 +47,6 @@ def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_jso
     manipulability, condition number, smallest singular value; --symbolic: as formulas."""
     import numpy as np
 
-    from kinetree.cli._main import _parse_q
 
     if symbolic or latex:
         from kinetree.cli._symbolic import check_symbolic_options
@@ -60,7 +59,7 @@ def jacobian(link: str | None, q_text: str | None, deg: bool, frame: str, as_jso
 
         print_symbolic_jacobian(robot, link, frame, _column_labels(robot), latex)
         return
-    q = _parse_q(robot, q_text, deg)
+    q = parse_q(robot, q_text, deg)
     # one answer: the exact reference (microseconds either way)
     J = robot.jacobian(q, link, frame=frame, method="reference")
     m = robot.jacobian_metrics(q, link, method="reference")

@@ -11,7 +11,7 @@ from typing import Any, NoReturn
 import click
 
 from kinetree._errors import KinetreeError, URDFError
-from kinetree.cli._source import end_link, robot_from_options, source_options
+from kinetree.cli._source import end_link, parse_q, robot_from_options, source_options
 
 __all__ = ["cli", "main"]
 
@@ -21,82 +21,6 @@ def _fail(message: str, code: int = 2) -> NoReturn:
 
     click.echo(f"kinetree: error: {shorten(message, MESSAGE_LIMIT)}", err=True)
     sys.exit(code)
-
-
-def _angle_coordinates(robot) -> dict[int, str]:  # noqa: ANN001
-    """q index → joint name of every angle (revolute/continuous joints, a planar joint's θ)."""
-    from kinetree.joints import JointType
-
-    out = {}
-    for j, c in zip(robot.joints, robot.coordinates):
-        if j.nq and j.type in (JointType.REVOLUTE, JointType.CONTINUOUS):
-            out[c.start] = j.name
-        elif j.nq and j.type is JointType.PLANAR:
-            out[c.start + 2] = j.name
-    return out
-
-
-def _check_q(robot, q, deg: bool):  # noqa: ANN001, ANN202
-    """``q`` with its angles in radians (``deg``: they were given in degrees); a warning on stderr for each
-    value outside its joint's limits, and for angles that look like degrees."""
-    import math
-
-    import numpy as np
-
-    angles = _angle_coordinates(robot)
-    q = np.array(q, dtype=float)
-    if deg:
-        for k in angles:
-            q[k] = math.radians(q[k])
-    lo, hi = robot.lower_limits, robot.upper_limits
-    names = {c.start + i: j.name for j, c in zip(robot.joints, robot.coordinates) if j.nq for i in range(j.nq)}
-    for k, name in names.items():
-        unit = "rad" if k in angles else "m"
-        if not deg and k in angles and abs(q[k]) > 2 * math.pi:
-            click.echo(f"warning: joint {name!r} = {q[k]:g}: more than a turn; angles are radians (--deg reads "
-                       "them as degrees)", err=True)
-        elif q[k] < lo[k] - 1e-12 or q[k] > hi[k] + 1e-12:
-            click.echo(f"warning: joint {name!r} = {q[k]:g} {unit} is outside its limits [{lo[k]:g}, {hi[k]:g}] "
-                       f"{unit}", err=True)
-    return q
-
-
-def _parse_q(robot, text: str | None, deg: bool = False):  # noqa: ANN001, ANN202
-    """``"v1 v2 …"`` (all nq values) or ``"name=value …"`` (the rest neutral); angles in radians, or degrees
-    with ``deg``; values outside the limits (or angles that look like degrees) warned about on stderr."""
-    q = _read_q(robot, text)
-    return q if text is None else _check_q(robot, q, deg)
-
-
-def _read_q(robot, text: str | None):  # noqa: ANN001, ANN202
-    import numpy as np
-
-    from kinetree._errors import ConfigurationError
-
-    if text is None:
-        return robot.neutral_configuration()
-    tokens = text.replace(",", " ").split()
-    if tokens and all("=" in t for t in tokens):
-        values = {}
-        for t in tokens:
-            name, _, value = t.partition("=")
-            if name in values:
-                raise ConfigurationError(f"--q: joint {name!r} is given twice")
-            try:
-                values[name] = [float(v) for v in value.split(":")]
-            except ValueError:
-                raise ConfigurationError(f"--q: {t!r}: {value!r} is not a number") from None
-        return robot.configuration({k: v if len(v) > 1 else v[0] for k, v in values.items()})
-    try:
-        q = np.array([float(t) for t in tokens])
-    except ValueError as e:
-        raise ConfigurationError(f"--q: {e}; expected {robot.nq} numbers or name=value pairs") from None
-    if q.shape != (robot.nq,):
-        raise ConfigurationError(
-            f"--q: got {len(tokens)} value(s), {robot.name} needs nq = {robot.nq} "
-            f"({', '.join(robot.joint_names)}); or give name=value pairs")
-    return q
-
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -251,7 +175,7 @@ def fk(q_text: str | None, deg: bool, link: str | None, as_json: bool, symbolic:
         print_symbolic_pose(robot, end_link(robot, link), latex)
         return
     robot = robot_from_options(**source)
-    q = _parse_q(robot, q_text, deg)
+    q = parse_q(robot, q_text, deg)
     names = list(robot.link_names) if link is None else [robot.link_names[robot.link_index(link)]]
     # one configuration, printed: the exact reference (microseconds either way)
     poses = robot.fk(q, method="reference") if link is None else robot.fk(q, link, method="reference")[None]

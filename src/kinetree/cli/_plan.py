@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from kinetree.cli._source import robot_from_options, source_options
+from kinetree.cli._source import parse_q, robot_from_options, source_options
 
 __all__ = ["plan_command"]
 
@@ -40,7 +40,6 @@ def plan_command(request_file: str | None, start_text: str | None, goal_text: st
     """Plan a path (RRT-Connect by default) that is free along its whole length against the robot's collision
     geometry, itself (less the SRDF's pairs) and the scene (needs kinetree[collision]); exit 1 when unsolved."""
     from kinetree._errors import ConfigurationError
-    from kinetree.cli._main import _parse_q
     from kinetree.collision import Checker, Scene
     from kinetree.planning import Request, plan
 
@@ -53,8 +52,8 @@ def plan_command(request_file: str | None, start_text: str | None, goal_text: st
     else:
         if goal_text is None:
             raise ConfigurationError("give --goal (and --start, default the neutral configuration) or --request")
-        start = _parse_q(robot, start_text)
-        goal = _goal(robot, start, goal_text, _parse_q)
+        start = parse_q(robot, start_text)
+        goal = _goal(robot, start, goal_text, parse_q)
     if joints:
         planned = tuple(j.strip() for j in joints.split(",") if j.strip())
     scene = Scene.from_moveit(scene_file) if scene_file else None

@@ -18,7 +18,7 @@ from typing import Any
 import click
 
 from kinetree._errors import ConfigurationError, KinetreeError
-from kinetree.cli._source import check_picture_path, end_link, robot_from_options, source_options
+from kinetree.cli._source import check_picture_path, end_link, parse_q, robot_from_options, source_options
 
 __all__ = ["SPACES_COMMANDS", "animate", "cspace", "plot", "workspace"]
 
@@ -26,12 +26,6 @@ _METHODS = ("uniform", "sobol", "halton", "grid")  # kinetree.spaces.METHODS, wi
 #: ``--color``: none, then the values of kinetree.spaces.WorkspaceMetric (without importing numpy here)
 _COLORS = ("none", "manipulability", "translational", "rotational", "planar", "inverse_condition")
 _Q_HELP = "nq numbers, or name=value pairs (the rest neutral)"
-
-
-def _parse_q(robot: Any, text: str | None) -> Any:
-    from kinetree.cli._main import _parse_q as parse  # the same --q syntax as `kinetree fk`
-
-    return parse(robot, text)
 
 
 def _vector(option: str, text: str) -> tuple[float, float, float]:
@@ -159,7 +153,7 @@ def workspace(link: str | None, samples: int, resolution: float | None, method: 
     q_plot = None
     if plot_path is not None:  # fail on a bad picture name or --q now, not after sampling
         check_picture_path(plot_path)
-        q_plot = _parse_q(robot, q_text)
+        q_plot = parse_q(robot, q_text)
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:  # the sampling hint goes after the result
         warnings.simplefilter("always", WorkspaceWarning)
@@ -190,7 +184,7 @@ def plot(q_text: str | None, output: str, no_frames: bool, dpi: int, **source: A
     from kinetree.viz import draw_robot
 
     robot = robot_from_options(**source)
-    _save(draw_robot(robot, _parse_q(robot, q_text), frames=not no_frames), output, dpi)
+    _save(draw_robot(robot, parse_q(robot, q_text), frames=not no_frames), output, dpi)
 
 
 @click.command("animate")
@@ -208,7 +202,7 @@ def animate(q_from: str, q_to: str, frames: int, fps: int, output: str, **source
     from kinetree.viz import animate_robot
 
     robot = robot_from_options(**source)
-    a, b = _parse_q(robot, q_from), _parse_q(robot, q_to)
+    a, b = parse_q(robot, q_from), parse_q(robot, q_to)
     s = np.linspace(0.0, 1.0, frames)[:, None]
     animate_robot(robot, a * (1 - s) + b * s, output, fps=fps)
     click.echo(f"wrote {output}", err=True)

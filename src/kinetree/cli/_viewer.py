@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from kinetree._errors import KinetreeError
-from kinetree.cli._source import check_picture_path, pairs, reject_mechanism, robot_from_options, source_options
+from kinetree.cli._source import check_picture_path, pairs, parse_q, reject_mechanism, robot_from_options, source_options
 
 __all__ = ["render", "view"]
 
@@ -99,7 +99,6 @@ def render(output: str, q_text: str | None, collision: bool, size: str, elevatio
             title: str | None, scene_file: str | None, srdf: str | None, **source: Any) -> None:
     """Draw the robot at a configuration to an image file (PNG, SVG, PDF, … as matplotlib writes), offscreen:
     its visual (or collision) geometry in its colours, axes in metres."""
-    from kinetree.cli._main import _parse_q
     from kinetree.viz import render as draw
 
     try:
@@ -110,7 +109,7 @@ def render(output: str, q_text: str | None, collision: bool, size: str, elevatio
         raise KinetreeError(f"--size {size!r}: expected WIDTHxHEIGHT in pixels, each from 16 to 8192, e.g. 800x600")
     check_picture_path(output)
     robot = robot_from_options(**source)
-    q = _parse_q(robot, q_text)
+    q = parse_q(robot, q_text)
     obstacles, highlight = None, ()
     if scene_file is not None:
         from kinetree.collision import Checker, Scene

@@ -10,10 +10,12 @@ a :class:`WorkspaceWarning` says when too few samples were accepted for the reso
 Conventions: docs/conventions.md; lengths in metres, angles in radians, poses in the root link's frame.
 """
 
+from kinetree._lazy import lazy_exports
 from kinetree.spaces._dask import DaskError, dask_client
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import METHODS, ConfigurationSampler
-from kinetree.spaces._task import Plane, TaskSamples, default_link, motion_plane, sample_task_space, task_space
+from kinetree.spaces._plane import Plane, motion_plane
+from kinetree.spaces._task import TaskSamples, sample_task_space, task_space
 from kinetree.spaces._workspace import OrientationConstraint, Workspace, WorkspaceWarning, workspace
 
 __all__ = [
@@ -28,10 +30,12 @@ __all__ = [
     "WorkspaceMetric",
     "WorkspaceWarning",
     "dask_client",
-    "default_link",
     "motion_plane",
     "sample_metric",
     "sample_task_space",
     "task_space",
     "workspace",
 ]
+
+#: names that moved: each still answers, with a DeprecationWarning naming its one home
+__getattr__, _ = lazy_exports(__name__, {}, {"default_link": ("kinetree.model", "kinetree.model.default_end_link")})

@@ -9,7 +9,7 @@ flat. Needs the ``dask`` extra (``dask[distributed]``).
 from __future__ import annotations
 
 import contextlib
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 from kinetree._errors import KinetreeError
 from kinetree._errors import require
@@ -63,10 +63,11 @@ def _workers(client: Any) -> int:
         return 1
 
 
-def run_on_dask(client: Any, spec: Any, samples: int, chunk_size: int | None, progress: Any) -> ChunkStats:
-    """Merged :class:`ChunkStats` of ``spec`` over samples ``[0, samples)``, computed on ``client``'s workers."""
+def run_on_dask(client: Any, chunk: Callable[[Any, int, int], ChunkStats], spec: Any, samples: int,
+                chunk_size: int | None, progress: Any) -> ChunkStats:
+    """Merged :class:`ChunkStats` of ``chunk(spec, start, stop)`` over samples ``[0, samples)``, computed on
+    ``client``'s workers (``chunk`` a module-level function, so the workers unpickle it by name)."""
     distributed = require("running on Dask", "distributed", extra="dask")
-    from kinetree.spaces._workspace import _chunk
 
     n_workers = _workers(client)
     if chunk_size is None:  # a whole number of blocks, ~8 tasks per worker, at most 4 blocks each
@@ -78,7 +79,7 @@ def run_on_dask(client: Any, spec: Any, samples: int, chunk_size: int | None, pr
 
     def submit() -> Any:
         start, stop = next(ranges)
-        future = client.submit(_chunk, spec_future, start, stop, pure=False)
+        future = client.submit(chunk, spec_future, start, stop, pure=False)
         sizes[future] = stop - start
         return future
 

@@ -21,7 +21,7 @@ rows and for a prismatic joint's linear rows): compare them within one robot, no
 from __future__ import annotations
 
 import enum
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -29,9 +29,8 @@ from kinetree._errors import ConfigurationError
 from kinetree.engine._dispatch import parse_choice
 from kinetree.engine._metrics import _scaled_singular_values, _yoshikawa
 from kinetree.model import Robot
+from kinetree.spaces._plane import Plane, motion_plane
 
-if TYPE_CHECKING:
-    from kinetree.spaces._task import Plane
 
 __all__ = ["MetricSummary", "WorkspaceMetric", "check_metric", "sample_metric"]
 
@@ -97,15 +96,13 @@ class MetricSummary(NamedTuple):
                 "median": number(self.median), "max": number(self.max)}
 
 
-def check_metric(robot: Robot, link: str, metric: WorkspaceMetric | str, plane: "Plane | None" = None
-                 ) -> "tuple[WorkspaceMetric, Plane | None]":
+def check_metric(robot: Robot, link: str, metric: WorkspaceMetric | str, plane: Plane | None = None
+                 ) -> tuple[WorkspaceMetric, Plane | None]:
     """``metric`` as a member and, for ``planar``, the link's motion plane (``plane``, else
     :func:`~kinetree.spaces.motion_plane`); an error naming the valid metrics for an unknown one, or for
     ``planar`` when the link moves in space."""
     metric = WorkspaceMetric.parse(metric)
     if metric is WorkspaceMetric.PLANAR and plane is None:
-        from kinetree.spaces._task import motion_plane
-
         plane = motion_plane(robot, link)
         if plane is None:
             raise ConfigurationError(

@@ -30,7 +30,8 @@ from kinetree.model import Robot, default_end_link
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, check_metric, sample_metric
 from kinetree.spaces._occupancy import ChunkStats, boundary_cells, cell_indices
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
-from kinetree.spaces._task import Plane, motion_plane, reach_bound, task_space
+from kinetree.spaces._plane import Plane, motion_plane
+from kinetree.spaces._task import reach_bound, task_space
 
 __all__ = ["MIN_SAMPLES_PER_CELL", "OrientationConstraint", "Workspace", "WorkspaceSpec", "WorkspaceWarning",
            "default_resolution", "sampling_problem", "workspace"]
@@ -297,7 +298,7 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
         else:
             from kinetree.spaces._dask import run_on_dask
 
-            stats = run_on_dask(client, spec, samples, chunk_size, bar)
+            stats = run_on_dask(client, _chunk, spec, samples, chunk_size, bar)
     cells = stats.cells.merged()
     fine = stats.fine.merged()
     summary = None
