@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 
 from kinetree._errors import did_you_mean, require
-from kinetree.collision._scene import _PRIMITIVES, Scene, SceneError, quaternion_pose
+from kinetree.collision._obstacle import PRIMITIVES, SceneError, quaternion_pose
 from kinetree.collision._shapes import Shape
 
-__all__ = ["load_yaml", "scene_from_moveit"]
+__all__ = ["load_yaml", "moveit_obstacles"]
 
 
 class _Map(dict):
@@ -119,9 +119,10 @@ def _with_line(values: dict, node: Any) -> _Map:
     return m
 
 
-def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
-    """Every collision object of the planning scene at ``path`` (see :mod:`kinetree.collision._scene`);
-    an object of several shapes gives obstacles ``id``, ``id/1``, ``id/2``, …"""
+def moveit_obstacles(path: str | os.PathLike[str]) -> tuple[Shape, ...]:
+    """Every collision object of the planning scene at ``path`` as obstacles (``Scene.from_moveit`` makes
+    them a :class:`~kinetree.collision.Scene`; the format: :mod:`kinetree.collision._scene`); an object of
+    several shapes gives obstacles ``id``, ``id/1``, ``id/2``, …"""
     file = os.fspath(path)
     data = load_yaml(path)
     world = data.get("world") if isinstance(data, dict) else None
@@ -152,9 +153,9 @@ def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
             raise SceneError(f"{_at(file, obj)}: {what}: {len(primitives)} primitives but {len(poses)} primitive_poses")
         for prim, pose in zip(primitives, poses):
             kind = prim.get("type") if isinstance(prim, dict) else None
-            if kind not in _PRIMITIVES:
+            if kind not in PRIMITIVES:
                 raise SceneError(f"{_at(file, prim)}: {what}: unknown primitive type {kind!r}; valid: "
-                                 + ", ".join(_PRIMITIVES) + (did_you_mean(kind, _PRIMITIVES) if isinstance(kind, str) else ""))
+                                 + ", ".join(PRIMITIVES) + (did_you_mean(kind, PRIMITIVES) if isinstance(kind, str) else ""))
             pieces.append((kind, _dimensions(file, prim, kind, what), T_object @ _pose_of(file, pose, what), None))
         meshes, mesh_poses = obj.get("meshes") or [], obj.get("mesh_poses") or []
         if len(meshes) != len(mesh_poses):
@@ -166,7 +167,4 @@ def scene_from_moveit(path: str | os.PathLike[str]) -> Scene:
             vertices, faces = mesh if mesh is not None else (None, None)
             shapes.append(Shape(name, 0, kind, size, T, vertices, faces, label=kind,  # type: ignore[arg-type]
                                 line=getattr(obj, "line", 0), frame=frame, file=file))
-    try:
-        return Scene(tuple(shapes))
-    except SceneError as e:
-        raise SceneError(f"{file}: {e}") from None
+    return tuple(shapes)

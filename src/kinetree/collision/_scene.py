@@ -18,20 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from kinetree._errors import KinetreeError, did_you_mean
+from kinetree._errors import did_you_mean
+from kinetree.collision._obstacle import UNIT_TOL, SceneError
 from kinetree.collision._shapes import Shape, read_mesh, rigid_bodies
-from kinetree.spatial import homogeneous, quat_xyzw_to_matrix
 
 __all__ = ["Scene", "SceneError"]
-
-#: how far a pose's quaternion may be from unit length
-UNIT_TOL = 1e-6
-_PRIMITIVES = ("box", "sphere", "cylinder")
-
-
-class SceneError(KinetreeError, ValueError):
-    """A scene file or obstacle that cannot be used: ``file:line: …`` and the object's id."""
-
 
 def _pose(T: Any, what: str) -> np.ndarray:
     T = np.eye(4) if T is None else np.array(T, dtype=float)
@@ -156,18 +147,10 @@ class Scene:
     @classmethod
     def from_moveit(cls, path: str | os.PathLike[str]) -> Scene:
         """The collision objects of a MoveIt planning-scene YAML file (module docstring)."""
-        from kinetree.collision._moveit import scene_from_moveit
+        from kinetree.collision._moveit import moveit_obstacles
 
-        return scene_from_moveit(path)
-
-
-def quaternion_pose(position: Any, orientation: Any, what: str) -> np.ndarray:
-    """``T (4, 4)`` of a position ``[x, y, z]`` and a unit quaternion ``[x, y, z, w]``."""
-    p = np.asarray(position, dtype=float).reshape(-1)
-    q = np.asarray(orientation, dtype=float).reshape(-1)
-    if p.shape != (3,) or q.shape != (4,) or not np.all(np.isfinite(p)) or not np.all(np.isfinite(q)):
-        raise SceneError(f"{what}: a pose is a position [x, y, z] and an orientation [x, y, z, w]")
-    n = float(np.linalg.norm(q))
-    if abs(n - 1.0) > UNIT_TOL:
-        raise SceneError(f"{what}: the orientation {q.tolist()} is not a unit quaternion (|q| = {n:.9g})")
-    return homogeneous(quat_xyzw_to_matrix(q), p)
+        obstacles = moveit_obstacles(path)
+        try:
+            return cls(obstacles)
+        except SceneError as e:
+            raise SceneError(f"{os.fspath(path)}: {e}") from None
