@@ -89,6 +89,60 @@ def test_no_import_cycle_between_packages():
     assert "fk" not in edges.get("model", set()) and "model" not in edges.get("engine", set())
 
 
+def _module(path: Path) -> str:
+    """``kinetree.a.b`` of ``src/kinetree/a/b.py`` (``kinetree.a`` of ``a/__init__.py``)."""
+    parts = ("kinetree",) + path.relative_to(SRC).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _every_import(path: Path, modules: set[str]) -> set[str]:
+    """Every module of ``modules`` that ``path`` imports, at module level or inside a function (relative
+    imports resolved; ``from m import x`` is module ``m.x`` when there is one, else ``m``), except under
+    ``if TYPE_CHECKING:``."""
+    tree = ast.parse(path.read_text())
+    typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
+                   for n in ast.walk(node)}
+    me = _module(path)
+    package = me if path.name == "__init__.py" else me.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if id(node) in typing_only:
+            continue
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                up = package.split(".")[: len(package.split(".")) - (node.level - 1)]
+                base = ".".join(up + ([node.module] if node.module else []))
+            found |= {f"{base}.{a.name}" if f"{base}.{a.name}" in modules else base for a in node.names}
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names}
+    return found
+
+
+def test_no_import_cycle_within_a_package():
+    """The modules of one package (its ``__init__`` included) import each other without a cycle, counting
+    the imports inside functions too: a lazy import still ties two modules together."""
+    paths = {_module(p): p for p in SRC.rglob("*.py")}
+    package_of = {m: m if p.name == "__init__.py" else m.rpartition(".")[0] for m, p in paths.items()}
+    graph = {m: {t for t in _every_import(p, set(paths)) if t in paths and t != m
+                 and (package_of[t] == package_of[m] or t == package_of[m])} for m, p in paths.items()}
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def visit(m: str, path: list[str]) -> None:
+        state[m] = 1
+        for t in sorted(graph[m]):
+            if state.get(t) == 1:
+                cycle = path[path.index(t):] + [t]
+                pytest.fail("import cycle within a package: " + " → ".join(cycle))
+            if t not in state:
+                visit(t, path + [t])
+        state[m] = 2
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+
+
 def test_module_size():
     big = {str(p.relative_to(SRC)): n for p in SRC.rglob("*.py")
            if (n := len(p.read_text().splitlines())) > 400}

@@ -11,8 +11,9 @@ internals. The native core is loaded when an engine is first made, never when th
 
 from kinetree._lazy import lazy_exports
 from kinetree.engine._arrays import KinematicArrays
-from kinetree.engine._dispatch import FKMethod, forward_kinematics
-from kinetree.engine._jacobian import JacobianFrame, jacobian, spatial_jacobian, velocity_columns
+from kinetree.engine._choices import FKMethod, JacobianFrame
+from kinetree.engine._dispatch import forward_kinematics
+from kinetree.engine._jacobian import jacobian, spatial_jacobian, velocity_columns
 from kinetree.engine._jacobian_dot import jacobian_derivative
 from kinetree.engine._metrics import JacobianMetrics, jacobian_metrics, singular
 

@@ -19,11 +19,12 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import KinematicArrays
+from kinetree.engine._choices import FRAME_CODES, JacobianFrame
 from kinetree.engine._compiled_batch import jacobian_rows, run_fk_batch
-from kinetree.engine._constants import FrameCode
 from kinetree.engine._plan import Plan, build_plan
 from kinetree.engine._reference import reference_fk
 from kinetree.engine._threads import available_cores, idle_cores
+from kinetree.engine._twists import check_point
 from kinetree.engine._validate import check_configuration, check_out
 
 __all__ = ["Engine", "PARALLEL_MIN_WORK", "compile"]
@@ -34,7 +35,6 @@ __all__ = ["Engine", "PARALLEL_MIN_WORK", "compile"]
 PARALLEL_MIN_WORK = 4096 * 64
 
 _ndarray, _empty = np.ndarray, np.empty
-_FRAMES = {"world": FrameCode.WORLD, "local_world_aligned": FrameCode.LOCAL_WORLD_ALIGNED, "local": FrameCode.LOCAL}
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,10 +162,8 @@ class Engine:
         if not isinstance(self.target, int):
             what = f"links={list(self.links)!r}" if self.links is not None else "every link"
             raise ConfigurationError(f"a Jacobian is of one link: kinetree.compile(robot, link), not of {what}")
-        from kinetree.engine._jacobian import JacobianFrame
-
         one, general = self.plan.native.jacobian_one, self._jacobian_general
-        codes = dict(_FRAMES) | {JacobianFrame(name): code for name, code in _FRAMES.items()}
+        codes = dict(FRAME_CODES) | {JacobianFrame(name): code for name, code in FRAME_CODES.items()}
         shape, ndarray, empty = (6, self.arrays.nv), _ndarray, _empty
 
         def jacobian(q: Any, frame: Any = "local_world_aligned", point: Any = None,
@@ -190,8 +188,6 @@ class Engine:
         return jacobian
 
     def _jacobian_general(self, q: Any, frame: Any, point: Any, out: np.ndarray | None) -> np.ndarray:
-        from kinetree.engine._jacobian import JacobianFrame, check_point
-
         arrays = self.arrays
         frame = JacobianFrame.parse(frame)
         q = check_configuration(arrays, q, finite=False)  # (non-finite rows: flagged)

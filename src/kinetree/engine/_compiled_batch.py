@@ -12,8 +12,10 @@ from typing import Any, Callable
 
 import numpy as np
 
+from kinetree.engine._choices import FRAME_CODES
 from kinetree.engine._constants import FK_CHUNK, JACOBIAN_CHUNK, QUAT_MAX, QUAT_MIN, ErrorBit, Motion
 from kinetree.engine._threads import run_claimed
+from kinetree.engine._twists import reference_jacobian
 
 __all__ = ["jacobian_rows", "run_fk_batch"]
 
@@ -66,14 +68,11 @@ def run_fk_batch(engine: Any, q: np.ndarray, q2: np.ndarray, out4: np.ndarray) -
 def jacobian_rows(engine: Any, q2: np.ndarray, J3: np.ndarray, frame: Any, points: np.ndarray) -> None:
     """Every row of ``q2 (B, nq)`` into ``J3 (B, 6, nv)`` in ``frame`` at ``points`` (``(1, 3)`` for every
     row or ``(B, 3)``, link frame); rows the kernel flags by the reference (its result, or its error)."""
-    from kinetree.engine._compiled import _FRAMES
-    from kinetree.engine._jacobian import reference_jacobian
-
     native = engine.plan.native
     if np.may_share_memory(q2, J3):  # q inside J: read whole before any row is written (else refused)
         q2 = q2.copy()
     B = len(q2)
-    code = int(_FRAMES[frame.value])
+    code = int(FRAME_CODES[frame.value])
     errors = np.zeros(B, dtype=np.int64)
     threads = engine.threads_for(B * (len(engine.plan.steps) + 4))
     err = _run(lambda c0, c1: native.jacobian_range(q2, J3, code, points, errors, c0, c1),

@@ -10,45 +10,19 @@ call takes. A loop that wants to hold its own engine calls ``kinetree.compile``.
 
 from __future__ import annotations
 
-import enum
 import weakref
 from typing import Any
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
+from kinetree.engine._choices import FKMethod
 from kinetree.engine._compiled import Engine
 from kinetree.engine._native import native, require_native
 from kinetree.engine._reference import reference_fk
 from kinetree.engine._validate import check_out
 
-__all__ = ["FKMethod", "default_engine", "forward_kinematics", "use_compiled"]
-
-
-class FKMethod(enum.Enum):
-    """Which FK code runs: ``AUTO`` (the native core when it is built, else the reference),
-    ``REFERENCE`` (the exact numpy pass) or ``FAST`` (the native core; an error without it)."""
-
-    AUTO = "auto"
-    REFERENCE = "reference"
-    FAST = "fast"
-
-    @classmethod
-    def parse(cls, method: "FKMethod | str") -> "FKMethod":
-        """``method`` as a member; the error lists the valid names."""
-        return parse_choice(cls, method, "method", "kinetree.engine.FKMethod")
-
-
-def parse_choice(cls: type, value: Any, what: str, where: str) -> Any:
-    """``value`` (a member of the string-valued enum ``cls``, or its value) as a member; else a
-    ConfigurationError naming ``what`` it is, the valid names, and the enum (``where``)."""
-    if isinstance(value, cls):
-        return value
-    try:
-        return cls(value)
-    except ValueError:
-        valid = ", ".join(repr(m.value) for m in cls)
-        raise ConfigurationError(f"{what} must be one of {valid} (or {where}), got {value!r}") from None
+__all__ = ["default_engine", "forward_kinematics", "use_compiled"]
 
 
 _AUTO, _FAST, _REFERENCE = FKMethod.AUTO, FKMethod.FAST, FKMethod.REFERENCE

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._jacobian import JacobianFrame, _joint_twists, _skew, check_point
+from kinetree.engine._choices import JacobianFrame
+from kinetree.engine._twists import check_point, joint_twists, skew
 from kinetree.engine._reference import reference_fk
 from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
@@ -65,7 +66,7 @@ def jacobian_derivative(robot: Any, q: Any, v: Any, link: str, *,
         if kind == MotionKind.FIXED:
             continue
         T_root_joint = Ts[..., arrays.parent_indices[i], :, :] @ arrays.T_parent_joint[i]
-        S = np.stack(_joint_twists(arrays, i, T_root_joint, Ts[..., i + 1, :, :]), axis=-1)  # (…, 6, k)
+        S = np.stack(joint_twists(arrays, i, T_root_joint, Ts[..., i + 1, :, :]), axis=-1)  # (…, 6, k)
         k, v0, m = S.shape[-1], int(arrays.v_start[i]), float(arrays.multiplier[i])
         rates = m * v[..., v0:v0 + k]
         V_child = V + np.einsum("...ik,...k->...i", S, rates)
@@ -80,14 +81,14 @@ def jacobian_derivative(robot: Any, q: Any, v: Any, link: str, *,
         R, p = Ts[..., link_index, :3, :3], Ts[..., link_index, :3, 3]
         if point is not None:
             p = p + np.einsum("...ij,...j->...i", R, point)
-        A = _skew(p)
+        A = skew(p)
         J_lwa = J.copy()
         J_lwa[..., :3, :] -= A @ J[..., 3:, :]
         pdot = np.einsum("...ik,...k->...i", J_lwa[..., :3, :], v)
         result = Jd.copy()
-        result[..., :3, :] -= A @ Jd[..., 3:, :] + _skew(pdot) @ J[..., 3:, :]
+        result[..., :3, :] -= A @ Jd[..., 3:, :] + skew(pdot) @ J[..., 3:, :]
         if frame is JacobianFrame.LOCAL:
-            W = _skew(np.einsum("...ik,...k->...i", J[..., 3:, :], v))  # the link's ω, world axes
+            W = skew(np.einsum("...ik,...k->...i", J[..., 3:, :], v))  # the link's ω, world axes
             Rt = np.swapaxes(R, -1, -2)
             result[..., :3, :] = Rt @ (result[..., :3, :] - W @ J_lwa[..., :3, :])
             result[..., 3:, :] = Rt @ (result[..., 3:, :] - W @ J_lwa[..., 3:, :])

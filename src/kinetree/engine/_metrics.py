@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._dispatch import FKMethod
+from kinetree.engine._choices import FKMethod
 from kinetree.engine._jacobian import jacobian
 
 __all__ = ["JacobianMetrics", "jacobian_metrics", "singular"]

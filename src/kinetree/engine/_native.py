@@ -11,7 +11,8 @@ import warnings
 from types import ModuleType
 
 from kinetree._errors import KinetreeError
-from kinetree.engine import _constants as c
+import kinetree.engine._constants as c
+from kinetree.engine._step import STEP
 
 __all__ = ["NativeCoreMissing", "native", "require_native"]
 
@@ -35,8 +36,6 @@ class NativeCoreMissing(KinetreeError, ImportError):
 
 def _check(mod: ModuleType) -> None:
     """The extension's constants are this package's (a stale build from another version is refused)."""
-    from kinetree.engine._plan import STEP
-
     expected = {"STEP_SIZE": STEP.itemsize, "FK_CHUNK": c.FK_CHUNK, "JACOBIAN_CHUNK": c.JACOBIAN_CHUNK,
                 "IK_CHUNK": c.IK_CHUNK, "BIG_ANGLE": c.BIG_ANGLE, "QUAT_MIN": c.QUAT_MIN, "QUAT_MAX": c.QUAT_MAX}
     for enum_type in (c.ErrorBit, c.FrameCode, c.Motion):

@@ -26,7 +26,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._dispatch import parse_choice
+from kinetree.engine._choices import parse_choice
 from kinetree.engine._metrics import _scaled_singular_values, _yoshikawa
 from kinetree.model import Robot
 from kinetree.spaces._plane import Plane, motion_plane
