@@ -357,7 +357,7 @@ def ik_cases(quick, ik, notes) -> None:
     chain = PlanarChain.from_structure("RRRRR", [0.4, 0.35, 0.3, 0.25, 0.2], name="planar_5r")
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "planar_5r.urdf"
-        robot = chain.robot()
+        robot = kinetree.Robot.from_planar(chain)
         write_urdf(robot, path)
         _ik.ik_rows("planar 5R (x, y, φ)", path, kinetree.load(path), robot.link_names[-1], n, quick, ik, notes)
 

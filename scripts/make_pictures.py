@@ -48,11 +48,12 @@ def ik_picture(path: Path) -> None:
     import numpy as np
 
     from kinetree import ik
+    from kinetree.model import Robot
     from kinetree.planar import PlanarChain, se2_to_se3
     from kinetree.viz._robot import draw_planar_robot
 
     chain = PlanarChain.from_structure("RRR", [1.0, 0.8, 0.5], name="planar_3r")
-    robot = chain.robot()
+    robot = Robot.from_planar(chain)
     target = np.array([1.1, 0.9, 0.6])  # x, y, φ
     branches = chain.ik(target)
     numeric = ik.solve(robot, se2_to_se3(chain.fk(branches[0]).T_base_flange), robot.link_names[-1],

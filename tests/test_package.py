@@ -15,7 +15,7 @@ import kinetree
 
 SRC = Path(kinetree.__file__).parent
 PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.joints", "kinetree.engine", "kinetree.model",
-          "kinetree.io", "kinetree.io.urdf", "kinetree.planar", "kinetree.fk", "kinetree.robots", "kinetree.cli",
+          "kinetree.io", "kinetree.io.urdf", "kinetree.planar", "kinetree.robots", "kinetree.cli",
           "kinetree.mobility", "kinetree.spaces", "kinetree.symbolic", "kinetree.viz", "kinetree.viewer",
           "kinetree.collision", "kinetree.planning"]
 

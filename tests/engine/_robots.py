@@ -7,6 +7,7 @@ import numpy as np
 
 from kinetree.joints import Joint, JointType, Mimic
 from kinetree.model import Robot
+from kinetree.model._robot import assemble
 
 TOL = 1e-12
 SKIP = {"ur_description/urdf/ur3.urdf"}  # not a robot (see test_pinocchio_corpus)
@@ -50,7 +51,7 @@ def robot_all_types() -> Robot:
         Joint("mim2", JointType.PRISMATIC, "l3", "l7", axis=(0, 0, 1), mimic=Mimic("p_x", 2.0, -0.1)),
     ]
     links = ["world", "base", "cart", "cart2", "l1", "l2", "l3", "l4", "l5", "l6", "l7"]
-    return Robot.from_joints("all_types", links, joints)
+    return assemble("all_types", links, joints)
 
 
 def robot_general_axes_and_mimic() -> Robot:
@@ -67,4 +68,4 @@ def robot_general_axes_and_mimic() -> Robot:
         Joint("mim3", JointType.REVOLUTE, "l7", "l8", axis=(0.3, -0.2, 0.9), mimic=Mimic("r_gen", 0.5, -1.0)),
     ]
     links = ["base", "l1", "l2", "l3", "l4", "l5", "l6", "l7", "l8"]
-    return Robot.from_joints("general_mimic", links, joints)
+    return assemble("general_mimic", links, joints)

@@ -13,6 +13,7 @@ from kinetree import ConfigurationError, NameNotFoundError
 from kinetree.engine import FKMethod, KinematicArrays
 from kinetree.model import Robot
 from kinetree.robots import bundled_path
+from kinetree.model._robot import assemble
 
 from tests.engine._robots import TOL, random_q, robot_all_types
 
@@ -111,10 +112,9 @@ def test_array_form():
 def test_named_constructors():
     path = bundled_path("scara")
     urdf = kinetree.io.read_urdf(path)
-    from_path, from_text, from_data = (Robot.from_urdf(path), Robot.from_urdf(path.read_text()),
-                                       Robot.from_urdf(urdf))
+    from_path, from_text, from_data = kinetree.load(path), Robot.from_urdf(path.read_text()), Robot.from_urdf(urdf)
     q = random_q(from_path, 25, 4)
-    for other in (from_text, from_data, kinetree.load(path)):
+    for other in (from_text, from_data):
         assert other.link_names == from_path.link_names and np.array_equal(other.fk(q), from_path.fk(q))
     expr = Robot.from_expression("Tz(l0) Rz(q1) Ty(l1)", {"l0": 0.4, "l1": 0.35})
     assert expr.nq == 1 and np.allclose(expr.fk([0.0])[-1][:3, 3], [0, 0.35, 0.4])
@@ -129,7 +129,7 @@ def test_named_constructors():
 
 
 def test_single_configuration_edge_cases():
-    root_only = Robot.from_joints("root_only", ["base"], [])
+    root_only = assemble("root_only", ["base"], [])
     assert np.array_equal(root_only.fk(np.zeros(0)), np.eye(4)[None])
     assert np.array_equal(kinetree.compile(root_only).fk(np.zeros((3, 0))), np.broadcast_to(np.eye(4), (3, 1, 4, 4)))
     robot = kinetree.load(bundled_path("scara"))

@@ -10,7 +10,7 @@ import pytest
 
 import kinetree
 from kinetree import ConfigurationError
-from kinetree.fk import JacobianFrame
+from kinetree.engine import JacobianFrame
 
 
 from tests.conftest import CORPUS, corpus_id

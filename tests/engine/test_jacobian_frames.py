@@ -8,8 +8,9 @@ import pytest
 
 import kinetree
 from kinetree import ConfigurationError, NameNotFoundError
-from kinetree.fk import JacobianFrame, velocity_columns
+from kinetree.engine import JacobianFrame, velocity_columns
 from kinetree.spatial import so3_log
+from kinetree.model import Robot
 
 from tests.engine._robots import robot_all_types
 
@@ -132,9 +133,8 @@ def test_central_difference_matches_the_analytic_jacobian(frame):
 
 
 def test_metrics_of_the_planar_3r_arm():
-    from kinetree.planar import PlanarChain
 
-    robot = PlanarChain.from_structure("RRR", (1.0, 0.8, 0.5)).robot()
+    robot = Robot.from_planar("RRR", (1.0, 0.8, 0.5))
     bent, stretched = np.array([0.3, -0.5, 0.8]), np.zeros(3)
     m = robot.jacobian_metrics(np.stack([bent, stretched]), "flange")
     J = robot.jacobian(bent, "flange")

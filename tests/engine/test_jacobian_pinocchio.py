@@ -27,7 +27,7 @@ FRAMES = {"world": "WORLD", "local": "LOCAL", "local_world_aligned": "LOCAL_WORL
 
 def _columns(model, robot) -> np.ndarray:
     """``M (model.nv, robot.dof)``: kinetree's Jacobian = Pinocchio's @ M."""
-    from kinetree.fk import velocity_columns
+    from kinetree.engine import velocity_columns
 
     cols = velocity_columns(robot)
     M = np.zeros((model.nv, robot.dof))

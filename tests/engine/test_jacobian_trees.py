@@ -2,7 +2,7 @@
 (revolute, continuous, prismatic, fixed, floating, planar), axes along ±x/±y/±z, nearly so or general (given
 unnormalised), origins with general rpy and with exact ±π/2 turns (signed permutations), mimic joints of
 every one-coordinate type following any one-coordinate joint — a mimic among them, so chains of mimics —
-anywhere in the tree; built with ``Robot.from_joints`` or read from URDF text.
+anywhere in the tree; built with ``assemble`` (what the readers build with) or read from URDF text.
 
 For every link, in the three frames, with and without ``point``:
 - the analytic Jacobian (the default method, the native core, and ``method="reference"``) against
@@ -25,10 +25,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinetree.fk import velocity_columns
+from kinetree.engine import velocity_columns
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot
 from kinetree.spatial import rpy_to_matrix
+from kinetree.model._robot import assemble
 
 # derandomized: the same trees every run (a failure is reproducible from the test's name alone)
 SETTINGS = settings(deadline=None, max_examples=30, derandomize=True)
@@ -158,7 +159,7 @@ def _urdf(specs: list[dict], order: list[int]) -> str:
 
 @st.composite
 def trees(draw: st.DrawFn, max_joints: int = 10) -> Robot:
-    """A random tree (``tree_specs``), joints given in a random order, built with ``Robot.from_joints`` or
+    """A random tree (``tree_specs``), joints given in a random order, built with ``assemble`` (what the readers build with) or
     read from URDF text."""
     specs = draw(tree_specs(max_joints))
     order = draw(st.permutations(range(len(specs))))
@@ -167,7 +168,7 @@ def trees(draw: st.DrawFn, max_joints: int = 10) -> Robot:
     joints = [Joint(s["name"], s["type"], s["parent"], s["child"], _origin_matrix(s["xyz"], s["rpy"]),
                     axis=s["axis"], limits=s["limits"], mimic=s["mimic"]) for s in (specs[i] for i in order)]
     links = [f"L{i}" for i in range(len(specs) + 1)]
-    return Robot.from_joints("generated", [links[0]] + draw(st.permutations(links[1:])), joints)
+    return assemble("generated", [links[0]] + draw(st.permutations(links[1:])), joints)
 
 
 # -- configurations, velocities and the curve q(t) -----------------------------------------------------------

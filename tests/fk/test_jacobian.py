@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.fk import spatial_jacobian
+from kinetree.engine import spatial_jacobian
 from kinetree.spatial import so3_log
 
 from tests.conftest import CORPUS, corpus_id
@@ -32,7 +32,7 @@ def _check(robot, link, seeds=3):
                 continue
             dq = np.zeros(robot.nq)
             dq[robot.q_slice(name)] = 1.0
-            col = kinetree.fk.velocity_columns(robot)[name]
+            col = kinetree.engine.velocity_columns(robot)[name]
             np.testing.assert_allclose(J[:, col][:, 0], _twist_fd(robot, q, link, dq), atol=1e-7)
 
 

@@ -357,7 +357,7 @@ def test_a_mechanism_toml_is_named_as_such(tmp_path):
     path.write_text('space = "planar"\nground = "g"\n[[joint]]\ntype = "R"\nbetween = ["g", "a"]\n')
     message = (f"{path}: a mechanism description (space, ground, [[joint]] between), not a DH table; read it with "
                "kinetree.mobility.Mechanism.from_toml (on the command line: kinetree dof FILE)")
-    for read in (load_dh, kinetree.load, kinetree.Robot.from_dh):
+    for read in (load_dh, kinetree.load):
         with pytest.raises(DHError) as info:
             read(path)
         assert str(info.value) == message

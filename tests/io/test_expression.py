@@ -19,6 +19,7 @@ from kinetree.io._expression import (ExpressionError, expression_of, format_expr
 from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.joints import JointType
 from kinetree.spatial import rot_z
+from kinetree.model._robot import assemble
 
 LECTURE_CHAIN = "Rz(θ1) Tz(−L) Rx(θ2) Ty(L) Ty(θ3) Tz(L + θ4) Ty(L) Ry(θ5) Rz(−θ6) Tz(L) Rz(π/2) Rx(π)"
 LECTURE_CHAIN_ASCII = ("Rz(theta1) * Tz(-L) * Rx(theta2) * Ty(L) * Ty(theta3) * Tz(L + theta4) * Ty(L) * "
@@ -368,7 +369,7 @@ def test_a_mimic_of_a_mimic_repeats_the_first_leader_in_linear_time():
         joints = [Joint(f"q{i + 1}", JointType.REVOLUTE, f"l{i}", f"l{i + 1}", axis=(1.0, 0.0, 0.0),
                         limits=Limits(-1.0, 1.0), mimic=None if i == 0 else Mimic(f"q{i}", 2.0 if i == bad else 1.0))
                   for i in range(n)]
-        return kinetree.Robot.from_joints("c", [f"l{i}" for i in range(n + 1)], joints)
+        return assemble("c", [f"l{i}" for i in range(n + 1)], joints)
 
     assert expression_of(chain(3)) == "Rx(q1) Rx(q1) Rx(q1)"
     with pytest.raises(ModelError, match="'q3' mimics 'q2' with multiplier 2"):

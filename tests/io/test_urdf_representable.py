@@ -17,6 +17,7 @@ from kinetree.io.urdf import check_urdf_string
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot, TreeProblemKind
 from kinetree.model._reach import REACH_LIMIT, reach_problems, resolve_mimics, spans
+from kinetree.model._robot import assemble
 
 from ._urdf_helpers import END, ROBOT, doc, errors, fixed, one_error
 
@@ -107,14 +108,14 @@ def test_every_way_of_building_a_robot_refuses_the_same():
     far[0, 3] = 1e150  # twice: beyond
     lim = Limits(-1.0, 1.0)
     with pytest.raises(ModelError, match="link 'c'.*float64"):
-        Robot.from_joints("r", ["a", "b", "c"], [Joint("f1", JointType.FIXED, "a", "b", far),
+        assemble("r", ["a", "b", "c"], [Joint("f1", JointType.FIXED, "a", "b", far),
                                                    Joint("f2", JointType.FIXED, "b", "c", far)])
     with pytest.raises(ModelError, match="composed multiplier"):
-        Robot.from_joints("r", ["a", "b", "c"], [
+        assemble("r", ["a", "b", "c"], [
             Joint("j1", JointType.REVOLUTE, "a", "b", eye, (0, 0, 1), lim),
             Joint("j2", JointType.REVOLUTE, "b", "c", eye, (0, 0, 1), lim, Mimic("j1", math.inf))])
     with pytest.raises(ModelError, match="composed multiplier"):  # a NaN multiplier too
-        Robot.from_joints("r", ["a", "b", "c"], [
+        assemble("r", ["a", "b", "c"], [
             Joint("j1", JointType.REVOLUTE, "a", "b", eye, (0, 0, 1), lim),
             Joint("j2", JointType.REVOLUTE, "b", "c", eye, (0, 0, 1), lim, Mimic("j1", 1.0, math.nan))])
 
@@ -206,7 +207,7 @@ def test_links_out_of_order_are_reported_as_such_before_what_they_reach():
     far = np.eye(4)
     far[0, 3] = 1e200
     joints = (Joint("f2", JointType.FIXED, "b", "c", far), Joint("f1", JointType.FIXED, "a", "b"))
-    with pytest.raises(ModelError, match="expects link_names in topological order"):
+    with pytest.warns(DeprecationWarning), pytest.raises(ModelError, match="expects link_names in topological order"):
         Robot("r", ("a", "b", "c"), joints)
     with pytest.raises(ModelError, match="link 'c' can lie 1e\\+200 m"):  # once ordered: what it reaches
-        Robot.from_joints("r", ["a", "b", "c"], joints)
+        assemble("r", ["a", "b", "c"], joints)

@@ -26,6 +26,7 @@ from kinetree.io.urdf import (
     urdf_to_string,
     write_urdf,
 )
+from kinetree.model._robot import assemble
 
 from tests.io._urdf_helpers import END, ROBOT, doc, fixed, revolute
 
@@ -93,7 +94,7 @@ def test_a_kinematic_robot_is_written_from_its_source(tmp_path):
 
 
 def test_a_kinematic_robot_without_a_description_is_refused():
-    robot = kinetree.Robot.from_joints("lonely", ["base"], [])
+    robot = assemble("lonely", ["base"], [])
     with pytest.raises(KinetreeError, match="'lonely' has no description to write"):
         write_urdf(robot)
 

@@ -83,7 +83,7 @@ def test_public_names_are_documented():
         assert doc and doc.strip() and not doc.startswith(f"{obj.__name__}("), name
 
 
-ALLOWED = {"kinetree._errors", "kinetree.spatial", "kinetree.joints", "kinetree.model", "kinetree.io", "kinetree.fk"}
+ALLOWED = {"kinetree._errors", "kinetree.spatial", "kinetree.joints", "kinetree.model", "kinetree.io", "kinetree.engine"}
 
 
 def test_mobility_imports_only_lower_layers_and_numpy():

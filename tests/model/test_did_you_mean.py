@@ -12,6 +12,7 @@ from kinetree import KinetreeError, ModelError, NameNotFoundError
 from kinetree._errors import close_names, did_you_mean
 from kinetree.joints import Joint, JointType, Mimic
 from kinetree.model import Robot, TreeProblemKind, structure_problems
+from kinetree.model._robot import assemble
 
 F, R = JointType.FIXED, JointType.REVOLUTE
 
@@ -75,7 +76,7 @@ def test_a_parent_typo_is_the_only_problem():
     assert [(p.kind, p.joint) for p in problems] == [(TreeProblemKind.MISSING_PARENT_LINK, "j1")]
     assert problems[0].message == "joint 'j1' names parent link 'bsae', which does not exist; did you mean 'base'?"
     with pytest.raises(ModelError, match=r"^joint 'j1' names parent link 'bsae'.*did you mean 'base'\?$"):
-        Robot.from_joints("r", ["base", "l1", "l2"], [Joint("j1", R, "bsae", "l1"), Joint("j2", R, "l1", "l2")])
+        assemble("r", ["base", "l1", "l2"], [Joint("j1", R, "bsae", "l1"), Joint("j2", R, "l1", "l2")])
 
 
 def test_a_child_typo_is_the_only_problem():

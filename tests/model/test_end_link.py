@@ -8,6 +8,7 @@ import pytest
 import kinetree
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import EndLinkChoice, Robot, default_end_link, end_link_choice
+from kinetree.model._robot import assemble
 
 R, P, F = JointType.REVOLUTE, JointType.PRISMATIC, JointType.FIXED
 
@@ -18,7 +19,7 @@ def tree(*edges: tuple) -> Robot:
     links = [edges[0][0]] + [e[1] for e in edges]
     joints = [Joint(f"j_{e[1]}", e[2], e[0], e[1], limits=None if e[2] is F else Limits(-1.0, 1.0),
                     mimic=Mimic(f"j_{e[3]}") if len(e) > 3 else None) for e in edges]
-    return Robot.from_joints("t", links, joints)
+    return assemble("t", links, joints)
 
 
 def chain(parent: str, names: list[str], kind: JointType = R) -> list[tuple]:
@@ -115,7 +116,7 @@ def test_a_robot_without_actuated_joints_is_its_root_or_the_only_frame_fixed_to_
     solid = tree(("world", "base", F), ("base", "imu", F), ("base", "gps", F))
     assert end_link_choice(solid) == EndLinkChoice("base", "world", None, 0)
     assert end_link_choice(solid).reason() == "fixed to world, the root (no joint is actuated)"
-    alone = Robot("alone", ("only",), ())
+    alone = assemble("alone", ["only"], [])
     assert end_link_choice(alone) == EndLinkChoice("only", "only", None, 0)
     assert end_link_choice(alone).reason() == "the root (no joint is actuated)"
 
@@ -133,7 +134,7 @@ def test_the_bundled_robots_and_the_old_name():
 @pytest.mark.parametrize("kind", [JointType.CONTINUOUS, JointType.PLANAR, JointType.FLOATING])
 def test_a_joint_counts_once_whatever_its_coordinates(kind):
     """A floating or planar base and one joint (2 joints, 7 or 4 coordinates) lose to 3 revolute joints."""
-    robot = Robot.from_joints("k", ["base", "body", "a1", "b1", "b2", "b3"], [
+    robot = assemble("k", ["base", "body", "a1", "b1", "b2", "b3"], [
         Joint("free", kind, "base", "body", axis=(0, 0, 1)), Joint("a", R, "body", "a1", limits=Limits(-1, 1)),
         Joint("b", R, "base", "b1", limits=Limits(-1, 1)), Joint("c", R, "b1", "b2", limits=Limits(-1, 1)),
         Joint("d", R, "b2", "b3", limits=Limits(-1, 1))])

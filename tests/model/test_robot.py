@@ -10,6 +10,7 @@ import pytest
 from kinetree import ConfigurationError, ModelError, NameNotFoundError
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot
+from kinetree.model._robot import assemble
 
 R, P, F = JointType.REVOLUTE, JointType.PRISMATIC, JointType.FIXED
 
@@ -25,7 +26,7 @@ def _branched() -> Robot:
         Joint("finger3", P, "hand", "finger3_link", limits=Limits(0.0, 0.04), mimic=Mimic("finger2", 2.0, 0.5)),
     ]
     links = ["hand", "finger_link", "base", "arm", "camera", "finger2_link", "finger3_link"]
-    return Robot.from_joints("branched", links, joints)
+    return assemble("branched", links, joints)
 
 
 def test_topological_order_and_names():
@@ -75,7 +76,7 @@ def test_limits_neutral_random():
 
 
 def test_neutral_moves_into_limits():
-    robot = Robot.from_joints("r", ["a", "b"], [Joint("j", R, "a", "b", limits=Limits(0.5, 1.0))])
+    robot = assemble("r", ["a", "b"], [Joint("j", R, "a", "b", limits=Limits(0.5, 1.0))])
     assert robot.neutral_configuration().tolist() == [0.5]
 
 
@@ -115,7 +116,7 @@ def test_configuration_shape_errors():
 ])
 def test_invalid_trees_are_rejected(links, joints, message):
     with pytest.raises(ModelError, match=message):
-        Robot.from_joints("bad", links, joints)
+        assemble("bad", links, joints)
 
 
 def test_cycle_detected():
@@ -137,11 +138,12 @@ def test_robot_is_immutable():
 
 
 def test_direct_construction_is_validated():
+    """``Robot(...)`` is deprecated, and still validates what it is given."""
     a = Joint("j", R, "a", "b", mimic=Mimic("k"))
     b = Joint("k", R, "b", "c", mimic=Mimic("j"))
-    with pytest.raises(ModelError, match="loop"):
+    with pytest.warns(DeprecationWarning), pytest.raises(ModelError, match="loop"):
         Robot("r", ("a", "b", "c"), (a, b))
-    with pytest.raises(ModelError, match="topological order"):
+    with pytest.warns(DeprecationWarning), pytest.raises(ModelError, match="topological order"):
         Robot("r", ("a", "c", "b"), (Joint("j", F, "a", "b"), Joint("k", F, "b", "c")))
 
 
@@ -152,7 +154,7 @@ def test_parent_indices():
 
 
 def test_random_configuration_one_sided_and_huge_limits():
-    robot = Robot.from_joints("r", ["a", "b", "c", "d"], [
+    robot = assemble("r", ["a", "b", "c", "d"], [
         Joint("up", R, "a", "b", limits=Limits(upper=-5.0)),
         Joint("low", R, "b", "c", limits=Limits(lower=2.0)),
         Joint("huge", R, "c", "d", limits=Limits(-1e308, 1e308)),  # (a prismatic one is out of reach)
@@ -173,7 +175,7 @@ def test_long_chain_is_fast_and_drawn(capsys):
     joints = [Joint(f"j{i}", R, f"l{i}", f"l{i + 1}", limits=Limits(-1, 1),
                     mimic=Mimic(f"j{i - 1}") if i % 2 else None) for i in range(n)]
     start = time.perf_counter()
-    robot = Robot.from_joints("long", [f"l{i}" for i in range(n + 1)], joints)
+    robot = assemble("long", [f"l{i}" for i in range(n + 1)], joints)
     for name in robot.joint_names:
         robot.q_slice(name)
     text = tree_text(robot)

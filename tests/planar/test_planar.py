@@ -13,6 +13,7 @@ import kinetree
 from kinetree import ConfigurationError, ModelError
 from kinetree.planar import PlanarChain, PlanarFK, se2_to_se3
 from kinetree.spatial import plane, se2_to_xyphi
+from kinetree.model import Robot
 
 rng = np.random.default_rng(20260313)
 
@@ -135,7 +136,7 @@ def test_batch_shapes(batch):
 def test_robot_equals_fk(structure, lengths, gripper):
     chain = PlanarChain.from_structure(structure, lengths, base=(0.3, -0.1, 0.7), gripper=gripper,
                                        limits=[(-1.5, 1.5)] * len(structure))
-    robot = chain.robot()
+    robot = Robot.from_planar(chain)
     assert robot.name == f"planar_{structure.lower()}"
     assert robot.joint_names == tuple(f"q{i + 1}" for i in range(len(structure)))
     np.testing.assert_array_equal(robot.lower_limits, -1.5)
@@ -163,7 +164,7 @@ def test_robot_writes_to_urdf_and_reads_back():
     from kinetree.io.urdf import urdf_to_string
 
     chain = PlanarChain.from_structure("PRR", (0.4, 0.7, 0.3), base=(0.2, 0.1, -0.5), gripper=0.1)
-    text = urdf_to_string(chain.robot().source)
+    text = urdf_to_string(Robot.from_planar(chain).source)
     assert '<joint name="q1" type="prismatic">' in text
     again = robot_from_urdf(parse_urdf_string(text))
     q = rng.uniform(-1, 1, (10, 3))
@@ -173,7 +174,7 @@ def test_robot_writes_to_urdf_and_reads_back():
 def test_default_limits():
     chain = PlanarChain.from_structure("RP", (1.0, 0.0))
     assert chain.limits == ((-math.pi, math.pi), (-1.0, 1.0))
-    robot = chain.robot()
+    robot = Robot.from_planar(chain)
     np.testing.assert_array_equal(robot.upper_limits, [math.pi, 1.0])
 
 
@@ -224,7 +225,7 @@ def test_chain_is_immutable_and_normalised():
     assert all(type(v) is float for v in chain.lengths + chain.base)
     with pytest.raises(AttributeError):
         chain.gripper = 1.0  # type: ignore[misc]
-    assert chain.robot().name == "slider"
+    assert Robot.from_planar(chain).name == "slider"
 
 
 @pytest.mark.parametrize("structure, lengths", [("RRR", (1.0, 0.8, 0.5)), ("PRR", (0.4, 0.7, 0.3)),
@@ -242,7 +243,7 @@ def test_jacobian_is_the_derivative_of_xyphi(structure, lengths):
         d = (chain.fk(q + dq).xyphi - chain.fk(q - dq).xyphi) / (2 * h)
         d[..., 2] = (d[..., 2] + np.pi / h) % (2 * np.pi / h) - np.pi / h  # φ wraps at ±π
         np.testing.assert_allclose(J[..., i], d, atol=1e-7)
-    robot = chain.robot()  # the same as the spatial robot's x, y and ω_z rows (local_world_aligned)
+    robot = Robot.from_planar(chain)  # the same as the spatial robot's x, y and ω_z rows (local_world_aligned)
     Js = robot.jacobian(q, robot.link_names[-1])
     np.testing.assert_allclose(J, Js[..., [0, 1, 5], :], atol=1e-12)
 

@@ -9,6 +9,7 @@ import pytest
 
 from kinetree import ConfigurationError, ModelError
 from kinetree.planar import PlanarChain
+from kinetree.model import Robot
 
 STRUCTURES = ["RR", "RP", "PR", "PP", "RRR", "PRR", "RPR", "RRP", "PPR", "PRP", "RPP"]
 
@@ -71,7 +72,7 @@ def test_agrees_with_the_numeric_solver():
     from kinetree.planar import se2_to_se3
 
     chain = PlanarChain.from_structure("RRR", [1.0, 0.8, 0.5])
-    robot = chain.robot()
+    robot = Robot.from_planar(chain)
     rng = np.random.default_rng(3)
     for q in rng.uniform(-3, 3, (10, 3)):
         T = se2_to_se3(chain.fk(q).T_base_flange)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.planar import PlanarChain
 from kinetree.spaces import DaskError, dask_client, workspace
+from kinetree.model import Robot
 
 distributed = pytest.importorskip("distributed")
 
@@ -36,7 +36,7 @@ def test_process_cluster_with_two_workers_matches_in_process():
 @pytest.mark.parametrize("chunk_size", [None, 10_000, 65_536 * 3])
 @pytest.mark.parametrize("method", ["uniform", "sobol"])
 def test_any_chunking_on_dask_matches_in_process(threads_client, chunk_size, method):
-    robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    robot = Robot.from_planar("RR", [1.0, 0.5])
     expected = workspace(robot, samples=200_000, resolution=0.02, method=method, seed=1)
     got = workspace(robot, samples=200_000, resolution=0.02, method=method, seed=1, client=threads_client,
                     chunk_size=chunk_size)

@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.planar import PlanarChain
 from kinetree.spaces import METHODS, ConfigurationSampler, sample_task_space, task_space
 from kinetree.spaces._sampling import BLOCK, sampling_ranges, unit_to_configuration
+from kinetree.model import Robot
 
 CONTINUOUS = """<robot name="wheel">
   <link name="base"/><link name="wheel"/><link name="free"/>
@@ -57,7 +57,7 @@ def test_continuous_joint_spans_a_full_turn_and_floating_rotations_are_unit(whee
 @given(method=st.sampled_from(METHODS), seed=st.integers(0, 2**32),
        cuts=st.lists(st.integers(0, 3 * BLOCK // 2), max_size=4))
 def test_any_chunking_gives_the_same_samples(method, seed, cuts):
-    robot = PlanarChain.from_structure("RRP", [1.0, 0.5, 0.2]).robot()
+    robot = Robot.from_planar("RRP", [1.0, 0.5, 0.2])
     sampler = ConfigurationSampler(robot, method, seed, grid_points=70 if method == "grid" else None)
     n = min(3 * BLOCK // 2, sampler.size or 10**9)
     edges = sorted({0, n, *[min(c, n) for c in cuts]})
@@ -74,7 +74,7 @@ def test_seeds_select_streams():
 
 
 def test_grid_is_the_cell_centres_in_c_order():
-    robot = PlanarChain.from_structure("RR", [1.0, 1.0]).robot()
+    robot = Robot.from_planar("RR", [1.0, 1.0])
     sampler = ConfigurationSampler(robot, "grid", grid_points=4)
     assert sampler.size == 16
     u = sampler.unit(0, 16)

@@ -10,18 +10,18 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.planar import PlanarChain
 from kinetree.model import default_end_link
 from kinetree.spaces import OrientationConstraint, WorkspaceWarning, motion_plane, workspace
 from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
 from kinetree.spaces._task import reach_bound
 from kinetree.spaces._workspace import default_resolution
+from kinetree.model import Robot
 
 from tests.conftest import CORPUS
 
 
 def two_r(l2: float):
-    return PlanarChain.from_structure("RR", [1.0, l2]).robot()
+    return Robot.from_planar("RR", [1.0, l2])
 
 
 def panda():
@@ -93,7 +93,7 @@ def test_grid_method_uses_a_whole_grid():
 
 def test_the_planar_rule():
     assert motion_plane(kinetree.load("planar_3r")) is not None
-    plane = motion_plane(PlanarChain.from_structure("RPR", [1.0, 0.3, 0.5], base=(1, 2, 0.5)).robot())
+    plane = motion_plane(Robot.from_planar("RPR", [1.0, 0.3, 0.5], base=(1, 2, 0.5)))
     np.testing.assert_allclose(plane.normal, [0, 0, 1])
     assert plane.axis_names() == ("x", "y")
     # prismatic along the revolute axis (SCARA's Tz), non-parallel axes: spatial

@@ -11,14 +11,14 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.planar import PlanarChain
 from kinetree.spaces import (WorkspaceWarning, ConfigurationSampler, MetricSummary, OrientationConstraint, WorkspaceMetric,
                              motion_plane, sample_metric, sample_task_space, task_space, workspace)
 from kinetree.spaces._occupancy import CellCounts, ValueStats, cell_codes
+from kinetree.model import Robot
 
 
 def two_r():
-    return PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    return Robot.from_planar("RR", [1.0, 0.5])
 
 
 def _independent(robot, q, link, metric: WorkspaceMetric) -> np.ndarray:

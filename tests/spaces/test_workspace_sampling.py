@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.planar import PlanarChain
 from kinetree.spaces import OrientationConstraint, WorkspaceWarning, workspace
 from kinetree.spaces._workspace import MIN_SAMPLES_PER_CELL, sampling_problem
+from kinetree.model import Robot
 
 from tests.cli._helpers import run
 
@@ -60,7 +60,7 @@ def test_too_few_accepted_samples_per_cell_say_so_with_a_coarser_resolution():
 def test_an_unconstrained_workspace_too_fine_for_its_samples_says_so_without_the_tolerance():
     with pytest.warns(WorkspaceWarning, match=r"workspace of 2R:flange: 500 samples, [0-9.]+ per occupied pixel "
                                               r"at resolution 0\.01 m") as record:
-        workspace(PlanarChain.from_structure("RR", [1.0, 0.5], name="2R").robot(), samples=500, resolution=0.01)
+        workspace(Robot.from_planar("RR", [1.0, 0.5], name="2R"), samples=500, resolution=0.01)
     assert "--within" not in str(record[0].message)
 
 

@@ -8,6 +8,7 @@ import numpy as np
 import sympy
 
 from kinetree import symbolic
+from kinetree.model._robot import assemble
 
 
 def evaluate(expr: Any, robot: Any, q: np.ndarray) -> np.ndarray:
@@ -35,19 +36,18 @@ def every_joint_type() -> list[Any]:
     −z; revolute and prismatic joints about general axes, continuous about −y, prismatic along −x, a fixed
     general origin, and mimic joints with multipliers and offsets."""
     from kinetree.joints import Joint, JointType as J
-    from kinetree.model import Robot
     from tests.engine._robots import robot_general_axes_and_mimic
 
-    floating = Robot.from_joints("floating", ["world", "base", "arm"], [
+    floating = assemble("floating", ["world", "base", "arm"], [
         Joint("float", J.FLOATING, "world", "base", _origin((0.1, 0, 0.2), (0.3, 0.2, 0.1))),
         Joint("shoulder", J.REVOLUTE, "base", "arm", _origin((0, 0, 0.3), (0, 0, 0)), axis=(0, 1, 0))])
-    planar = Robot.from_joints("planar", ["base", "cart", "cart2", "l1"], [
+    planar = assemble("planar", ["base", "cart", "cart2", "l1"], [
         Joint("plane", J.PLANAR, "base", "cart", _origin((0, 0.1, 0), (0, 0, 0)), axis=(0.2, 0.3, 1.0)),
         Joint("plane_z", J.PLANAR, "cart", "cart2", axis=(0, 0, -1)),
         Joint("r_z", J.REVOLUTE, "cart2", "l1", _origin((0.1, 0.2, 0), (0, 0, 0.4)), axis=(0, 0, 1))])
     # the engine tests' tree without its last mimic (a general axis four joints down: 10 s more of sympy)
     engine_tree = robot_general_axes_and_mimic()
-    general = Robot.from_joints("general", [link for link in engine_tree.link_names if link != "l8"],
+    general = assemble("general", [link for link in engine_tree.link_names if link != "l8"],
                                 [j for j in engine_tree.joints if j.name != "mim3"])
     return [floating, planar, general]
 

@@ -16,6 +16,7 @@ from kinetree.robots import BUNDLED
 
 sympy = pytest.importorskip("sympy")
 from kinetree import symbolic  # noqa: E402
+from kinetree.model._robot import assemble
 
 from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402
 
@@ -223,7 +224,7 @@ def test_errors_name_the_valid_choices():
         symbolic.planar_pose(robot, "flange")
     with pytest.raises(ModelError, match="the origin of joint 'float' turns about another axis than z"):
         symbolic.planar_pose(every_joint_type()[0], "base")
-    floating = Robot.from_joints("f", ["a", "b"], [kinetree.Joint("free", kinetree.JointType.FLOATING, "a", "b")])
+    floating = assemble("f", ["a", "b"], [kinetree.Joint("free", kinetree.JointType.FLOATING, "a", "b")])
     with pytest.raises(ModelError, match="joint 'free' is floating; planar_pose needs a path that turns about z"):
         symbolic.planar_pose(floating, "b")
     with pytest.raises(ConfigurationError, match=r"frames are 0 … 2 \(or None for the flange\), got 5"):

@@ -9,8 +9,8 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError, ModelError
-from kinetree.planar import PlanarChain
 from kinetree.spaces import workspace
+from kinetree.model import Robot
 from kinetree.viz import (
     animate_robot,
     configuration_grid,
@@ -91,7 +91,7 @@ def test_spatial_workspace_three_projections_and_a_3d_view(tmp_path):
 
 
 def test_a_workspace_with_a_metric_is_coloured_by_its_largest_value_per_cell(tmp_path):
-    robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    robot = Robot.from_planar("RR", [1.0, 0.5])
     ws = workspace(robot, samples=40_000, resolution=0.05, metric="planar")
     fig = plot_workspace(ws, robot)
     ax = fig.axes[0]
@@ -111,7 +111,7 @@ def test_a_workspace_with_a_metric_is_coloured_by_its_largest_value_per_cell(tmp
 
 
 def test_cspace_of_a_2r_is_coloured_by_reach(tmp_path):
-    robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    robot = Robot.from_planar("RR", [1.0, 0.5])
     grid = configuration_grid(robot, quantity="reach", points=50)
     Q2 = grid.q2[:, None]
     np.testing.assert_allclose(grid.values, np.broadcast_to(np.sqrt(1 + 0.25 + np.cos(Q2)), grid.values.shape))
@@ -129,7 +129,7 @@ def test_cspace_of_a_2r_is_coloured_by_reach(tmp_path):
 def test_cspace_needs_two_coordinates():
     with pytest.raises(ModelError, match="nq = 2; planar_3r has nq = 3"):
         plot_cspace(kinetree.load("planar_3r"))
-    robot = PlanarChain.from_structure("RR", [1.0, 0.5]).robot()
+    robot = Robot.from_planar("RR", [1.0, 0.5])
     with pytest.raises(ConfigurationError, match="'reach', 'x'"):
         configuration_grid(robot, quantity="speed")
 

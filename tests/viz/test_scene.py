@@ -11,6 +11,7 @@ import pytest
 import kinetree
 from kinetree.io import parse_urdf_string
 from kinetree.io._robot_from_urdf import robot_from_urdf
+from kinetree.model._robot import assemble
 from kinetree.viz._meshes import MeshLoader
 from kinetree.viz._scene import DEFAULT_RGBA, PLACEHOLDER_RGBA, base_dir_of, build_scene, link_poses
 from kinetree.viz._shapes import box_mesh, sphere_mesh
@@ -38,7 +39,7 @@ def test_urdf_exercise_primitives_materials_and_poses():
 
 def test_robot_without_source_draws_nothing():
     robot = kinetree.load("planar_3r")
-    bare = kinetree.Robot(robot.name, robot.link_names, robot.joints)
+    bare = assemble(robot.name, robot.link_names, robot.joints)
     assert build_scene(bare).geometries == ()
     assert base_dir_of(bare) is None
 

@@ -16,7 +16,7 @@ _FRAMES = ("local_world_aligned", "local", "world")
 
 
 def _column_labels(robot: Any) -> list[str]:
-    from kinetree.fk import velocity_columns
+    from kinetree.engine import velocity_columns
 
     labels = [""] * robot.dof
     for name, cols in velocity_columns(robot).items():

@@ -114,12 +114,10 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
 
         return robot_from_expression(expr, pairs("--param", params, True), name=name or "expression")
     if planar is not None:
-        from kinetree.planar import PlanarChain
+        from kinetree.model import Robot
 
-        chain = PlanarChain.from_structure(planar, _numbers("--lengths", lengths) or [],
-                                           base=tuple(_numbers("--base", base) or (0.0, 0.0, 0.0)),
-                                           gripper=gripper, name=name)
-        return chain.robot()
+        return Robot.from_planar(planar, _numbers("--lengths", lengths) or [],
+                                 base=tuple(_numbers("--base", base) or (0.0, 0.0, 0.0)), gripper=gripper, name=name)
     from kinetree._load import load
 
     context = click.get_current_context(silent=True)

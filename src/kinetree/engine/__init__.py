@@ -17,8 +17,9 @@ from kinetree.engine._jacobian import jacobian, spatial_jacobian, velocity_colum
 from kinetree.engine._jacobian_dot import jacobian_derivative
 from kinetree.engine._metrics import JacobianMetrics, jacobian_metrics, singular
 
-__all__ = ["Engine", "FKMethod", "JacobianFrame", "JacobianMetrics", "KinematicArrays", "compile", "forward_kinematics",
+__all__ = ["Engine", "FKMethod", "JacobianFrame", "JacobianMetrics", "KinematicArrays", "forward_kinematics",
            "jacobian", "jacobian_derivative", "jacobian_metrics", "singular", "spatial_jacobian", "velocity_columns"]
 
-__getattr__, __dir__ = lazy_exports(__name__, {"Engine": "kinetree.engine._compiled",
-                                               "compile": "kinetree.engine._compiled"})
+#: ``compile``'s one home is ``kinetree.compile``: here it still answers, with a DeprecationWarning
+__getattr__, __dir__ = lazy_exports(__name__, {"Engine": "kinetree.engine._compiled"},
+                                    {"compile": ("kinetree.engine._compiled", "kinetree.compile")})

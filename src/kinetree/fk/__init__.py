@@ -1,25 +1,42 @@
-"""Forward kinematics: poses of every link for one configuration or for a batch, and Jacobians.
+"""Deprecated: every name here has one home elsewhere, and each use warns with a ``DeprecationWarning`` that
+names it.
 
-``robot.fk(q)`` is the one-line entry point; ``kinetree.compile(robot, link)`` the compiled engine a loop
-holds (:mod:`kinetree.engine`).
+- ``Engine``, ``FKMethod``, ``JacobianFrame``, ``JacobianMetrics``, ``jacobian``, ``jacobian_derivative``,
+  ``jacobian_metrics``, ``singular``, ``spatial_jacobian``, ``velocity_columns`` → ``kinetree.engine``;
+- ``compile`` → ``kinetree.compile``;
+- ``forward_kinematics(robot, q, …)`` → ``robot.fk(q, …)``; ``relative_pose(robot, q, frame, of)`` →
+  ``robot.relative_pose(q, frame, of)``.
 """
 
-from kinetree.engine import (Engine, FKMethod, JacobianFrame, JacobianMetrics, compile, jacobian, jacobian_derivative,
-                             jacobian_metrics, singular, spatial_jacobian, velocity_columns)
-from kinetree.fk._reference import forward_kinematics, relative_pose
+from __future__ import annotations
 
-__all__ = [
-    "Engine",
-    "FKMethod",
-    "JacobianFrame",
-    "JacobianMetrics",
-    "compile",
-    "forward_kinematics",
-    "jacobian",
-    "jacobian_derivative",
-    "jacobian_metrics",
-    "relative_pose",
-    "singular",
-    "spatial_jacobian",
-    "velocity_columns",
-]
+from typing import Any
+
+from kinetree._lazy import deprecated, lazy_exports
+
+__all__: list[str] = []
+
+_ENGINE = ("Engine", "FKMethod", "JacobianFrame", "JacobianMetrics", "jacobian", "jacobian_derivative",
+           "jacobian_metrics", "singular", "spatial_jacobian", "velocity_columns")
+_engine_getattr, __dir__ = lazy_exports(__name__, {}, {
+    **{name: ("kinetree.engine", f"kinetree.engine.{name}") for name in _ENGINE},
+    "compile": ("kinetree", "kinetree.compile"),
+})
+
+
+def _forward_kinematics(robot: Any, q: Any, link: str | None = None, **options: Any) -> Any:
+    return robot.fk(q, link, **options)
+
+
+def _relative_pose(robot: Any, q: Any, frame: str, of: str) -> Any:
+    return robot.relative_pose(q, frame, of)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "forward_kinematics":
+        deprecated("kinetree.fk.forward_kinematics(robot, q, …)", "robot.fk(q, …)")
+        return _forward_kinematics
+    if name == "relative_pose":
+        deprecated("kinetree.fk.relative_pose(robot, q, frame, of)", "robot.relative_pose(q, frame, of)")
+        return _relative_pose
+    return _engine_getattr(name)

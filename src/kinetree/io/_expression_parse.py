@@ -28,6 +28,7 @@ from typing import Mapping, NamedTuple, Sequence
 from kinetree._errors import KinetreeError, did_you_mean
 from kinetree.io._factors import Factor, Formula, robot_from_factors
 from kinetree.model import Robot
+from kinetree.model._building import building
 
 __all__ = ["ExpressionError", "SourceExpression", "checked_param_names", "is_joint_variable", "parse_expression",
            "robot_from_expression"]
@@ -324,4 +325,5 @@ def robot_from_expression(text: str, params: Mapping[str, float] | None = None, 
     robot = robot_from_factors(name, factors, limits=keyed, link_names=link_names)
     used = dict.fromkeys(n for f in factors for n in _names(f.formula))
     values = tuple((n, float(params[n])) for n in used)  # type: ignore[index]
-    return replace(robot, source_expression=SourceExpression(text, values, factors))
+    with building():
+        return replace(robot, source_expression=SourceExpression(text, values, factors))

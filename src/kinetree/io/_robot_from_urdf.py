@@ -7,6 +7,7 @@ import math
 from kinetree._errors import Diagnostic, ModelError, URDFError
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot
+from kinetree.model._robot import assemble
 
 __all__ = ["robot_from_urdf"]
 
@@ -58,6 +59,6 @@ def robot_from_urdf(urdf) -> Robot:  # noqa: ANN001 - an io.urdf UrdfRobot
         except ModelError as e:  # the reader should have caught it: still say where
             raise URDFError([Diagnostic(urdf.file, uj.line, "error", str(e))]) from None
     try:
-        return Robot.from_joints(urdf.name, [link.name for link in urdf.links], joints, source=urdf)
+        return assemble(urdf.name, [link.name for link in urdf.links], joints, source=urdf)
     except ModelError as e:
         raise URDFError([Diagnostic(urdf.file, 0, "error", str(e))]) from None

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from kinetree.fk import spatial_jacobian
+from kinetree.engine import spatial_jacobian
 from kinetree.joints import JointType, Space, pair_freedom, pair_of_joint_type
 from kinetree.model import Robot, default_end_link
 

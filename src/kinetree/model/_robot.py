@@ -11,33 +11,28 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
+from kinetree._lazy import deprecated
 from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jacobian_derivative, jacobian_metrics,
                              singular)
 from kinetree.engine._validate import check_configuration
 from kinetree.joints import Joint, JointType
+from kinetree.model._building import CONSTRUCTORS, _BUILDING, building
+from kinetree.model._coordinates import JointCoordinates
 from kinetree.model._reach import reach_problems, resolve_mimics, spans
 from kinetree.model._structure import mimic_type_problems, structure_problems
 from kinetree.model._topology import tree_topology
 from kinetree.spatial import inverse_transform
 
-__all__ = ["JointCoordinates", "Robot"]
+__all__ = ["Robot", "assemble"]
 
-
-@dataclass(frozen=True)
-class JointCoordinates:
-    """Where joint ``name`` reads its value: ``multiplier * q[start:start + nq] + offset``.
-
-    An actuated joint has multiplier 1 and offset 0; a mimic joint reads its resolved leader's
-    coordinate (a chain of mimics composes); a fixed joint has nq = 0. ``leader`` is the joint whose
-    coordinates these are (``name`` itself unless mimic).
-    """
-
-    name: str
-    start: int
-    nq: int
-    multiplier: float = 1.0
-    offset: float = 0.0
-    leader: str = ""
+def assemble(name: str, link_names: Sequence[str], joints: Sequence[Joint], *, source: Any = None) -> "Robot":
+    """The robot whose ``joints`` join ``link_names`` into one tree, both put in topological order (what the
+    readers build with; a ModelError names what is not a tree)."""
+    topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
+    if topology is None:
+        raise ModelError("; ".join(p.message for p in problems))
+    with building():
+        return Robot(name, topology.link_order, tuple(joints[i] for i in topology.joint_order), source)
 
 
 def _batch_shape(batch_shape: Any) -> tuple[int, ...]:
@@ -59,9 +54,10 @@ class Robot:
 
     ``joints[i]`` moves ``link_names[i + 1]`` relative to its parent; ``link_names[0]`` is the root
     and the base frame of every pose. ``joint_names`` are the joints that own coordinates, in q order.
-    Build with :func:`kinetree.load` (a file or bundled name) or a named constructor: :meth:`from_urdf`,
-    :meth:`from_expression`, :meth:`from_dh`, :meth:`from_planar`, :meth:`from_joints` (which checks and
-    orders). ``source`` keeps the description the robot was read from (e.g. the parsed URDF), when there is
+    Build with :func:`kinetree.load` (a file or bundled name), a named constructor for text and data
+    (:meth:`from_urdf`, :meth:`from_expression`, :meth:`from_dh`, :meth:`from_planar`) or
+    :class:`kinetree.io.RobotBuilder` in a script; ``Robot(name, link_names, joints)`` and
+    :meth:`from_joints` are deprecated. ``source`` keeps the description the robot was read from (e.g. the parsed URDF), when there is
     one; ``source_expression`` the lecture product (:class:`kinetree.io.SourceExpression`) of a robot read from
     one, with its named constants. A plain value: derived data (names, limits, :attr:`arrays`) is computed once
     on first use; compiled state lives in the engine the caller holds (:func:`kinetree.compile`).
@@ -76,13 +72,15 @@ class Robot:
     @classmethod
     def from_joints(cls, name: str, link_names: Sequence[str], joints: Sequence[Joint], *,
                     source: Any = None) -> "Robot":
-        """Check that ``joints`` join ``link_names`` into one tree and order both topologically."""
-        topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
-        if topology is None:
-            raise ModelError("; ".join(p.message for p in problems))
-        return cls(name, topology.link_order, tuple(joints[i] for i in topology.joint_order), source)
+        """Deprecated (a ``DeprecationWarning``): :class:`kinetree.io.RobotBuilder` in a script, or
+        :meth:`from_urdf` for URDF text. Checks that ``joints`` join ``link_names`` into one tree and orders
+        both topologically."""
+        deprecated("Robot.from_joints", CONSTRUCTORS)
+        return assemble(name, link_names, joints, source=source)
 
     def __post_init__(self) -> None:
+        if not _BUILDING.get():
+            deprecated("Robot(name, link_names, joints)", CONSTRUCTORS, stacklevel=4)
         # Links in topological order with joints[i] moving link_names[i + 1] from a parent before it,
         # and unique names, is exactly a tree rooted at link_names[0]: no search needed.
         index = {name: i for i, name in enumerate(self.link_names)}
@@ -93,7 +91,7 @@ class Robot:
             problems = structure_problems(self.link_names, self.joints, reach=False)
             raise ModelError("; ".join(p.message for p in problems) if problems else
                              "Robot(...) expects link_names in topological order with joints[i] moving "
-                             "link_names[i + 1]; use Robot.from_joints to order an arbitrary tree")
+                             "link_names[i + 1]")
         if len({j.name for j in self.joints}) != len(self.joints):
             raise ModelError("; ".join(p.message for p in structure_problems(self.link_names, self.joints)))
         problems = mimic_type_problems(self.joints) or reach_problems(spans(self.joints), self.link_names[0])
@@ -102,14 +100,16 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, source: Any, *, strict: bool = True) -> "Robot":
-        """From a URDF file (path), URDF text (a str starting with ``<``) or a parsed
-        :class:`kinetree.io.urdf.UrdfRobot`; ``strict=False`` repairs as docs/conventions.md says."""
+        """From URDF text (a str starting with ``<``) or a parsed :class:`kinetree.io.urdf.UrdfRobot`;
+        ``strict=False`` repairs as docs/conventions.md says. A file is :func:`kinetree.load`'s (a path here
+        still works, with a ``DeprecationWarning``)."""
         from kinetree.io import parse_urdf_string, read_urdf
         from kinetree.io._robot_from_urdf import robot_from_urdf
 
         if isinstance(source, str) and source.lstrip().startswith("<"):
             source = parse_urdf_string(source, strict=strict)
         elif not hasattr(source, "joints"):
+            deprecated("Robot.from_urdf(path)", "kinetree.load(path)")
             source = read_urdf(source, strict=strict)
         return robot_from_urdf(source)
 
@@ -124,11 +124,13 @@ class Robot:
 
     @classmethod
     def from_dh(cls, rows: Any, *, convention: str | None = None, **kwargs: Any) -> "Robot":
-        """From a DH table: rows (:class:`kinetree.io.DHRow`, with ``convention`` "standard" or
-        "modified") or the path of a DH TOML file (which names its convention)."""
+        """From a DH table: rows (:class:`kinetree.io.DHRow`) with ``convention`` "standard" or "modified".
+        A DH TOML file (which names its convention) is :func:`kinetree.load`'s (a path here still works,
+        with a ``DeprecationWarning``)."""
         from kinetree.io._dh import load_dh, robot_from_dh
 
         if isinstance(rows, (str, os.PathLike)):
+            deprecated("Robot.from_dh(path)", "kinetree.load(path)")
             if convention is not None or kwargs:
                 raise ConfigurationError("a DH TOML file names its own convention, base and tool; "
                                          "give only the path")
@@ -138,12 +140,23 @@ class Robot:
         return robot_from_dh(rows, convention=convention, **kwargs)
 
     @classmethod
-    def from_planar(cls, structure: str, lengths: Sequence[float], **kwargs: Any) -> "Robot":
-        """A planar chain in the course convention (``"RPR"``, one length or angle per joint; ``base``,
-        ``gripper``, ``name`` as :meth:`kinetree.planar.PlanarChain.from_structure`) as a spatial robot."""
+    def from_planar(cls, structure: Any, lengths: Sequence[float] | None = None, **kwargs: Any) -> "Robot":
+        """A planar chain in the course convention as a spatial robot in the plane z = 0: a structure
+        (``"RPR"``) with one length or angle per joint (``base``, ``gripper``, ``name``, ``limits`` as
+        :meth:`kinetree.planar.PlanarChain.from_structure`), or a :class:`~kinetree.planar.PlanarChain`
+        itself (joints ``q1 … qn``, links ``link1 … linkn`` then ``flange``, root ``base``)."""
         from kinetree.planar import PlanarChain
+        from kinetree.planar._chain import spatial_robot
 
-        return PlanarChain.from_structure(structure, lengths, **kwargs).robot()
+        if isinstance(structure, PlanarChain):
+            if lengths is not None or kwargs:
+                raise ConfigurationError("Robot.from_planar(chain) takes the chain alone: its lengths, base and "
+                                         "gripper are the chain's")
+            return spatial_robot(structure)
+        if lengths is None:
+            raise ConfigurationError('Robot.from_planar needs a structure and its lengths, e.g. ("RPR", [1.0, 0.5, '
+                                     '0.3]), or a PlanarChain')
+        return spatial_robot(PlanarChain.from_structure(structure, lengths, **kwargs))
 
     # ----- names and look-ups -------------------------------------------------------------------
     @property

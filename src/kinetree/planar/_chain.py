@@ -20,10 +20,11 @@ from typing import Any, NamedTuple, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError
+from kinetree._lazy import deprecated
 from kinetree.model import Robot
 from kinetree.spatial import se2_to_xyphi
 
-__all__ = ["PlanarChain", "PlanarFK", "se2_to_se3"]
+__all__ = ["PlanarChain", "PlanarFK", "se2_to_se3", "spatial_robot"]
 
 _LETTERS = ("R", "P")
 
@@ -192,28 +193,35 @@ class PlanarChain:
         """Every solution branch ``(k, n)`` for the flange at ``target`` — ``(x, y)`` for a chain of two
         joints (RR, RP, PR, PP), ``(x, y, φ)`` for three (RRR, PRR, RPR, RRP, PPR, PRP, RPP) — angles in
         (−π, π]; ``(0, n)`` when unreachable (RRR: elbow up and down, two rows). ``within_limits``: only
-        solutions inside ``limits``. Other structures: ``kinetree.ik.solve(chain.robot(), …)``."""
+        solutions inside ``limits``. Other structures: ``kinetree.ik.solve(Robot.from_planar(chain), …)``."""
         from kinetree.planar._ik import planar_ik
 
         return planar_ik(self, target, within_limits)
 
     def robot(self) -> Robot:
-        """The chain as a spatial :class:`Robot` in the plane z = 0 (R ↔ Rz, Tx ↔ Tx; base Tx(x) Ty(y) Rz(φ)).
+        """Deprecated (a ``DeprecationWarning``): ``Robot.from_planar(chain)``, the same robot
+        (``spatial_robot``)."""
+        deprecated("PlanarChain.robot()", "Robot.from_planar(chain)")
+        return spatial_robot(self)
 
-        Joints ``q1 … qn`` (revolute about +z or prismatic along +x), links ``link1 … linkn`` then ``flange``
-        when constants trail the last joint; root ``base``. Link i is the frame right after joint i's
-        motion: for P it is frame i, for R frame i = link i @ Tx(l_i). ``fk`` of the end link
-        (``link_names[-1]``) is ``se2_to_se3(T_base_flange)``.
-        """
-        from kinetree.io._factors import Factor, robot_from_factors
 
-        x0, y0, phi0 = self.base
-        factors = [Factor("T", "x", x0), Factor("T", "y", y0), Factor("R", "z", phi0)]
-        for i, (letter, l) in enumerate(zip(self.structure, self.lengths)):
-            if letter == "R":
-                factors += [Factor("R", "z", 0.0, f"q{i + 1}"), Factor("T", "x", l)]
-            else:
-                factors += [Factor("R", "z", l), Factor("T", "x", 0.0, f"q{i + 1}")]
-        factors.append(Factor("T", "x", self.gripper))
-        limits = {f"q{i + 1}": pair for i, pair in enumerate(self.limits or ())}
-        return robot_from_factors(self.name or "planar_chain", factors, limits=limits)
+def spatial_robot(chain: PlanarChain) -> Robot:
+    """``chain`` as a spatial :class:`Robot` in the plane z = 0 (R ↔ Rz, Tx ↔ Tx; base Tx(x) Ty(y) Rz(φ)).
+
+    Joints ``q1 … qn`` (revolute about +z or prismatic along +x), links ``link1 … linkn`` then ``flange``
+    when constants trail the last joint; root ``base``. Link i is the frame right after joint i's
+    motion: for P it is frame i, for R frame i = link i @ Tx(l_i). ``fk`` of the end link
+    (``link_names[-1]``) is ``se2_to_se3(T_base_flange)``.
+    """
+    from kinetree.io._factors import Factor, robot_from_factors
+
+    x0, y0, phi0 = chain.base
+    factors = [Factor("T", "x", x0), Factor("T", "y", y0), Factor("R", "z", phi0)]
+    for i, (letter, l) in enumerate(zip(chain.structure, chain.lengths)):
+        if letter == "R":
+            factors += [Factor("R", "z", 0.0, f"q{i + 1}"), Factor("T", "x", l)]
+        else:
+            factors += [Factor("R", "z", l), Factor("T", "x", 0.0, f"q{i + 1}")]
+    factors.append(Factor("T", "x", chain.gripper))
+    limits = {f"q{i + 1}": pair for i, pair in enumerate(chain.limits or ())}
+    return robot_from_factors(chain.name or "planar_chain", factors, limits=limits)

@@ -88,7 +88,7 @@ def planar_ik(chain: Any, target: Any, within_limits: bool = False) -> np.ndarra
     want = {2: 2, 3: 3}.get(n)
     if want is None:
         raise ModelError(f"{chain.name}: closed forms exist here for 2 joints (a position) and 3 joints (a pose); "
-                         f"structure {s!r} has {n}: use kinetree.ik.solve(chain.robot(), …)")
+                         f"structure {s!r} has {n}: use kinetree.ik.solve(Robot.from_planar(chain), …)")
     if t.shape != (want,):
         raise ConfigurationError(f"{chain.name}: a chain of {n} joints reaches "
                                  f"{'a position (x, y)' if n == 2 else 'a pose (x, y, φ)'}, got {t.shape[0]} numbers")

@@ -21,7 +21,7 @@ from __future__ import annotations
 from typing import Any
 
 from kinetree._errors import ConfigurationError, require
-from kinetree.fk import JacobianFrame
+from kinetree.engine import JacobianFrame
 from kinetree.joints import JointType, planar_basis
 from kinetree.model import Robot
 from kinetree.planar import PlanarChain

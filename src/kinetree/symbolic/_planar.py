@@ -4,7 +4,7 @@ The course convention (docs/conventions.md, "Planar chains"): joint i contribute
 ``R(l_i) Tx(q_i)`` (P) after the base pose ``Tx(x) Ty(y) R(φ)``, and the gripper ``Tx(g)`` closes the chain.
 Multiplied out, the angles add up: ``φ_i = φ_0 + Σ_{k ≤ i} angle_k`` and ``p_i = p_{i−1} + shift_i (cos φ_i,
 sin φ_i)`` with ``(angle, shift) = (q_i, l_i)`` for R and ``(l_i, q_i)`` for P, the lecture's
-``x = L1 cos θ1 + L2 cos(θ1 + θ2) + …``. Joint symbols ``q1 … qn``, as ``chain.robot()`` names its joints.
+``x = L1 cos θ1 + L2 cos(θ1 + θ2) + …``. Joint symbols ``q1 … qn``, as ``Robot.from_planar(chain)`` names its joints.
 """
 
 from __future__ import annotations
