@@ -1,6 +1,7 @@
 """Collision checking side by side with Pinocchio + coal (benchmarks/run.py).
 
-Panda in the MoveIt cage scene of ``tests/data/moveit`` (a MotionBenchMaker problem) plus a sphere and a cylinder (10 obstacles), and
+Panda in the MoveIt cage scene of ``tests/data/moveit`` (a MotionBenchMaker problem) plus a sphere and a cylinder
+(10 obstacles), and
 self-collision alone on the Panda and Talos (their SRDFs): ``Checker.in_collision(Q)`` for a batch of random
 in-limit configurations against a Python loop of ``computeCollisions`` (stopping at the first collision, as a
 planner's check does) over the same configurations. Per-configuration medians.
@@ -20,7 +21,7 @@ CASES = {"Panda": ("panda_description/urdf/panda.urdf", "panda_description/srdf/
          "Talos": ("talos_data/robots/talos_reduced.urdf", "talos_data/srdf/talos.srdf")}
 
 
-def pinocchio_geometry(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+def pinocchio_geometry(urdf: Path, srdf: Path, share: Path, scene):
     """Pinocchio's model and collision model: the URDF's COLLISION geometry, all pairs less the SRDF's, and
     every obstacle of ``scene`` (boxes, spheres, cylinders) against every robot geometry."""
     import coal
@@ -43,7 +44,7 @@ def pinocchio_geometry(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN
     return model, geom
 
 
-def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN202 - a Scene
+def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):
     import pinocchio as pin
 
     model, geom = pinocchio_geometry(urdf, srdf, share, scene)
@@ -51,16 +52,15 @@ def _pinocchio(urdf: Path, srdf: Path, share: Path, scene):  # noqa: ANN001, ANN
     for request in gdata_contact.collisionRequests:
         request.enable_contact = True
 
-    def loop(qs, g=gdata):  # noqa: ANN001, ANN202
+    def loop(qs, g=gdata):
         return [pin.computeCollisions(model, data, geom, g, q, True) for q in qs]
 
     return loop, lambda qs: loop(qs, gdata_contact), len(geom.collisionPairs)
 
 
-def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  # noqa: ANN001
-    from kinetree.collision import Checker, Scene
-
+def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:
     from benchmarks.run import corpus_path
+    from kinetree.collision import Checker, Scene
     from tests.fk.test_pinocchio_corpus import _pin_q
 
     B = 200 if quick else 10_000
@@ -118,7 +118,7 @@ def collision_rows(quick: bool, interleave, rows: list, notes: list) -> None:  #
                              if len(bad) else ""))
 
 
-def _vamp_environment(scene):  # noqa: ANN001, ANN202 - a Scene, a vamp.Environment
+def _vamp_environment(scene):
     """The scene for VAMP: boxes as cuboids, spheres, cylinders as capsules (VAMP has no cylinder)."""
     import vamp
 
@@ -139,8 +139,8 @@ def _vamp_environment(scene):  # noqa: ANN001, ANN202 - a Scene, a vamp.Environm
     return env
 
 
-def _sphere_rows(robot, srdf, share, scene, exact, Q, model_q, pin_loop, label, quick, interleave, rows,  # noqa: ANN001
-                 notes) -> None:  # noqa: ANN001
+def _sphere_rows(robot, srdf, share, scene, exact, Q, model_q, pin_loop, label, quick, interleave, rows,
+                 notes) -> None:
     """``method="spheres"`` against the Pinocchio loop and VAMP's ``validate`` (its own Panda spheres), idle and
     with every core busy; and how often each says free where the exact answer is a collision."""
     from kinetree.collision import Checker
@@ -198,7 +198,7 @@ def _at(x: float, y: float) -> np.ndarray:
 _MODELS: dict = {}
 
 
-def _model(urdf: Path):  # noqa: ANN202 - a pinocchio.Model
+def _model(urdf: Path):
     import pinocchio as pin
 
     if urdf not in _MODELS:

@@ -53,7 +53,7 @@ def _names_to_q(robot, names, values, q_base):
     return q
 
 
-def ik_rows(name, path, robot, link, n, quick, rows, notes):  # noqa: ANN001, C901
+def ik_rows(name, path, robot, link, n, quick, rows, notes):
     rng = np.random.default_rng(11)
     T = robot.fk(robot.random_configuration(rng, (n,)), link)
     base = robot.neutral_configuration()
@@ -65,7 +65,8 @@ def ik_rows(name, path, robot, link, n, quick, rows, notes):  # noqa: ANN001, C9
     batch = (time.perf_counter() - t) / n
     ok, inside = _errors(robot, link, r.q, T)
     assert np.array_equal(ok, r.converged) or np.mean(ok == r.converged) > 0.999, "converged flag disagrees with FK"
-    rows.append((name, f"kinetree Solver.solve, batched ({solver.seeds} seeds)", n, 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
+    rows.append((name, f"kinetree Solver.solve, batched ({solver.seeds} seeds)", n,
+                 100 * float(np.mean(ok)), 100 * float(np.mean(inside)),
                  batch * 1e6, float("nan"), "per target: batch time / N"))
     res, times = _timed(solver.solve, T[: min(n, 200)])
     q = np.array([x.q for x in res])
@@ -150,9 +151,9 @@ def _rtb_py(name, solver, path, robot, link, T, base, rows):
 
 
 def _ikpy(name, solver, path, robot, link, T, base, rows):
-    from ikpy.chain import Chain
-
     import warnings
+
+    from ikpy.chain import Chain
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

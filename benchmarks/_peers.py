@@ -110,7 +110,7 @@ def load_times():
     try:
         import pinocchio as pin
         out["pinocchio"] = lambda p: pin.buildModelFromUrdf(str(p))
-    except Exception:  # noqa: BLE001
+    except Exception:  # noqa: BLE001 - a peer that fails to import or load is reported, not fatal
         pass
     return out
 

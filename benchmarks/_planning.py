@@ -22,7 +22,7 @@ import kinetree
 MOVEIT = Path(__file__).resolve().parents[1] / "tests" / "data" / "moveit"
 
 
-def _problems(robot, checker, vamp_env, n: int):  # noqa: ANN001, ANN202
+def _problems(robot, checker, vamp_env, n: int):
     from kinetree.planning import Request
 
     start, goal, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
@@ -31,7 +31,7 @@ def _problems(robot, checker, vamp_env, n: int):  # noqa: ANN001, ANN202
     return [(start, goal)] + [(start, _free(robot, idx, checker, vamp_env, rng, start)) for _ in range(n - 1)], joints
 
 
-def _free(robot, idx, checker, vamp_env, rng, base):  # noqa: ANN001, ANN202
+def _free(robot, idx, checker, vamp_env, rng, base):
     """``base`` with the coordinates ``idx`` drawn uniform in their limits until free by the meshes and VAMP."""
     while True:
         q = np.array(base, dtype=float)
@@ -40,7 +40,7 @@ def _free(robot, idx, checker, vamp_env, rng, base):  # noqa: ANN001, ANN202
             return q
 
 
-def _oracle(robot, urdf, srdf, scene):  # noqa: ANN001, ANN202
+def _oracle(robot, urdf, srdf, scene):
     """Pinocchio + coal for the robot among the scene's boxes and cylinders."""
     import coal
 
@@ -50,7 +50,7 @@ def _oracle(robot, urdf, srdf, scene):  # noqa: ANN001, ANN202
     return Oracle(robot, urdf, srdf, [(o.owner, shapes[o.kind](o), o.T_parent_shape) for o in scene.obstacles])
 
 
-def _kinetree(checker, problems, joints, oracle, **options):  # noqa: ANN001, ANN202
+def _kinetree(checker, problems, joints, oracle, **options):
     """``([(solved, seconds), …], [PlanResult, …], paths with a collision by the oracle every 0.002 rad)``
     (``oracle`` None: not checked, 0)."""
     from kinetree.planning import plan
@@ -61,7 +61,7 @@ def _kinetree(checker, problems, joints, oracle, **options):  # noqa: ANN001, AN
     return [(r.solved, r.time) for r in results], results, bad
 
 
-def _vamp(vamp, robot_name, env, problems, arm=None, simplify: bool = False):  # noqa: ANN001, ANN202
+def _vamp(vamp, robot_name, env, problems, arm=None, simplify: bool = False):
     """VAMP's rrtc for ``robot_name`` on ``problems``: ``[(solved, seconds searching), …]`` and, with
     ``simplify``, the same with its simplification added (``arm``: which coordinates are planned; None: the
     Panda's first seven)."""
@@ -85,10 +85,9 @@ def _vamp(vamp, robot_name, env, problems, arm=None, simplify: bool = False):  #
 def scene_rows(robots: Path, quick: bool, rows: list, notes: list, totals: dict) -> None:
     """kinetree (exact, and sphere covers) against VAMP on the Panda's and the UR5's table, shelf and box
     problems (benchmarks/_planning_scenes.py); every kinetree path checked by the oracle."""
-    from kinetree.collision import Checker
-
     from benchmarks._collision import _vamp_environment
     from benchmarks._planning_scenes import arms, draw_problems, scenes, workdir
+    from kinetree.collision import Checker
 
     try:
         import vamp
@@ -127,13 +126,13 @@ def scene_rows(robots: Path, quick: bool, rows: list, notes: list, totals: dict)
                 _row(rows, f"{label}: VAMP rrtc + simplify", v_simp)
 
 
-def _vamp_valid(q, env) -> bool:  # noqa: ANN001
+def _vamp_valid(q, env) -> bool:
     import vamp
 
     return bool(vamp.panda.validate(np.asarray(q[:7], dtype=np.float32), env))
 
 
-def _ompl(model, geom, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
+def _ompl(model, geom, lower, upper, robot, idx, start):
     """OMPL RRTConnect over the arm with a Pinocchio + coal validity callback."""
     import pinocchio as pin
     from ompl import base as ob
@@ -150,7 +149,7 @@ def _ompl(model, geom, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
     space.setBounds(bounds)
     setup = og.SimpleSetup(space)
 
-    def valid(state) -> bool:  # noqa: ANN001
+    def valid(state) -> bool:
         q = start.copy()
         q[idx] = [state[k] for k in range(len(idx))]
         return not pin.computeCollisions(model, data, geom, gdata, _pin_q(model, robot, q), True)
@@ -158,7 +157,7 @@ def _ompl(model, geom, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
     setup.setStateValidityChecker(valid)
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
 
-    def solve(goal, limit: float) -> tuple[bool, float]:  # noqa: ANN001
+    def solve(goal, limit: float) -> tuple[bool, float]:
         s, g = space.allocState(), space.allocState()
         for k, i in enumerate(idx):
             s[k], g[k] = float(start[i]), float(goal[i])
@@ -172,11 +171,10 @@ def _ompl(model, geom, lower, upper, robot, idx, start):  # noqa: ANN001, ANN202
 
 
 def planning_rows(quick: bool, rows: list, notes: list) -> None:
-    from kinetree.collision import Checker, Scene
-    from kinetree.planning import plan
-
     from benchmarks._collision import _vamp_environment
     from benchmarks.run import corpus_path
+    from kinetree.collision import Checker, Scene
+    from kinetree.planning import plan
 
     urdf = corpus_path("panda_description/urdf/panda.urdf")
     robots = next(p for p in urdf.parents if p.name == "robots" and p.parent.name == "example-robot-data")

@@ -76,7 +76,7 @@ def scenes(arm: Arm) -> dict[str, tuple[object, tuple | None]]:
     x0, y0 = (1.0, 0.0) if arm.name == "Panda" else (0.0, 1.0)  # in front: the UR5 faces +y, turned by π/2
     yaw = 0.0 if arm.name == "Panda" else np.pi / 2
 
-    def put(scene, kind, name, size, dx, dy, dz, turn=0.0):  # noqa: ANN001, ANN202 - dx ahead, dy to the left
+    def put(scene, kind, name, size, dx, dy, dz, turn=0.0):
         x, y = dx * x0 - dy * y0, dx * y0 + dy * x0
         T = _at(x, y, dz, yaw + turn)
         return scene.with_box(name, size, T) if kind == "box" else scene.with_cylinder(name, size[0], size[1], T)
@@ -99,7 +99,7 @@ def scenes(arm: Arm) -> dict[str, tuple[object, tuple | None]]:
                                ("left", (0.4, 0.02, 0.3), 0.6, -0.24), ("right", (0.4, 0.02, 0.3), 0.6, 0.24)):
         box = put(box, "box", name, size, dx, dy, z + size[2] / 2)
 
-    def region(dx0, dx1, dy0, dy1, z0, z1):  # noqa: ANN001, ANN202 - the world box of a pick region
+    def region(dx0, dx1, dy0, dy1, z0, z1):
         corners = np.array([(dx * x0 - dy * y0, dx * y0 + dy * x0) for dx in (dx0, dx1) for dy in (dy0, dy1)])
         return (np.r_[corners.min(axis=0), z0], np.r_[corners.max(axis=0), z1])
 
@@ -108,7 +108,7 @@ def scenes(arm: Arm) -> dict[str, tuple[object, tuple | None]]:
             "box": (box, region(0.48, 0.72, -0.17, 0.17, z + 0.08, z + 0.28))}
 
 
-def draw_problems(arm: Arm, checker, vamp_env, region, n: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:  # noqa: ANN001
+def draw_problems(arm: Arm, checker, vamp_env, region, n: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
     """``n`` start–goal pairs for ``arm``: uniform in the planned joints' limits, free by ``checker`` and (when
     given) VAMP's spheres in ``vamp_env``; with a ``region``, the goal's hand origin inside it."""
     robot = arm.robot
@@ -117,7 +117,7 @@ def draw_problems(arm: Arm, checker, vamp_env, region, n: int, seed: int) -> lis
     base = robot.neutral_configuration()
     hand = robot.link_index(arm.hand)
 
-    def free(inside) -> np.ndarray:  # noqa: ANN001
+    def free(inside) -> np.ndarray:
         while True:
             q = np.tile(base, (256, 1))
             q[:, idx] = rng.uniform(robot.lower_limits[idx], robot.upper_limits[idx], (256, len(idx)))
@@ -131,7 +131,7 @@ def draw_problems(arm: Arm, checker, vamp_env, region, n: int, seed: int) -> lis
     return [(free(None), free(region)) for _ in range(n)]
 
 
-def _vamp_valid(arm: Arm, q: np.ndarray, env) -> bool:  # noqa: ANN001
+def _vamp_valid(arm: Arm, q: np.ndarray, env) -> bool:
     import vamp
 
     idx = [arm.robot.q_slice(j).start for j in arm.joints]

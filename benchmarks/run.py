@@ -212,7 +212,7 @@ def peer_rows(name, path, robot, link, q1, reps, rows, notes) -> None:
                 q = robot.random_configuration(np.random.default_rng(1), (1000,))
                 t = interleave({"kt": lambda q=q: robot.fk(q, link), "peer": lambda q=q, batch=batch: batch(q)}, 3, 1)
                 rows.append((name, "B=1e+03 batch (peer's own batch API)", t["kt"] / 1000, t["peer"] / 1000, peer))
-        except Exception as e:  # noqa: BLE001
+        except Exception as e:  # noqa: BLE001 - one failing measurement is a note, the run goes on
             notes.append(f"{name}: {peer} failed at run time: {type(e).__name__}: {str(e)[:120]}")
 
 

@@ -18,7 +18,8 @@ from kinetree.planar import PlanarChain
 URDF = """<robot name="box_arm">
   <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
   <link name="upper"><collision><origin xyz="0.5 0 0"/><geometry><box size="0.8 0.08 0.08"/></geometry></collision></link>
-  <link name="fore"><collision><origin xyz="0.3 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.04" length="0.6"/></geometry>
+  <link name="fore"><collision><origin xyz="0.3 0 0" rpy="0 1.5707963267948966 0"/>
+    <geometry><cylinder radius="0.04" length="0.6"/></geometry>
     </collision></link>
   <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>
     <axis xyz="0 0 1"/><limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
@@ -28,7 +29,7 @@ URDF = """<robot name="box_arm">
 """
 
 try:
-    import coal  # noqa: F401
+    import coal  # noqa: F401 - only: is the collision extra installed?
 except ImportError:
     print('this example needs coal: pip install "kinetree[collision]"')
     sys.exit(0)

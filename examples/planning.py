@@ -32,9 +32,9 @@ print(f"5R: solved={raw.solved} in {raw.time * 1000:.0f} ms, {raw.iterations} it
 assert raw.solved and lengths[1] <= lengths[0] and np.max(np.abs(np.diff(short, axis=0))) <= 0.2 + 1e-12
 
 # --- the Panda in the MotionBenchMaker cage, against its meshes ---------------------------------------------
-from importlib import metadata  # noqa: E402
+from importlib import metadata
 
-import kinetree  # noqa: E402
+import kinetree
 
 try:
     urdf = next(Path(str(f.locate())) for f in metadata.files("example-robot-data") or []

@@ -20,7 +20,8 @@ PUBLIC = ["kinetree", "kinetree.spatial", "kinetree.spatial.plane", "kinetree.jo
           "kinetree.collision", "kinetree.planning"]
 
 #: Layers, lowest first: a module may import kinetree modules of its own layer or below only.
-LAYERS = ["_errors", "_lazy", "spatial", "joints", "engine", "model", "robots", "io", "_load", "planar", "fk", "ik", "collision", "planning", "symbolic", "mobility", "spaces", "viz", "viewer",
+LAYERS = ["_errors", "_lazy", "spatial", "joints", "engine", "model", "robots", "io", "_load", "planar", "fk", "ik",
+          "collision", "planning", "symbolic", "mobility", "spaces", "viz", "viewer",
           "cli", "__init__", "__main__"]
 #: The sanctioned upward imports: the named constructors Robot.from_urdf / from_expression / from_dh /
 #: from_planar call the readers above the model, inside the classmethod. Kinematics never goes upward:

@@ -14,12 +14,12 @@ README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8"
 
 
 def _blocks(language: str) -> list[str]:
-    return re.findall(rf"^```{language}\n(.*?)^```", README, flags=re.M | re.S)
+    return re.findall(rf"^```{language}\n(.*?)^```", README, flags=re.MULTILINE | re.DOTALL)
 
 
 def test_quick_start_is_two_commands():
     quick = README.split("## Quick start", 1)[1].split("\n## ", 1)[0]
-    (block,) = re.findall(r"^```sh\n(.*?)^```", quick, flags=re.M | re.S)
+    (block,) = re.findall(r"^```sh\n(.*?)^```", quick, flags=re.MULTILINE | re.DOTALL)
     assert block.splitlines() == ['pip install . && kinetree fk planar_3r --q "0.3 -0.5 0.8"',
                                   'pip install ".[test]" && python -m pytest -q']
 
@@ -37,5 +37,5 @@ def test_out_chunk_loop_fills_every_configuration(n):
         seen[start:stop] += 1
         np.testing.assert_allclose(Ts, robot.fk(q[start:stop], method="reference"), atol=1e-12)
 
-    exec(snippet, {"np": np, "kinetree": kinetree, "robot": robot, "q": q, "use": use})  # noqa: S102
+    exec(snippet, {"np": np, "kinetree": kinetree, "robot": robot, "q": q, "use": use})
     assert (seen == 1).all()

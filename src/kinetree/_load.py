@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 from kinetree._errors import Diagnostic, KinetreeError, did_you_mean
 from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
+
+if TYPE_CHECKING:
+    from kinetree.io.urdf import UrdfRobot
 
 __all__ = ["check_description", "load", "read_description", "resolve_source"]
 
@@ -35,7 +38,7 @@ def _is_xacro(path: Path) -> bool:
 
 
 def read_description(source: PathLike, *, strict: bool = True, args: Mapping[str, object] | None = None,
-                     package_roots: Sequence[PathLike] = ()):  # noqa: ANN201 - a UrdfRobot
+                     package_roots: Sequence[PathLike] = ()) -> UrdfRobot:
     """The URDF data of a URDF or xacro file (or bundled robot); raises ``URDFError``/``XacroError``."""
     from kinetree.io import expand_xacro, parse_urdf_string, read_urdf
 

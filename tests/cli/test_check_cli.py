@@ -48,7 +48,8 @@ def test_check_warns_about_each_missing_mesh_at_its_line(capsys, meshy):
     assert first.startswith(f"{meshy}:3: warning: mesh 'package://nonexistent_pkg/x.stl' not found (searched: ")
     assert first.endswith("hint: --package-root DIR (Python: package_roots=[DIR]) with DIR the folder holding "
                           "package 'nonexistent_pkg'")
-    assert second == f"{meshy}:4: warning: mesh 'meshes/missing.stl' not found (searched: {meshy.parent.resolve() / 'meshes' / 'missing.stl'})"
+    assert second == (f"{meshy}:4: warning: mesh 'meshes/missing.stl' not found "
+                      f"(searched: {meshy.parent.resolve() / 'meshes' / 'missing.stl'})")
 
 
 def test_check_meshes_error_fails_and_ignore_is_silent(capsys, meshy):

@@ -45,9 +45,8 @@ def test_errors_without_traceback(capsys):
 def test_srdf_writes_the_setup_assistants_pairs(capsys, tmp_path):
     """The Panda: the same 35 disabled pairs as the SRDF example-robot-data ships (MoveIt's setup assistant),
     every Adjacent one Adjacent; N and the seed in the file; the same file for the same seed."""
-    from kinetree.collision import parse_srdf_string
-
     import kinetree
+    from kinetree.collision import parse_srdf_string
 
     out = tmp_path / "panda.srdf"
     code, _, err = run(capsys, "srdf", str(PANDA / "urdf/panda.urdf"), "--package-root", str(SHARE), "--samples",

@@ -28,7 +28,7 @@ def test_dof_json_on_mechanisms(capsys, path):
     code, out, _ = run(capsys, "dof", str(path), "--json")
     assert code == 0
     doc = json.loads(out)
-    assert REQUIRED <= set(doc)
+    assert set(doc) >= REQUIRED
     key = "_".join(path.stem.split("_")[:2])
     if key in LECTURE:
         assert (doc["grubler"], doc["mobility"]) == LECTURE[key]
@@ -45,7 +45,7 @@ def test_dof_on_every_bundled_robot(capsys, name):
     code, out, _ = run(capsys, "dof", name, "--json")
     assert code == 0
     doc = json.loads(out)
-    assert REQUIRED <= set(doc) and doc["mobility"] == doc["grubler"] and doc["dependent_constraints"] == 0
+    assert set(doc) >= REQUIRED and doc["mobility"] == doc["grubler"] and doc["dependent_constraints"] == 0
     assert 1 <= doc["task_rank"] <= 6
     code, out, _ = run(capsys, "dof", name)
     assert code == 0 and "task space" in out

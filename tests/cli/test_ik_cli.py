@@ -9,9 +9,7 @@ import pytest
 
 import kinetree
 from kinetree.spatial import rpy_to_matrix
-
 from tests.cli._helpers import run
-
 
 
 def test_json_pose_reached(capsys):

@@ -7,7 +7,6 @@ import json
 import numpy as np
 
 import kinetree
-
 from tests.cli._helpers import run
 
 

@@ -90,7 +90,7 @@ def test_workspace_color_choices_are_the_metrics():
     from kinetree.cli._spaces import _COLORS
     from kinetree.spaces import WorkspaceMetric
 
-    assert _COLORS == ("none",) + tuple(m.value for m in WorkspaceMetric)
+    assert ("none",) + tuple(m.value for m in WorkspaceMetric) == _COLORS
 
 
 def test_workspace_bad_color_lists_the_valid_ones(capsys):

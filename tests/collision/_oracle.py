@@ -52,7 +52,7 @@ def srdf_pairs() -> list[tuple[str, Path, Path]]:
 class Oracle:
     """Pinocchio's model, geometry model and data for one URDF (+ SRDF, + obstacles)."""
 
-    def __init__(self, robot, urdf: Path, srdf: Path | None = None, obstacles=()) -> None:  # noqa: ANN001
+    def __init__(self, robot, urdf: Path, srdf: Path | None = None, obstacles=()) -> None:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             self.model = pin.buildModelFromUrdf(str(urdf))

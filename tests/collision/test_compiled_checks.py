@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from kinetree.collision import Checker, Scene
-
 from tests.collision._oracle import ROBOTS, SHARE, _load_kinetree
 from tests.collision.test_inputs import MOVEIT
 

@@ -18,23 +18,23 @@ from kinetree.planar import PlanarChain
 pytest.importorskip("shapely")
 
 
-def _cross(o, a, b) -> float:  # noqa: ANN001
+def _cross(o, a, b) -> float:
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
-def _segments_meet(p, q, r, s) -> bool:  # noqa: ANN001 - closed segments pq and rs
+def _segments_meet(p, q, r, s) -> bool:
     d1, d2, d3, d4 = _cross(r, s, p), _cross(r, s, q), _cross(p, q, r), _cross(p, q, s)
     if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and 0 not in (d1, d2, d3, d4):
         return True
 
-    def on(a, b, c) -> bool:  # noqa: ANN001 - c on segment ab, given collinear
+    def on(a, b, c) -> bool:
         return min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
 
     return ((d1 == 0 and on(r, s, p)) or (d2 == 0 and on(r, s, q)) or (d3 == 0 and on(p, q, r))
             or (d4 == 0 and on(p, q, s)))
 
 
-def _inside(point, polygon) -> bool:  # noqa: ANN001 - even–odd rule
+def _inside(point, polygon) -> bool:
     x, y = point
     inside = False
     for k in range(len(polygon)):
@@ -44,7 +44,7 @@ def _inside(point, polygon) -> bool:  # noqa: ANN001 - even–odd rule
     return inside
 
 
-def _oracle(segment, polygon) -> bool:  # noqa: ANN001
+def _oracle(segment, polygon) -> bool:
     p, q = segment
     edges = [(polygon[k], polygon[(k + 1) % len(polygon)]) for k in range(len(polygon))]
     return any(_segments_meet(p, q, a, b) for a, b in edges) or _inside(p, polygon)

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from kinetree.collision import Checker, SRDFError
-
 from tests.collision._oracle import SHARE, Oracle, _load_kinetree, srdf_pairs
 
 PAIRS = srdf_pairs()

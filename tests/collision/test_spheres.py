@@ -14,7 +14,6 @@ from hypothesis import strategies as st
 
 from kinetree.collision import Checker, Scene, Shape, robot_shapes
 from kinetree.collision._spheres import ROUNDING, sphere_cover
-
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree
 from tests.collision.test_world_pinocchio import ROBOT_FILES, TABLE, _scene, _spec
 
@@ -100,7 +99,7 @@ def test_every_collision_mesh_of_the_robots_is_covered_and_the_cover_is_snug(nam
         assert sphere_cover(shape) is cover or shape.kind != "mesh"  # built once per mesh
 
 
-def _checkers(name: str, specs) -> tuple:  # noqa: ANN001
+def _checkers(name: str, specs) -> tuple:
     urdf, srdf = (ROBOTS / f for f in ROBOT_FILES[name])
     robot = _load_kinetree(urdf)
     scene, obstacles = _scene(specs)
@@ -109,7 +108,7 @@ def _checkers(name: str, specs) -> tuple:  # noqa: ANN001
     return robot, exact, spheres, Oracle(robot, urdf, srdf, obstacles)
 
 
-def _never_free_where_the_oracle_collides(name: str, specs, n: int, seed: int) -> tuple[float, float]:  # noqa: ANN001
+def _never_free_where_the_oracle_collides(name: str, specs, n: int, seed: int) -> tuple[float, float]:
     robot, exact, spheres, oracle = _checkers(name, specs)
     Q = robot.random_configuration(np.random.default_rng(seed), (n,))
     theirs = np.array([oracle.in_collision(q) for q in Q])

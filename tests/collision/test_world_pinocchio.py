@@ -11,7 +11,6 @@ from hypothesis import strategies as st
 
 from kinetree.collision import Checker, Scene
 from kinetree.spatial import homogeneous, quat_xyzw_to_matrix
-
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree, coal
 
 ROBOT_FILES = {"panda": ("panda_description/urdf/panda.urdf", "panda_description/srdf/panda.srdf"),
@@ -25,7 +24,7 @@ def _rotation(u: np.ndarray) -> np.ndarray:
                                 np.sqrt(a) * np.sin(2 * np.pi * c), np.sqrt(a) * np.cos(2 * np.pi * c)])
 
 
-def _scene(specs) -> tuple[Scene, list]:  # noqa: ANN001 - (kind, sizes, position, rotation numbers)
+def _scene(specs) -> tuple[Scene, list]:
     scene, obstacles = Scene(), []
     for k, (kind, sizes, position, u) in enumerate(specs):
         T = homogeneous(_rotation(np.asarray(u)), np.asarray(position))
@@ -42,7 +41,7 @@ def _scene(specs) -> tuple[Scene, list]:  # noqa: ANN001 - (kind, sizes, positio
     return scene, obstacles
 
 
-def _compare(name: str, specs, n: int, seed: int) -> float:  # noqa: ANN001
+def _compare(name: str, specs, n: int, seed: int) -> float:
     urdf, srdf = (ROBOTS / f for f in ROBOT_FILES[name])
     robot = _load_kinetree(urdf)
     scene, obstacles = _scene(specs)

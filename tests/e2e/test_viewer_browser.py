@@ -53,7 +53,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _read_lines(stream, lines: queue.Queue) -> None:  # noqa: ANN001
+def _read_lines(stream, lines: queue.Queue) -> None:
     for line in stream:
         lines.put(line)
 

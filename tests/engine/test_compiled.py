@@ -13,7 +13,6 @@ import kinetree
 from kinetree import ConfigurationError
 from kinetree.model import Robot
 from kinetree.robots import BUNDLED, bundled_path
-
 from tests.conftest import CORPUS, corpus_id
 from tests.engine._robots import SKIP, TOL, random_q, robot_all_types, robot_general_axes_and_mimic
 

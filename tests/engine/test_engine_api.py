@@ -12,9 +12,8 @@ import kinetree
 from kinetree import ConfigurationError, NameNotFoundError
 from kinetree.engine import FKMethod, KinematicArrays
 from kinetree.model import Robot
-from kinetree.robots import bundled_path
 from kinetree.model._robot import assemble
-
+from kinetree.robots import bundled_path
 from tests.engine._robots import TOL, random_q, robot_all_types
 
 

@@ -11,8 +11,6 @@ import pytest
 import kinetree
 from kinetree import ConfigurationError
 from kinetree.engine import JacobianFrame
-
-
 from tests.conftest import CORPUS, corpus_id
 from tests.engine._robots import TOL, random_q, robot_general_axes_and_mimic
 

@@ -9,9 +9,8 @@ import pytest
 import kinetree
 from kinetree import ConfigurationError, NameNotFoundError
 from kinetree.engine import JacobianFrame, velocity_columns
-from kinetree.spatial import so3_log
 from kinetree.model import Robot
-
+from kinetree.spatial import so3_log
 from tests.engine._robots import robot_all_types
 
 

@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 from kinetree.joints import JointType
-
 from tests.conftest import CORPUS, corpus_id
 from tests.fk.test_pinocchio_corpus import NOT_A_ROBOT, _load_kinetree, _pin_q
 

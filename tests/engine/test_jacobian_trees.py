@@ -28,8 +28,8 @@ from hypothesis import strategies as st
 from kinetree.engine import velocity_columns
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot
-from kinetree.spatial import rpy_to_matrix
 from kinetree.model._robot import assemble
+from kinetree.spatial import rpy_to_matrix
 
 # derandomized: the same trees every run (a failure is reproducible from the test's name alone)
 SETTINGS = settings(deadline=None, max_examples=30, derandomize=True)

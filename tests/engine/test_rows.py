@@ -13,7 +13,6 @@ import numpy as np
 
 import kinetree
 from kinetree.robots import bundled_path
-
 from tests.engine._robots import TOL, random_q, robot_all_types
 
 

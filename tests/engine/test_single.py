@@ -13,7 +13,6 @@ import kinetree
 from kinetree import ConfigurationError
 from kinetree.joints import JointType
 from kinetree.robots import BUNDLED, bundled_path
-
 from tests.conftest import CORPUS, corpus_id
 from tests.engine._robots import SKIP, TOL, random_q, robot_all_types
 

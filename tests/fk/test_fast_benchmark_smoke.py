@@ -64,7 +64,7 @@ def test_quiet_hides_only_the_peers_warnings(recwarn):
         warnings.warn_explicit("deprecated", DeprecationWarning, "/usr/lib/python3/dist-packages/kinpy/chain.py", 3)
         warnings.warn_explicit("deprecated", DeprecationWarning, "/usr/lib/python3/dist-packages/kinpy/chain.py", 3)
         warnings.warn_explicit("via the adapter", UserWarning, _peers.__file__, 1)
-        warnings.warn("robot.fk runs the numpy reference", RuntimeWarning)
+        warnings.warn("robot.fk runs the numpy reference", RuntimeWarning, stacklevel=1)
         logging.lastResort.handle(logging.makeLogRecord({"msg": "a peer's log record", "levelno": logging.WARNING}))
     assert [str(w.message) for w in recwarn] == ["robot.fk runs the numpy reference"]
     assert notes.pop() == "peers wrote 1 line to stderr, not shown; the first: `a peer's log record`"

@@ -8,7 +8,6 @@ import pytest
 import kinetree
 from kinetree.engine import spatial_jacobian
 from kinetree.spatial import so3_log
-
 from tests.conftest import CORPUS, corpus_id
 
 
@@ -27,7 +26,7 @@ def _check(robot, link, seeds=3):
         q = robot.random_configuration(rng)
         J = spatial_jacobian(robot, q, link)
         assert J.shape == (6, robot.dof)
-        for k, name in enumerate(robot.joint_names):
+        for _k, name in enumerate(robot.joint_names):
             if robot.joint(name).type.nq != 1:
                 continue
             dq = np.zeros(robot.nq)

@@ -16,7 +16,6 @@ import pytest
 import kinetree
 from kinetree import URDFError
 from kinetree.joints import JointType
-
 from tests.conftest import CORPUS, corpus_id
 
 pin = pytest.importorskip("pinocchio")
@@ -80,7 +79,7 @@ def test_fk_matches_pinocchio(path):
         return
     robot = _load_kinetree(path)
     if cid in PINOCCHIO_CANNOT_LOAD:
-        with pytest.raises(Exception):
+        with pytest.raises(Exception):  # noqa: B017 - Pinocchio raises its C++ exceptions, of no common type
             pin.buildModelFromUrdf(str(path))
         assert robot.fk(robot.neutral_configuration()).shape == (len(robot.link_names), 4, 4)
         return

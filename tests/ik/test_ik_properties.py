@@ -8,13 +8,10 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinetree import ConfigurationError
-from kinetree import ik
+from kinetree import ConfigurationError, ik
 from kinetree.joints import JointType
 from kinetree.spatial import so3_log
-
 from tests.engine.test_jacobian_trees import SETTINGS, trees
-
 
 
 @SETTINGS

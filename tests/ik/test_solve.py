@@ -7,13 +7,10 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree import ConfigurationError, NameNotFoundError
-from kinetree import ik
+from kinetree import ConfigurationError, NameNotFoundError, ik
 from kinetree.spatial import so3_log
-
 from tests.conftest import CORPUS, corpus_id
 from tests.engine._robots import robot_all_types, robot_general_axes_and_mimic
-
 
 
 def _corpus(cid):

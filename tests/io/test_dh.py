@@ -15,7 +15,6 @@ import kinetree
 from kinetree import KinetreeError, MissingDependencyError
 from kinetree.io._dh import DHError, DHRow, load_dh, robot_from_dh
 from kinetree.spatial import homogeneous, rpy_to_matrix
-
 from tests.conftest import CORPUS, corpus_id
 
 DATA = Path(__file__).resolve().parent.parent / "data"

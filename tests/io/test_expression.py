@@ -14,12 +14,17 @@ import kinetree
 import kinetree.robots
 from kinetree._errors import KinetreeError, ModelError
 from kinetree.io import RobotBuilder
-from kinetree.io._expression import (ExpressionError, expression_of, format_expression, parse_expression,
-                                     robot_from_expression)
+from kinetree.io._expression import (
+    ExpressionError,
+    expression_of,
+    format_expression,
+    parse_expression,
+    robot_from_expression,
+)
 from kinetree.io._factors import Factor, robot_from_factors
 from kinetree.joints import JointType
-from kinetree.spatial import rot_z
 from kinetree.model._robot import assemble
+from kinetree.spatial import rot_z
 
 LECTURE_CHAIN = "Rz(θ1) Tz(−L) Rx(θ2) Ty(L) Ty(θ3) Tz(L + θ4) Ty(L) Ry(θ5) Rz(−θ6) Tz(L) Rz(π/2) Rx(π)"
 LECTURE_CHAIN_ASCII = ("Rz(theta1) * Tz(-L) * Rx(theta2) * Ty(L) * Ty(theta3) * Tz(L + theta4) * Ty(L) * "
@@ -337,8 +342,8 @@ def test_robot_to_text_and_back(factors, ascii):
 @pytest.mark.parametrize("name", sorted(kinetree.robots.BUNDLED))
 def test_every_bundled_robot_round_trips_at_default_digits(name):
     robot = kinetree.load(name)
-    for ascii in (False, True):
-        again = robot_from_expression(expression_of(robot, ascii=ascii))
+    for as_ascii in (False, True):
+        again = robot_from_expression(expression_of(robot, ascii=as_ascii))
         q = robot.random_configuration(np.random.default_rng(1), (100,))
         np.testing.assert_allclose(again.fk(q, again.link_names[-1]), robot.fk(q, robot.link_names[-1]),
                                    rtol=0, atol=1e-9)

@@ -10,7 +10,6 @@ from lxml import etree
 
 from kinetree import URDFError
 from kinetree.io.urdf import check_urdf, read_urdf
-
 from tests.conftest import CORPUS, corpus_id
 
 #: Files strict mode rejects, with the reason (a key word of every error of the file).

@@ -31,7 +31,6 @@ from kinetree.io.urdf import (
     Visual,
     parse_urdf_string,
 )
-
 from tests.io._urdf_helpers import END, ROBOT, doc
 
 FULL = """<?xml version="1.0"?>

@@ -6,7 +6,6 @@ import pytest
 
 from kinetree import URDFError
 from kinetree.io.urdf import JOINT_TYPES, check_urdf, check_urdf_string, parse_urdf_string, read_urdf
-
 from tests.io._urdf_helpers import END, ROBOT, ROBOT11, doc, errors, fixed, one_error, revolute
 
 # -- names and duplicates ------------------------------------------------------------------------------

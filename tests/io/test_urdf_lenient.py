@@ -5,9 +5,8 @@ from __future__ import annotations
 import pytest
 
 from kinetree import URDFError
-from kinetree.io.urdf import UrdfLimit, Material, parse_urdf_string, read_urdf, urdf_to_string
+from kinetree.io.urdf import Material, UrdfLimit, parse_urdf_string, read_urdf, urdf_to_string
 from kinetree.model import Robot
-
 from tests.io._urdf_helpers import END, ROBOT, doc, fixed, revolute
 
 

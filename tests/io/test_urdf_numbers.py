@@ -5,9 +5,7 @@ from __future__ import annotations
 import pytest
 
 from kinetree.io.urdf import check_urdf_string
-
 from tests.io._urdf_helpers import END, ROBOT, ROBOT11, doc, one_error, revolute
-
 
 JOINT_HEAD = '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
 LIMIT = '<limit effort="1" velocity="1" lower="-1" upper="1"/>'

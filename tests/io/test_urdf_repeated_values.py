@@ -10,7 +10,6 @@ import pytest
 
 from kinetree.io import urdf
 from kinetree.io.urdf import check_urdf_string, parse_urdf_string
-
 from tests.io._urdf_helpers import END, ROBOT, doc, errors
 
 

@@ -146,7 +146,7 @@ def test_mimic_chains_resolve_in_linear_time():
     class Counting(dict):
         reads = 0
 
-        def __getitem__(self, key):  # noqa: ANN001, ANN204
+        def __getitem__(self, key):
             Counting.reads += 1
             return super().__getitem__(key)
 

@@ -8,7 +8,6 @@ import pytest
 
 from kinetree import URDFError
 from kinetree.io.urdf import check_urdf, check_urdf_string, parse_urdf_string, read_urdf
-
 from tests.io._urdf_helpers import END, ROBOT, doc
 
 

@@ -27,7 +27,6 @@ from kinetree.io.urdf import (
     write_urdf,
 )
 from kinetree.model._robot import assemble
-
 from tests.io._urdf_helpers import END, ROBOT, doc, fixed, revolute
 
 SAFE = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, remove_comments=False)
@@ -68,7 +67,7 @@ def test_write_urdf_returns_the_text_and_writes_utf8_with_a_declaration(tmp_path
     assert text == urdf_to_string(robot) == write_urdf(robot)
     raw = path.read_bytes()
     assert raw.startswith(b'<?xml version="1.0" encoding="utf-8"?>\n<robot name="bot">')
-    assert raw.decode("utf-8") == text and "kéy🤖".encode("utf-8") in raw
+    assert raw.decode("utf-8") == text and "kéy🤖".encode() in raw
     assert read_urdf(path).links[0].name == "kéy🤖"
 
 

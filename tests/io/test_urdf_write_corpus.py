@@ -16,9 +16,8 @@ from lxml import etree
 
 from kinetree import URDFError
 from kinetree.io.urdf import UrdfRobot, parse_urdf_string, read_urdf, urdf_to_string, write_urdf
-
-from tests.io._urdf_helpers import bits
 from tests.conftest import CORPUS, corpus_id
+from tests.io._urdf_helpers import bits
 
 #: Neither mode reads these (see test_urdf_corpus.py); every other file must round-trip.
 UNREADABLE = {"ur_description/urdf/ur3.urdf"}
@@ -75,7 +74,7 @@ def raw_robot_extras(root) -> list[str]:
 
 def test_the_corpus_is_round_tripped(corpus):
     readable = [cid for cid in ROBOTS if cid not in UNREADABLE]
-    assert len(readable) >= 60 and UNREADABLE <= set(ROBOTS)
+    assert len(readable) >= 60 and set(ROBOTS) >= UNREADABLE
 
 
 @pytest.mark.parametrize("cid", sorted(ROBOTS))

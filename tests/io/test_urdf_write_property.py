@@ -37,7 +37,6 @@ from kinetree.io.urdf import (
     parse_urdf_string,
     urdf_to_string,
 )
-
 from tests.io._urdf_helpers import bits
 
 SETTINGS = settings(deadline=None, max_examples=100)

@@ -9,7 +9,15 @@ from hypothesis import strategies as st
 
 from kinetree import ConfigurationError, ModelError
 from kinetree.joints import (
-    Joint, JointType, Limits, Mimic, PairType, Space, pair_freedom, pair_of_joint_type, planar_basis,
+    Joint,
+    JointType,
+    Limits,
+    Mimic,
+    PairType,
+    Space,
+    pair_freedom,
+    pair_of_joint_type,
+    planar_basis,
 )
 from kinetree.spatial import axis_angle_to_matrix, quat_xyzw_to_matrix
 

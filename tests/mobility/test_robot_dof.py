@@ -7,7 +7,6 @@ import pytest
 
 import kinetree
 from kinetree.mobility._robot_dof import robot_dof
-
 from tests.conftest import CORPUS, corpus_id
 
 PATHS = {corpus_id(p): p for p in CORPUS}

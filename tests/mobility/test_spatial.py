@@ -235,7 +235,7 @@ def sarrus(height, bar=1.0):
 
 def test_sarrus_geometry_is_a_rigid_closed_linkage():
     (_, low), (_, high) = sarrus(0.8), sarrus(1.4)
-    dist = lambda pts, p, q: np.linalg.norm(np.subtract(pts[p], pts[q]))  # noqa: E731
+    dist = lambda pts, p, q: np.linalg.norm(np.subtract(pts[p], pts[q]))  # noqa: E731 - a one-line helper beside its data
     for a, b in (("A1", "A2"), ("A2", "A3"), ("B1", "B2"), ("B2", "B3"), ("A3", "B3"), ("A1", "B1")):
         assert dist(low, a, b) == pytest.approx(dist(high, a, b))  # every link keeps its shape
     shift = np.subtract(high["A3"], low["A3"])

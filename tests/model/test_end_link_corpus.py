@@ -13,7 +13,6 @@ import pytest
 from kinetree.joints import JointType
 from kinetree.model import default_end_link, end_link_choice
 from kinetree.model._end_link import TOOL_WORDS
-
 from tests.conftest import CORPUS, corpus_id
 from tests.fk.test_pinocchio_corpus import NOT_A_ROBOT, _load_kinetree
 

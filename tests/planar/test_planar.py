@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree import ConfigurationError, ModelError
+from kinetree.model import Robot
 from kinetree.planar import PlanarChain, PlanarFK, se2_to_se3
 from kinetree.spatial import plane, se2_to_xyphi
-from kinetree.model import Robot
 
 rng = np.random.default_rng(20260313)
 

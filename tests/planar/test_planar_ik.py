@@ -3,13 +3,12 @@ it covers, the branch count, unreachable targets, limits, and the numeric solver
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
 from kinetree import ConfigurationError, ModelError
-from kinetree.planar import PlanarChain
 from kinetree.model import Robot
+from kinetree.planar import PlanarChain
 
 STRUCTURES = ["RR", "RP", "PR", "PP", "RRR", "PRR", "RPR", "RRP", "PPR", "PRP", "RPP"]
 

@@ -14,7 +14,6 @@ from kinetree.planning import Request, RequestError, plan
 from kinetree.planning._motion import displacement, motion_bounds
 from kinetree.planning._space import Space
 from kinetree.planning._validity import Validity
-
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree, coal
 
 MOVEIT = Path(__file__).resolve().parents[1] / "data" / "moveit"

@@ -15,7 +15,7 @@ from kinetree.planar import PlanarChain
 from kinetree.planning import plan, resample, shortcut
 
 pytest.importorskip("shapely")
-from kinetree.collision import PlanarChecker  # noqa: E402
+from kinetree.collision import PlanarChecker
 
 LIMITS = (np.full(5, -np.pi), np.full(5, np.pi))
 
@@ -51,7 +51,7 @@ def _valid_along(checker: PlanarChecker, path: np.ndarray, step: float) -> bool:
 @pytest.mark.parametrize("seed", range(5))
 def test_random_5r_problems_are_solved_with_valid_short_steps(seed):
     checker, start, goal = _problem(seed)
-    valid = lambda q: ~checker.in_collision(q)  # noqa: E731 - a batch (B, 5) -> (B,) at once
+    valid = lambda q: ~checker.in_collision(q)  # noqa: E731 - the validity callable under test - a batch (B, 5) -> (B,) at once
     result = plan(valid, start, goal, limits=LIMITS, max_step=0.2, resolution=0.01, rng=seed, time_limit=20,
                   vectorized=True)
     assert result.solved, result.reason
@@ -76,7 +76,7 @@ def test_random_5r_problems_are_solved_with_valid_short_steps(seed):
 
 def test_the_same_rng_gives_the_same_path_and_another_rng_may_not():
     checker, start, goal = _problem(2)
-    valid = lambda q: not checker.in_collision(q)  # noqa: E731
+    valid = lambda q: not checker.in_collision(q)  # noqa: E731 - the validity callable under test
     a = plan(valid, start, goal, limits=LIMITS, rng=7)
     b = plan(valid, start, goal, limits=LIMITS, rng=7)
     c = plan(valid, start, goal, limits=LIMITS, rng=np.random.default_rng(7))
@@ -86,7 +86,7 @@ def test_the_same_rng_gives_the_same_path_and_another_rng_may_not():
 
 def test_unsolvable_problems_say_why_within_the_time_limit():
     checker, start, _ = _problem(0)
-    valid = lambda q: not checker.in_collision(q)  # noqa: E731
+    valid = lambda q: not checker.in_collision(q)  # noqa: E731 - the validity callable under test
     goal_bad = next(q for q in np.random.default_rng(0).uniform(-np.pi, np.pi, (500, 5)) if checker.in_collision(q))
     result = plan(valid, start, goal_bad, limits=LIMITS)
     assert not result.solved and result.reason == "the goal is not valid (the validity callable says so)"
@@ -94,7 +94,7 @@ def test_unsolvable_problems_say_why_within_the_time_limit():
     outside = plan(valid, np.array([4.0, 0, 0, 0, 0]), start, limits=LIMITS)
     assert not outside.solved and "joint 'q[0]' at 4 is outside its limits [-3.14159, 3.14159]" in outside.reason
 
-    band = lambda q: not 0.2 <= abs(q[0]) <= 0.4  # noqa: E731 - the start's region walled off by a band of q[0]
+    band = lambda q: not 0.2 <= abs(q[0]) <= 0.4  # noqa: E731 - the validity callable under test - the start's region walled off by a band of q[0]
     t = time.perf_counter()
     stuck = plan(band, np.zeros(5), np.array([1.0, 0, 0, 0, 0]), limits=LIMITS, time_limit=0.5)
     assert not stuck.solved and "no path within time_limit=0.5 s" in stuck.reason
@@ -104,7 +104,7 @@ def test_unsolvable_problems_say_why_within_the_time_limit():
 
 
 def test_bad_arguments_are_kinetree_errors():
-    valid = lambda q: True  # noqa: E731
+    valid = lambda q: True  # noqa: E731 - the validity callable under test
     with pytest.raises(ConfigurationError, match="needs limits"):
         plan(valid, np.zeros(5), np.ones(5))
     with pytest.raises(ConfigurationError, match=r"validity must be a kinetree.collision.Checker or a callable"):
@@ -139,7 +139,7 @@ def test_many_problems_at_once_give_what_each_gives_alone():
 
     problems = [_problem(seed)[1:] for seed in range(3)]
     checker = _problem(0)[0]
-    valid = lambda Q: ~checker.in_collision(Q)  # noqa: E731 - one checker for the three (the first problem's)
+    valid = lambda Q: ~checker.in_collision(Q)  # noqa: E731 - the validity callable under test - one checker for the three (the first problem's)
     problems = [(s, g) for s, g in problems if not checker.in_collision(s) and not checker.in_collision(g)]
     options = dict(limits=LIMITS, vectorized=True, time_limit=20)
     together = plan_many(valid, problems, threads=2, rng=5, **options)

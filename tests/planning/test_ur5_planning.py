@@ -7,7 +7,6 @@ import numpy as np
 
 from kinetree.collision import Checker, Scene
 from kinetree.planning import plan
-
 from tests.collision._oracle import ROBOTS, SHARE, Oracle, _load_kinetree, coal
 from tests.planning.test_panda_planning import _dense
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import kinetree
-from kinetree.spaces import DaskError, dask_client, workspace
 from kinetree.model import Robot
+from kinetree.spaces import DaskError, dask_client, workspace
 
 distributed = pytest.importorskip("distributed")
 
@@ -44,15 +44,13 @@ def test_any_chunking_on_dask_matches_in_process(threads_client, chunk_size, met
 
 
 def test_unreachable_scheduler_is_one_error():
-    with pytest.raises(DaskError, match="cannot connect"):
-        with dask_client("tcp://127.0.0.1:1", timeout=2):
-            pass
+    with pytest.raises(DaskError, match="cannot connect"), dask_client("tcp://127.0.0.1:1", timeout=2):
+        pass
 
 
 def test_zero_workers_is_an_error():
-    with pytest.raises(DaskError, match="at least 1 worker"):
-        with dask_client(workers=0):
-            pass
+    with pytest.raises(DaskError, match="at least 1 worker"), dask_client(workers=0):
+        pass
 
 
 def test_metric_on_dask_matches_in_process(threads_client):

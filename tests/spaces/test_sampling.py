@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 import kinetree
 from kinetree._errors import ConfigurationError
+from kinetree.model import Robot
 from kinetree.spaces import METHODS, ConfigurationSampler, sample_task_space, task_space
 from kinetree.spaces._sampling import BLOCK, sampling_ranges, unit_to_configuration
-from kinetree.model import Robot
 
 CONTINUOUS = """<robot name="wheel">
   <link name="base"/><link name="wheel"/><link name="free"/>

@@ -10,13 +10,11 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.model import default_end_link
+from kinetree.model import Robot, default_end_link
 from kinetree.spaces import OrientationConstraint, WorkspaceWarning, motion_plane, workspace
 from kinetree.spaces._occupancy import boundary_cells, cell_codes, cell_indices
 from kinetree.spaces._task import reach_bound
 from kinetree.spaces._workspace import default_resolution
-from kinetree.model import Robot
-
 from tests.conftest import CORPUS
 
 

@@ -11,10 +11,20 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError
-from kinetree.spaces import (WorkspaceWarning, ConfigurationSampler, MetricSummary, OrientationConstraint, WorkspaceMetric,
-                             motion_plane, sample_metric, sample_task_space, task_space, workspace)
-from kinetree.spaces._occupancy import CellCounts, ValueStats, cell_codes
 from kinetree.model import Robot
+from kinetree.spaces import (
+    ConfigurationSampler,
+    MetricSummary,
+    OrientationConstraint,
+    WorkspaceMetric,
+    WorkspaceWarning,
+    motion_plane,
+    sample_metric,
+    sample_task_space,
+    task_space,
+    workspace,
+)
+from kinetree.spaces._occupancy import CellCounts, ValueStats, cell_codes
 
 
 def two_r():

@@ -14,10 +14,9 @@ import numpy as np
 import pytest
 
 import kinetree
+from kinetree.model import Robot
 from kinetree.spaces import OrientationConstraint, WorkspaceWarning, workspace
 from kinetree.spaces._workspace import MIN_SAMPLES_PER_CELL, sampling_problem
-from kinetree.model import Robot
-
 from tests.cli._helpers import run
 
 #: planar_3r's gripper x axis stays in the plane z = 0: it never points along +z

@@ -130,7 +130,7 @@ def test_group_methods_batch(group, batch) -> None:
         assert "batch_shape" in repr(g)
     else:
         with pytest.raises(TypeError, match="unbatched"):
-            g[0]  # noqa: B018
+            g[0]
         with pytest.raises(TypeError, match="unbatched"):
             len(g)
 

@@ -28,8 +28,8 @@ from kinetree.spatial import (
 )
 
 from ._helpers import (
-    SETTINGS,
     ATOL,
+    SETTINGS,
     assert_close,
     assert_rotation,
     finite,
@@ -70,7 +70,7 @@ def test_rpy_round_trip_matrices_including_gimbal_lock(rpy: np.ndarray) -> None:
 def test_rpy_round_trip_angles_away_from_lock(roll: float, pitch: float, yaw: float) -> None:
     # Away from gimbal lock (|cos pitch| ≥ 0.07) the angles are unique up to the ±π seam of roll and yaw.
     back = matrix_to_rpy(rpy_to_matrix([roll, pitch, yaw]))
-    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731
+    wrap = lambda a: (a + np.pi) % (2 * np.pi) - np.pi  # noqa: E731 - a one-line helper beside its data
     # Angle error ≤ eps / |cos pitch| ≈ 3e-15 here.
     assert_close(wrap(back - [roll, pitch, yaw]), np.zeros(3), atol=1e-13)
 

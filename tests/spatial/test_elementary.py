@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from kinetree.spatial import SE2, SE3, SO3, Rx, Ry, Rz, Tx, Ty, Tz, plane, rot_x, rot_y, rot_z, se2_to_xyphi
 
-from ._helpers import SETTINGS, ATOL, assert_close, assert_rotation, finite, generic_angle
+from ._helpers import ATOL, SETTINGS, assert_close, assert_rotation, finite, generic_angle
 
 pytestmark = pytest.mark.filterwarnings("error")
 

@@ -33,8 +33,8 @@ from kinetree.spatial import (
 )
 
 from ._helpers import (
-    SETTINGS,
     ATOL,
+    SETTINGS,
     assert_close,
     assert_rotation,
     expm_reference,

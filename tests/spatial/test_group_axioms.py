@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from kinetree._errors import ConfigurationError
 from kinetree.spatial import SE2, SE3, SO2, SO3, SpatialInputError, rot_z
 
-from ._helpers import SETTINGS, ATOL, assert_close, assert_rotation, finite, planar_twists, rotation_vectors, twists
+from ._helpers import ATOL, SETTINGS, assert_close, assert_rotation, finite, planar_twists, rotation_vectors, twists
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -113,12 +113,12 @@ def test_matmul_only_between_same_group(group) -> None:
     g = group.identity()
     n = g.as_matrix().shape[-1]
     with pytest.raises(TypeError, match="apply"):
-        g @ np.zeros(n - 1)  # noqa: B018
+        g @ np.zeros(n - 1)
     with pytest.raises(TypeError, match="apply"):
-        np.eye(n) @ g  # noqa: B018
+        np.eye(n) @ g
     other = SE3.identity() if group is not SE3 else SO3.identity()
     with pytest.raises(TypeError):
-        g @ other  # noqa: B018
+        g @ other
 
 
 @pytest.mark.parametrize("group", [SO2, SE2, SO3, SE3], ids=IDS)

@@ -35,7 +35,8 @@ def every_joint_type() -> list[Any]:
     formula that grows fast): a floating base under a tilted origin; planar joints of a tilted normal and of
     −z; revolute and prismatic joints about general axes, continuous about −y, prismatic along −x, a fixed
     general origin, and mimic joints with multipliers and offsets."""
-    from kinetree.joints import Joint, JointType as J
+    from kinetree.joints import Joint
+    from kinetree.joints import JointType as J
     from tests.engine._robots import robot_general_axes_and_mimic
 
     floating = assemble("floating", ["world", "base", "arm"], [

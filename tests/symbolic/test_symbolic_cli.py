@@ -9,9 +9,9 @@ import pytest
 
 pytest.importorskip("sympy")
 
-from tests.cli._helpers import run  # noqa: E402
-from tests.symbolic._helpers import LECTURE_CHAIN  # noqa: E402
-from tests.test_missing_dependency import hide  # noqa: E402
+from tests.cli._helpers import run
+from tests.symbolic._helpers import LECTURE_CHAIN
+from tests.test_missing_dependency import hide
 
 
 def test_fk_prints_the_lecture_formula(capsys, monkeypatch):

@@ -15,10 +15,9 @@ from kinetree.planar import PlanarChain
 from kinetree.robots import BUNDLED
 
 sympy = pytest.importorskip("sympy")
-from kinetree import symbolic  # noqa: E402
-from kinetree.model._robot import assemble
-
-from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402
+from kinetree import symbolic  # noqa: E402 - after importorskip("sympy")
+from kinetree.model._robot import assemble  # noqa: E402 - after importorskip("sympy")
+from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402 - after importorskip("sympy")
 
 TOL = 1e-10
 

@@ -15,10 +15,9 @@ from kinetree.planar import PlanarChain
 from kinetree.robots import BUNDLED
 
 sympy = pytest.importorskip("sympy")
-from kinetree import symbolic  # noqa: E402
-
-from tests.conftest import CORPUS, corpus_id  # noqa: E402
-from tests.symbolic._helpers import LECTURE_CHAIN, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402
+from kinetree import symbolic  # noqa: E402 - after importorskip("sympy")
+from tests.conftest import CORPUS, corpus_id  # noqa: E402 - after importorskip("sympy")
+from tests.symbolic._helpers import LECTURE_CHAIN, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402 - after importorskip("sympy")
 
 TOL = 1e-10
 FRAMES = ("world", "local_world_aligned", "local")

@@ -46,7 +46,7 @@ def write_binary_stl(path: Path, vertices: np.ndarray, faces: np.ndarray) -> Pat
     return path
 
 
-def two_placeholder_urdf(tmp_path) -> "Path":  # noqa: ANN001
+def two_placeholder_urdf(tmp_path) -> Path:
     """A URDF in ``tmp_path`` whose link 'base' names a missing mesh and whose link 'other' an unreadable one."""
     (tmp_path / "junk.stl").write_bytes(b"not a mesh at all")
     urdf = tmp_path / "r.urdf"

@@ -9,7 +9,6 @@ import pytest
 import kinetree
 from kinetree.spatial import matrix_to_quat_wxyz
 from kinetree.viewer import Viewer
-
 from tests.viewer.test_server import _port
 
 pytest.importorskip("viser")

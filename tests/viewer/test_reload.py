@@ -14,7 +14,7 @@ from kinetree.viewer import ModelSource
 from kinetree.viewer._reload import Reloader, diagnostics_text, watched_files
 
 
-def _touch_later(path, text):  # noqa: ANN001
+def _touch_later(path, text):
     """Write ``text`` with a modification time that certainly differs from the previous one."""
     st = path.stat()
     path.write_text(text)

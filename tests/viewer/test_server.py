@@ -32,7 +32,7 @@ def urdf(tmp_path):
     return path
 
 
-def _wait(condition, timeout=10.0):  # noqa: ANN001
+def _wait(condition, timeout=10.0):
     deadline = time.monotonic() + timeout
     while not condition():
         assert time.monotonic() < deadline, "timed out"
@@ -81,7 +81,7 @@ def test_reload_keeps_slider_values_and_survives_broken_edits(urdf):
         assert values["slide_y"] == pytest.approx(0.7) and values["turn"] == 0.0 and "turn_z" not in values
 
 
-def _page_titles(viewer) -> list[str]:  # noqa: ANN001
+def _page_titles(viewer) -> list[str]:
     """The tab titles the server has queued for its pages, oldest first (what a page that connects runs)."""
     from viser._messages import RunJavascriptMessage
 

@@ -13,7 +13,11 @@ import kinetree
 from kinetree.io import parse_urdf_string
 from kinetree.io._robot_from_urdf import robot_from_urdf
 from kinetree.viewer._sliders import (
-    SliderSpec, carry_over_values, configuration_from_sliders, slider_specs, sliders_from_configuration,
+    SliderSpec,
+    carry_over_values,
+    configuration_from_sliders,
+    slider_specs,
+    sliders_from_configuration,
 )
 from tests.viewer._robots import ALL_JOINTS
 

@@ -9,8 +9,8 @@ import pytest
 
 import kinetree
 from kinetree._errors import ConfigurationError, ModelError
-from kinetree.spaces import workspace
 from kinetree.model import Robot
+from kinetree.spaces import workspace
 from kinetree.viz import (
     animate_robot,
     configuration_grid,
@@ -22,7 +22,7 @@ from kinetree.viz import (
 )
 
 pytest.importorskip("matplotlib")
-from PIL import Image  # noqa: E402  (matplotlib depends on Pillow)
+from PIL import Image
 
 
 def _labelled(ax, *labels: str) -> None:

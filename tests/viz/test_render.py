@@ -11,7 +11,7 @@ from kinetree.cli._viewer import render as render_command
 from kinetree.viz import render
 
 
-def _image(path) -> np.ndarray:  # noqa: ANN001
+def _image(path) -> np.ndarray:
     with Image.open(path) as image:
         return np.asarray(image.convert("RGB"), dtype=int)
 
@@ -39,7 +39,7 @@ def test_robot_without_geometry_is_drawn_as_a_skeleton(tmp_path):
     assert (pixels.sum(axis=-1) < 300).sum() > 100
 
 
-def _two_placeholders(tmp_path):  # noqa: ANN001, ANN202
+def _two_placeholders(tmp_path):
     """A robot whose link 'base' names a missing mesh and whose link 'other' an unreadable one."""
     from tests.viewer._robots import two_placeholder_urdf
 

@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from kinetree.viz._shapes import (
-    TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, decimate, merge_vertices, placeholder_mesh, sphere_mesh,
+    TriangleMesh,
+    box_mesh,
+    capsule_mesh,
+    cylinder_mesh,
+    decimate,
+    merge_vertices,
+    placeholder_mesh,
+    sphere_mesh,
 )
 
 

@@ -17,7 +17,8 @@ __all__ = ["dof"]
 @click.option("--link", help="The end effector of a robot (default: its end link, as every command picks it).")
 @click.option("--q", "q_text", metavar="'v1 v2 …'", help="A robot configuration for the task-space rank "
               "(default: the generic rank over random configurations).")
-@click.option("--tol", type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True), default=1e-9, show_default=True, help="Relative rank tolerance.")
+@click.option("--tol", type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True), default=1e-9,
+              show_default=True, help="Relative rank tolerance.")
 @click.option("--json", "as_json", is_flag=True, help='JSON with at least {"space", "links", "joints", '
               '"grubler", "mobility", "dependent_constraints"}.')
 def dof(link: str | None, q_text: str | None, tol: float, as_json: bool, **source: Any) -> None:

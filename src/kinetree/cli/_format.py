@@ -111,7 +111,7 @@ def pose_table(names: list[str], poses: np.ndarray) -> str:
     return _table(["link", "x [m]", "y [m]", "z [m]", "roll [rad]", "pitch [rad]", "yaw [rad]"], rows)
 
 
-def diagnostics_json(diagnostics: "Sequence[Diagnostic]") -> list[dict[str, Any]]:
+def diagnostics_json(diagnostics: Sequence[Diagnostic]) -> list[dict[str, Any]]:
     """``kinetree check --json``: each diagnostic as ``{"file", "line", "column", "severity", "message"}``;
     ``line`` and ``column`` are 1-based, null when unknown (a finding about the whole file; elements have
     no column)."""

@@ -6,12 +6,15 @@ import json
 import os
 import sys
 import warnings
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import click
 
 from kinetree._errors import KinetreeError, URDFError
 from kinetree.cli._source import end_link, parse_q, robot_from_options, source_options
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["cli", "main"]
 
@@ -87,7 +90,7 @@ def info(as_json: bool, symbolic: bool, latex: bool, **source: Any) -> None:
         print_symbolic_pose(robot, end_link(robot, None), latex)
 
 
-def _product(robot) -> str | None:  # noqa: ANN001
+def _product(robot: Robot) -> str | None:
     """The robot as a product of elementary transforms, when it is a chain that has one."""
     from kinetree._errors import ModelError
     from kinetree.io import ExpressionError, expression_of

@@ -4,17 +4,22 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import click
 
 from kinetree._errors import KinetreeError, MissingDependencyError
 
+if TYPE_CHECKING:
+    import numpy as np
+
+    from kinetree.model import Robot
+
 __all__ = ["check_picture_path", "end_link", "is_mechanism", "pairs", "parse_q", "reject_mechanism",
            "robot_from_options", "source_options"]
 
-_MECHANISM_KEY = re.compile(r"^\s*(space|ground|between)\s*=", re.M)
-_DH_KEY = re.compile(r"^\s*convention\s*=", re.M)
+_MECHANISM_KEY = re.compile(r"^\s*(space|ground|between)\s*=", re.MULTILINE)
+_DH_KEY = re.compile(r"^\s*convention\s*=", re.MULTILINE)
 
 
 def is_mechanism(model: str | None) -> bool:
@@ -103,7 +108,7 @@ def source_options(command: Callable[..., Any]) -> Callable[..., Any]:
 
 def robot_from_options(model: str | None, expr: str | None, params: tuple[str, ...], planar: str | None,
                        lengths: str | None, base: str | None, gripper: float, name: str | None,
-                       xacro_args: tuple[str, ...], package_roots: tuple[str, ...], lenient: bool):  # noqa: ANN201
+                       xacro_args: tuple[str, ...], package_roots: tuple[str, ...], lenient: bool) -> Robot:
     """The robot the source options describe; exactly one of MODEL, --expr, --planar."""
     given = [x for x, v in (("MODEL", model), ("--expr", expr), ("--planar", planar)) if v is not None]
     if len(given) != 1:
@@ -155,7 +160,7 @@ def check_picture_path(path: str) -> None:
 
 
 # ----- --q: a configuration on the command line -------------------------------------------------------
-def _angle_coordinates(robot) -> dict[int, str]:  # noqa: ANN001
+def _angle_coordinates(robot: Robot) -> dict[int, str]:
     """q index → joint name of every angle (revolute/continuous joints, a planar joint's θ)."""
     from kinetree.joints import JointType
 
@@ -168,7 +173,7 @@ def _angle_coordinates(robot) -> dict[int, str]:  # noqa: ANN001
     return out
 
 
-def _check_q(robot, q, deg: bool):  # noqa: ANN001, ANN202
+def _check_q(robot: Robot, q: np.ndarray, deg: bool) -> np.ndarray:
     """``q`` with its angles in radians (``deg``: they were given in degrees); a warning on stderr for each
     value outside its joint's limits, and for angles that look like degrees."""
     import math
@@ -193,14 +198,14 @@ def _check_q(robot, q, deg: bool):  # noqa: ANN001, ANN202
     return q
 
 
-def parse_q(robot, text: str | None, deg: bool = False):  # noqa: ANN001, ANN202
+def parse_q(robot: Robot, text: str | None, deg: bool = False) -> np.ndarray:
     """``"v1 v2 …"`` (all nq values) or ``"name=value …"`` (the rest neutral); angles in radians, or degrees
     with ``deg``; values outside the limits (or angles that look like degrees) warned about on stderr."""
     q = _read_q(robot, text)
     return q if text is None else _check_q(robot, q, deg)
 
 
-def _read_q(robot, text: str | None):  # noqa: ANN001, ANN202
+def _read_q(robot: Robot, text: str | None) -> np.ndarray:
     import numpy as np
 
     from kinetree._errors import ConfigurationError

@@ -49,9 +49,9 @@ def _derive(what: Callable[[], Any]) -> tuple[Any, float]:
 
 
 def _header(robot: Any, what: str, latex: bool) -> None:
-    from kinetree import symbolic
-
     import sympy
+
+    from kinetree import symbolic
 
     q = ", ".join(sympy.latex(s) if latex else sympy.pretty(s) for s in symbolic.joint_symbols(robot))
     constants = ", ".join(f"{sympy.latex(k) if latex else sympy.pretty(k)} = {_decimal(v)}"

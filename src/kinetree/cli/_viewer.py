@@ -9,7 +9,14 @@ from typing import Any
 import click
 
 from kinetree._errors import KinetreeError
-from kinetree.cli._source import check_picture_path, pairs, parse_q, reject_mechanism, robot_from_options, source_options
+from kinetree.cli._source import (
+    check_picture_path,
+    pairs,
+    parse_q,
+    reject_mechanism,
+    robot_from_options,
+    source_options,
+)
 
 __all__ = ["render", "view"]
 
@@ -18,7 +25,8 @@ __all__ = ["render", "view"]
 @source_options
 @click.option("--host", default="127.0.0.1", show_default=True,
               help="Address to serve on (0.0.0.0: every network interface).")
-@click.option("--port", type=click.IntRange(0, 65535), default=8080, show_default=True, help="Port (the next free one if it is taken).")
+@click.option("--port", type=click.IntRange(0, 65535), default=8080,
+              show_default=True, help="Port (the next free one if it is taken).")
 @click.option("--open", "open_browser", is_flag=True, help="Open the page in the default browser.")
 @click.option("--no-watch", is_flag=True, help="Do not reload MODEL when it changes.")
 @click.option("--scene", "scene_file", type=click.Path(dir_okay=False),

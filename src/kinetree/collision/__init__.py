@@ -31,9 +31,9 @@ _LAZY = {
 if TYPE_CHECKING:
     from kinetree.collision._checker import Checker
     from kinetree.collision._planar import PlanarChecker
-    from kinetree.collision._srdf_write import write_srdf
     from kinetree.collision._scene import Scene, SceneError
     from kinetree.collision._shapes import MeshError, Shape, robot_shapes
-    from kinetree.collision._srdf import DisabledPair, SRDFError, Srdf, parse_srdf_string, read_srdf
+    from kinetree.collision._srdf import DisabledPair, Srdf, SRDFError, parse_srdf_string, read_srdf
+    from kinetree.collision._srdf_write import write_srdf
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)

@@ -65,9 +65,29 @@ class Checker:
     ``"exact"`` (against the collision geometry) or ``"spheres"`` (against sphere covers of the robot's
     shapes: never misses a collision, may report one up to the covers' bulge early; module docstring)."""
 
-    __slots__ = ("robot", "shapes", "obstacles", "pairs", "padding", "method", "srdf", "threads", "names",
-                 "_link_index", "_T_link_shape", "_centers", "_radii", "_covers", "_boxes", "_fixed", "_objects",
-                 "_static", "_native", "_padded", "_lock")
+    __slots__ = (
+        "_T_link_shape",
+        "_boxes",
+        "_centers",
+        "_covers",
+        "_fixed",
+        "_link_index",
+        "_lock",
+        "_native",
+        "_objects",
+        "_padded",
+        "_radii",
+        "_static",
+        "method",
+        "names",
+        "obstacles",
+        "padding",
+        "pairs",
+        "robot",
+        "shapes",
+        "srdf",
+        "threads",
+    )
 
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,

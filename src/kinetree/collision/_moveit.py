@@ -41,7 +41,7 @@ def load_yaml(path: str | os.PathLike[str]) -> Any:
     except OSError as e:
         raise SceneError(f"{os.fspath(path)}: cannot read the scene: {e.strerror or e}") from None
     try:
-        return yaml.load(text, Loader=Loader)  # noqa: S506 - a SafeLoader subclass: plain data only
+        return yaml.load(text, Loader=Loader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f"{os.fspath(path)}:{mark.line + 1}" if mark is not None else os.fspath(path)

@@ -34,7 +34,7 @@ class PlanarChecker:
     """``PlanarChecker(chain, obstacles, self_collision=True)``: ``obstacles`` shapely polygons or vertex lists
     ``(m, 2)`` in the chain's base frame. Immutable; needs shapely (the collision extra)."""
 
-    __slots__ = ("chain", "obstacles", "self_collision", "_tree")
+    __slots__ = ("_tree", "chain", "obstacles", "self_collision")
 
     def __init__(self, chain: Any, obstacles: Sequence[Any] = (), *, self_collision: bool = True) -> None:
         shapely = require("planar collision checking", "shapely", extra="collision")

@@ -98,7 +98,7 @@ class Scene:
         if isinstance(mesh, (str, os.PathLike)):
             try:
                 vertices, faces = read_mesh(mesh)  # type: ignore[arg-type]
-            except Exception as e:
+            except Exception as e:  # noqa: BLE001 - trimesh raises many kinds: each becomes this error, with the file
                 raise SceneError(f"{what}: mesh {os.fspath(mesh)!r} could not be read: {type(e).__name__}: {e}") from None
         else:
             vertices, faces = mesh

@@ -166,7 +166,7 @@ def robot_shapes(robot: Any, *, package_roots: Sequence[str | os.PathLike[str]] 
                         cache[path] = read_mesh(path)
                     except MissingDependencyError:
                         raise
-                    except Exception as e:  # trimesh raises many kinds
+                    except Exception as e:  # noqa: BLE001 - trimesh raises many kinds
                         raise MeshError(f"{where}link {name!r} <collision> {i}: mesh {geometry.filename!r} "
                                         f"({path}) could not be read: {type(e).__name__}: {e}") from None
             except MeshError as e:

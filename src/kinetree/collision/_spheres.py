@@ -108,7 +108,7 @@ def _piece(tri: np.ndarray, lo: np.ndarray, hi: np.ndarray, closed: bool) -> np.
     """``(n, 3)`` the corners of what of the surface ``tri (m, 3, 3)`` lies in the box ``[lo, hi]`` (and, when
     closed, of the solid in it): every point of that part lies in their convex hull."""
     tol = 1e-12 * (1.0 + float(np.abs(np.concatenate([lo, hi])).max()))
-    inside_box = lambda p: np.all((p >= lo - tol) & (p <= hi + tol), axis=-1)  # noqa: E731
+    inside_box = lambda p: np.all((p >= lo - tol) & (p <= hi + tol), axis=-1)  # noqa: E731 - a one-line predicate beside its data
     whole = tri
     near = np.all((tri.max(axis=1) >= lo - tol) & (tri.min(axis=1) <= hi + tol), axis=1)
     tri = tri[near]

@@ -74,7 +74,7 @@ class KinematicArrays:
 
     @classmethod
     def build(cls, name: str, link_names: Sequence[str], joints: Sequence[Joint], parent: Sequence[int],
-              coordinates: Sequence[Any]) -> "KinematicArrays":
+              coordinates: Sequence[Any]) -> KinematicArrays:
         """From joints in topological order: ``parent[i]`` the link index of joint i's parent and
         ``coordinates[i]`` where it reads its value (``start``, ``nq``, ``multiplier``, ``offset``,
         ``leader``: ``Robot.coordinates``, mimic chains resolved)."""

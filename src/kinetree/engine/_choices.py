@@ -33,7 +33,7 @@ class FKMethod(enum.Enum):
     FAST = "fast"
 
     @classmethod
-    def parse(cls, method: "FKMethod | str") -> "FKMethod":
+    def parse(cls, method: FKMethod | str) -> FKMethod:
         """``method`` as a member; the error lists the valid names."""
         return parse_choice(cls, method, "method", "kinetree.engine.FKMethod")
 
@@ -46,7 +46,7 @@ class JacobianFrame(enum.Enum):
     LOCAL_WORLD_ALIGNED = "local_world_aligned"
 
     @classmethod
-    def parse(cls, frame: "JacobianFrame | str") -> "JacobianFrame":
+    def parse(cls, frame: JacobianFrame | str) -> JacobianFrame:
         """``frame`` as a member; the error lists the valid names."""
         return parse_choice(cls, frame, "frame", "kinetree.engine.JacobianFrame")
 

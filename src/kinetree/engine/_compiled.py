@@ -27,7 +27,7 @@ from kinetree.engine._threads import available_cores, idle_cores
 from kinetree.engine._twists import check_point
 from kinetree.engine._validate import check_configuration, check_out
 
-__all__ = ["Engine", "PARALLEL_MIN_WORK", "compile"]
+__all__ = ["PARALLEL_MIN_WORK", "Engine", "compile"]
 
 #: Batches run on several threads when ``B × (steps + 4 × outputs)`` reaches this (a Panda: 4096
 #: configurations for every link, ~20,000 for one): below it, handing work to another thread costs more
@@ -107,7 +107,7 @@ class Engine:
         """The threads a batch of ``work`` (``B ×`` the steps and outputs of a row) runs on now."""
         return idle_cores(self.n_threads) if self.n_threads > 1 and work >= PARALLEL_MIN_WORK else 1
 
-    def warm_up(self) -> "Engine":
+    def warm_up(self) -> Engine:
         """Kept for loops written for the JIT-compiled engine: the native core needs no warm-up; returns the engine."""
         return self
 
@@ -205,7 +205,7 @@ class Engine:
         return out
 
 
-def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001
+def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001 - kinetree.compile is the public name
             threads: int | None = None, generated: bool | None = None) -> Engine:
     """The compiled FK engine of ``robot`` for ``link`` (None: every link) or ``links=[...]``.
 

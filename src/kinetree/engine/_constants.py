@@ -9,8 +9,18 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["BIG_ANGLE", "ErrorBit", "FK_CHUNK", "FrameCode", "IK_CHUNK", "JACOBIAN_CHUNK", "Motion", "QUAT_MAX",
-           "QUAT_MIN", "StateSlot"]
+__all__ = [
+    "BIG_ANGLE",
+    "FK_CHUNK",
+    "IK_CHUNK",
+    "JACOBIAN_CHUNK",
+    "QUAT_MAX",
+    "QUAT_MIN",
+    "ErrorBit",
+    "FrameCode",
+    "Motion",
+    "StateSlot",
+]
 
 
 class ErrorBit(enum.IntFlag):

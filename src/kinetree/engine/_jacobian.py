@@ -5,7 +5,8 @@
 v = p × ω; Pinocchio's WORLD); ``"local_world_aligned"`` — the velocity of the link origin (or of
 ``point``, given in the link frame) and ω, both in base-frame axes (Pinocchio's LOCAL_WORLD_ALIGNED);
 ``"local"`` — the body twist, both in the link frame (Pinocchio's LOCAL). With p the point in the base
-frame and R the link's rotation: ``J_lwa = [[I, −[p]×], [0, I]] J_world`` and ``J_local = diag(Rᵀ, Rᵀ) J_lwa``. Velocity coordinates ``v``
+frame and R the link's rotation: ``J_lwa = [[I, −[p]×], [0, I]] J_world`` and ``J_local = diag(Rᵀ, Rᵀ) J_lwa``.
+Velocity coordinates ``v``
 (``robot.dof`` of them, actuated joints in q order): one per revolute/continuous/prismatic joint; a planar
 joint (u̇, v̇, θ̇) with u, v along its joint frame's e1, e2; a floating joint (ẋ, ẏ, ż) along its joint
 frame's axes, then ω along its child frame's axes. A mimic joint adds ``multiplier ×`` its twist to its

@@ -18,8 +18,8 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._choices import JacobianFrame
-from kinetree.engine._twists import check_point, joint_twists, skew
 from kinetree.engine._reference import reference_fk
+from kinetree.engine._twists import check_point, joint_twists, skew
 from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
 

@@ -3,7 +3,8 @@
 From the ``local_world_aligned`` Jacobian of the link (or of ``point``), linear rows first. Yoshikawa's
 manipulability ``w = sqrt(det(J Jᵀ))`` of the full 6-row Jacobian and of its translation and rotation
 rows; the singular values σ of J (``min(6, dof)`` of them, linear rows divided by the robot's size — the
-sum of its joint offsets, the same for every configuration — so metres and radians compare): the condition number σ_max / σ_min and σ_min. A configuration is singular
+sum of its joint offsets, the same for every configuration — so metres and radians compare): the condition number
+σ_max / σ_min and σ_min. A configuration is singular
 when σ_min ≤ tol · σ_max. det(J Jᵀ) does not depend on the frame (the frames are related by adjoints of
 determinant 1); the translation part does, and is that of the link origin (or ``point``).
 """

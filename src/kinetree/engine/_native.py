@@ -10,8 +10,8 @@ from __future__ import annotations
 import warnings
 from types import ModuleType
 
-from kinetree._errors import KinetreeError
 import kinetree.engine._constants as c
+from kinetree._errors import KinetreeError
 from kinetree.engine._step import STEP
 
 __all__ = ["NativeCoreMissing", "native", "require_native"]

@@ -23,7 +23,7 @@ from kinetree.engine._constants import Motion
 from kinetree.engine._step import STEP
 from kinetree.joints import MotionKind
 
-__all__ = ["Plan", "STEP", "build_plan"]
+__all__ = ["STEP", "Plan", "build_plan"]
 
 FIXED, REV_ALIGNED, REV_GENERAL = Motion.FIXED, Motion.REV_ALIGNED, Motion.REV_GENERAL
 PRISM_ALIGNED, PRISM_GENERAL, PLANAR, FLOATING = Motion.PRISM_ALIGNED, Motion.PRISM_GENERAL, Motion.PLANAR, Motion.FLOATING

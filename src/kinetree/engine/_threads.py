@@ -7,7 +7,8 @@ compiled call that claims chunks of the batch one at a time from a shared counte
 the GIL released throughout: a slow or late thread simply claims fewer chunks, and a thread that starts
 after the batch is done claims none. The caller waits (blocking, never spinning) only when a chunk that
 another thread claimed is still being computed; so that no helper it waits for is stuck behind another
-process, it takes only the cores that no other runnable thread of the machine wants at the time. Results do not depend on the number of threads: each
+process, it takes only the cores that no other runnable thread of the machine wants at the time. Results do not
+depend on the number of threads: each
 configuration is computed by the same code whichever thread claims its chunk.
 """
 

@@ -11,26 +11,26 @@ from typing import TYPE_CHECKING
 from kinetree._lazy import lazy_exports
 
 __all__ = [
+    "DHError",
+    "DHRow",
+    "ExpressionError",
+    "RobotBuilder",
+    "Shape",
+    "SourceExpression",
+    "XacroError",
     "box",
     "check_urdf",
     "check_urdf_string",
     "cylinder",
-    "DHError",
-    "DHRow",
     "expand_xacro",
     "expression_of",
-    "ExpressionError",
     "mesh",
     "parse_urdf_string",
     "read_urdf",
     "resolve_mesh_path",
-    "RobotBuilder",
-    "Shape",
-    "SourceExpression",
     "sphere",
     "urdf_to_string",
     "write_urdf",
-    "XacroError",
 ]
 
 _LAZY = {
@@ -57,12 +57,19 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from kinetree.io._expression import ExpressionError, SourceExpression, expression_of
-    from kinetree.io._dh import DHError, DHRow
-    from kinetree.io._xacro import XacroError, expand_xacro
     from kinetree.io._builder import RobotBuilder, Shape, box, cylinder, mesh, sphere
-    from kinetree.io.urdf import check_urdf, check_urdf_string, parse_urdf_string, read_urdf, resolve_mesh_path
-    from kinetree.io.urdf import urdf_to_string, write_urdf
+    from kinetree.io._dh import DHError, DHRow
+    from kinetree.io._expression import ExpressionError, SourceExpression, expression_of
+    from kinetree.io._xacro import XacroError, expand_xacro
+    from kinetree.io.urdf import (
+        check_urdf,
+        check_urdf_string,
+        parse_urdf_string,
+        read_urdf,
+        resolve_mesh_path,
+        urdf_to_string,
+        write_urdf,
+    )
 
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)

@@ -10,10 +10,11 @@ from __future__ import annotations
 import os
 import sys
 from dataclasses import dataclass
-from typing import Sequence, Union
+from typing import Sequence
 
 import numpy as np
 from lxml import etree
+from lxml.etree import _Element as Element
 
 from kinetree._errors import ModelError
 from kinetree.io._robot_from_urdf import robot_from_urdf
@@ -25,7 +26,7 @@ from kinetree.spatial import matrix_to_rpy
 __all__ = ["RobotBuilder", "Shape", "box", "cylinder", "mesh", "sphere"]
 
 Vec3 = Sequence[float]
-MaterialSpec = Union[str, Sequence[float], None]
+MaterialSpec = str | Sequence[float] | None
 
 
 @dataclass(frozen=True)
@@ -105,13 +106,13 @@ class RobotBuilder:
         self._root = etree.Element("robot", name=str(name))
         self._root.sourceline = line
 
-    def _element(self, parent, tag: str, line: int, **attributes: str):  # noqa: ANN001, ANN202
+    def _element(self, parent: Element, tag: str, line: int, **attributes: str) -> Element:
         elem = etree.SubElement(parent, tag, {k: v for k, v in attributes.items() if v is not None})
         elem.sourceline = line
         return elem
 
     def material(self, name: str, rgba: Sequence[float] | None = None, texture: str | None = None
-                 ) -> "RobotBuilder":
+                 ) -> RobotBuilder:
         """A robot-level material that shapes name by ``material="name"``."""
         _, line = _caller()
         elem = self._element(self._root, "material", line, name=name)
@@ -123,7 +124,7 @@ class RobotBuilder:
 
     def link(self, name: str, *visuals: Shape, collision: bool | Sequence[Shape] = True,
              mass: float | None = None, inertia: Sequence[float] | None = None,
-             com: Vec3 | None = None) -> "RobotBuilder":
+             com: Vec3 | None = None) -> RobotBuilder:
         """A link drawn by ``visuals``; ``collision=True`` uses them as collision shapes too.
 
         With ``mass`` and no ``inertia`` (ixx, ixy, ixz, iyy, iyz, izz), the inertia is that of a solid
@@ -139,7 +140,8 @@ class RobotBuilder:
             self._shape(link, "collision", shape, line)
         return self
 
-    def _inertial(self, link, line: int, mass: float, inertia, com, shape: Shape | None) -> None:  # noqa: ANN001
+    def _inertial(self, link: Element, line: int, mass: float, inertia: Sequence[float] | None, com: Vec3 | None,
+                  shape: Shape | None) -> None:
         elem = self._element(link, "inertial", line)
         xyz, rpy = (com, (0, 0, 0)) if com is not None else ((shape.xyz, shape.rpy) if shape else ((0, 0, 0),) * 2)
         self._element(elem, "origin", line, xyz=_nums(xyz), rpy=_nums(rpy))
@@ -149,7 +151,7 @@ class RobotBuilder:
         keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
         self._element(elem, "inertia", line, **{k: _num(v) for k, v in zip(keys, inertia)})
 
-    def _shape(self, link, tag: str, shape: Shape, line: int) -> None:  # noqa: ANN001
+    def _shape(self, link: Element, tag: str, shape: Shape, line: int) -> None:
         elem = self._element(link, tag, line, name=shape.name)
         self._element(elem, "origin", line, xyz=_nums(shape.xyz), rpy=_nums(shape.rpy))
         geometry = self._element(elem, "geometry", line)
@@ -176,7 +178,7 @@ class RobotBuilder:
               velocity: float | None = None, mimic: str | tuple[str, float, float] | None = None,
               damping: float | None = None, friction: float | None = None,
               safety: dict[str, float] | None = None, calibration: dict[str, float] | None = None,
-              ) -> "RobotBuilder":
+              ) -> RobotBuilder:
         """A joint of URDF ``type`` moving ``child`` relative to ``parent``.
 
         ``limits=(lower, upper)`` (rad or m; revolute and prismatic need them), ``effort``/``velocity``
@@ -211,7 +213,7 @@ class RobotBuilder:
             self._element(elem, "calibration", line, **{k: _num(v) for k, v in calibration.items()})
         return self
 
-    def extra(self, xml: str) -> "RobotBuilder":
+    def extra(self, xml: str) -> RobotBuilder:
         """An element kept verbatim (``<transmission>``, ``<gazebo>`` …), written back unchanged."""
         _, line = _caller()
         parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Mapping, Sequence, Tuple, Union
+from typing import Literal, Mapping, Sequence, Union
 
 import numpy as np
 
@@ -26,7 +26,7 @@ _ROT = {"x": rot_x, "y": rot_y, "z": rot_z}
 
 #: A constant as it was written, unevaluated: ``("num", "0.5")`` (the number's text), ``("name", "L")`` (a
 #: parameter), ``("pi",)``, ``("neg", f)``, or ``(op, f, g)`` with ``op`` one of ``+ - * /``.
-Formula = Tuple[Union[str, "Formula"], ...]
+Formula = tuple[Union[str, "Formula"], ...]
 
 
 @dataclass(frozen=True)

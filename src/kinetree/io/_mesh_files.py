@@ -77,6 +77,6 @@ def _main_color(mesh) -> tuple[float, float, float, float] | None:  # noqa: ANN0
         else:
             color = visual.main_color
         rgba = tuple(float(c) / 255.0 for c in np.asarray(color).reshape(-1)[:4])
-    except Exception:  # a visual trimesh cannot summarise: fall back to the URDF's or default colour
+    except Exception:  # noqa: BLE001 - a visual trimesh cannot summarise: fall back to the URDF's or default colour
         return None
     return rgba if len(rgba) == 4 else None

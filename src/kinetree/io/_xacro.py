@@ -62,7 +62,7 @@ def expand_xacro(path: str | os.PathLike[str], *, args: Mapping[str, object] | N
         with _package_roots(package_roots), contextlib.redirect_stderr(captured), \
                 contextlib.redirect_stdout(captured):
             doc = xacro.process_file(str(Path(file)), mappings=mappings)
-    except Exception as e:  # xacro raises XacroException, expat errors, NameError, … from macros
+    except Exception as e:  # noqa: BLE001 - xacro raises XacroException, expat errors, NameError, … from macros
         raise XacroError(file, _message(e)) from None
     warnings = tuple(Diagnostic(file, 0, "warning", f"xacro: {line.strip()}")
                      for line in captured.getvalue().splitlines() if line.strip())

@@ -45,7 +45,7 @@ class PairType(enum.Enum):
         return _DOF[self]
 
     @classmethod
-    def parse(cls, text: str) -> "PairType":
+    def parse(cls, text: str) -> PairType:
         """The pair named ``text`` (case-insensitive, 'fixed' or the letter); lists the valid names."""
         for pair in cls:
             if text.lower() == pair.value.lower():

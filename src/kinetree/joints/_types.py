@@ -66,7 +66,7 @@ class JointType(enum.Enum):
         return _NQ[self._value_] == 1
 
     @classmethod
-    def parse(cls, text: str) -> "JointType":
+    def parse(cls, text: str) -> JointType:
         """The type named ``text``; the error lists the valid names."""
         try:
             return cls(text)

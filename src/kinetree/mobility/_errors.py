@@ -21,6 +21,6 @@ class MechanismError(KinetreeError, ValueError):
         self.where = where
         super().__init__(": ".join(part for part in (source, where, reason) if part))
 
-    def located(self, source: str) -> "MechanismError":
+    def located(self, source: str) -> MechanismError:
         """The same error attributed to ``source`` (a file name) instead of its current one."""
         return MechanismError(self.reason, source=source, where=self.where)

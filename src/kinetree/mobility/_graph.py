@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 __all__ = ["JointGraph", "degree_two_chains", "joint_graph", "reachable"]
 
@@ -106,9 +106,10 @@ def degree_two_chains(between: Sequence[tuple[str, str]], ground: Sequence[str])
     return legs
 
 
-def _walk(start, inner, incident, between):
+def _walk(start: str, inner: set[str], incident: Mapping[str, list[str]], between: Mapping[str, tuple[str, str]]
+          ) -> tuple[list[str], list[str]]:
     """The maximal chain through ``start``: links in order and the len + 1 joints around them."""
-    def other_end(link, joint):
+    def other_end(link: str, joint: str) -> str:
         a, b = between[joint]
         return b if a == link else a
 

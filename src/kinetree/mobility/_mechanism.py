@@ -22,6 +22,7 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import ModuleType
 from typing import Any, Mapping, Sequence
 
 from kinetree._errors import MissingDependencyError, did_you_mean
@@ -96,7 +97,7 @@ class Mechanism:
         object.__setattr__(self, "links", links)
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> "Mechanism":
+    def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> Mechanism:
         """The mechanism described by ``data`` (the TOML layout); errors name ``source`` and the joint."""
         try:
             if not isinstance(data, Mapping):
@@ -117,7 +118,7 @@ class Mechanism:
             raise error.located(source) from None
 
     @classmethod
-    def from_toml(cls, path: str | os.PathLike[str]) -> "Mechanism":
+    def from_toml(cls, path: str | os.PathLike[str]) -> Mechanism:
         """Read a mechanism from a TOML file (format in this module's docstring)."""
         toml = _toml_module()
         text = Path(path).read_bytes()
@@ -223,7 +224,7 @@ def _listed(names: Sequence[str]) -> str:
     return ", ".join(repr(n) for n in names)
 
 
-def _toml_module():
+def _toml_module() -> ModuleType:
     if sys.version_info >= (3, 11):
         import tomllib
 

@@ -59,7 +59,8 @@ def check_between(value: Any) -> tuple[str, str]:
     return (value[0], value[1])
 
 
-def check_geometry(pair: PairType, space: Space, at: Any, axis: Any, pitch: Any):
+def check_geometry(pair: PairType, space: Space, at: Any, axis: Any, pitch: Any
+                   ) -> tuple[tuple[float, ...] | None, Any, float | None]:
     """``(at, axis, pitch)`` checked for ``pair`` in ``space``: tuples of floats, axes of unit length.
 
     Returns ``at``: ``(dim,)`` tuple or None; ``axis``: ``(dim,)`` tuple, for U a pair of ``(3,)`` tuples, or
@@ -77,7 +78,7 @@ def check_geometry(pair: PairType, space: Space, at: Any, axis: Any, pitch: Any)
     return point, _axis(pair, space, axis), pitch
 
 
-def missing_geometry(pair: PairType, space: Space, at, axis, pitch) -> list[str]:
+def missing_geometry(pair: PairType, space: Space, at: Any, axis: Any, pitch: Any) -> list[str]:
     """What the mobility analysis still needs for this joint: a subset of ``["at", "axis", "pitch"]``."""
     if pair is PairType.FIXED:
         return []
@@ -87,7 +88,7 @@ def missing_geometry(pair: PairType, space: Space, at, axis, pitch) -> list[str]
     return missing + (["pitch"] if pair is PairType.H and pitch is None else [])
 
 
-def _axis(pair: PairType, space: Space, axis: Any):
+def _axis(pair: PairType, space: Space, axis: Any) -> Any:  # (dim,) floats, a U joint's pair of them, or None
     if axis is None:
         return None
     if pair in {PairType.S, PairType.FIXED}:

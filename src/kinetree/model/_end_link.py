@@ -32,7 +32,7 @@ from typing import NamedTuple
 from kinetree.joints import JointType
 from kinetree.model._robot import Robot
 
-__all__ = ["EndLinkChoice", "TOOL_WORDS", "default_end_link", "end_link_choice"]
+__all__ = ["TOOL_WORDS", "EndLinkChoice", "default_end_link", "end_link_choice"]
 
 #: Words that name a tool frame (step 3 of the rule), matched against the words of a link's name; between
 #: equally deep frames, an earlier word wins.

@@ -12,11 +12,17 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
 from kinetree._lazy import deprecated
-from kinetree.engine import (KinematicArrays, forward_kinematics, jacobian, jacobian_derivative, jacobian_metrics,
-                             singular)
+from kinetree.engine import (
+    KinematicArrays,
+    forward_kinematics,
+    jacobian,
+    jacobian_derivative,
+    jacobian_metrics,
+    singular,
+)
 from kinetree.engine._validate import check_configuration
 from kinetree.joints import Joint, JointType
-from kinetree.model._building import CONSTRUCTORS, _BUILDING, building
+from kinetree.model._building import _BUILDING, CONSTRUCTORS, building
 from kinetree.model._coordinates import JointCoordinates
 from kinetree.model._reach import reach_problems, resolve_mimics, spans
 from kinetree.model._structure import mimic_type_problems, structure_problems
@@ -25,7 +31,7 @@ from kinetree.spatial import inverse_transform
 
 __all__ = ["Robot", "assemble"]
 
-def assemble(name: str, link_names: Sequence[str], joints: Sequence[Joint], *, source: Any = None) -> "Robot":
+def assemble(name: str, link_names: Sequence[str], joints: Sequence[Joint], *, source: Any = None) -> Robot:
     """The robot whose ``joints`` join ``link_names`` into one tree, both put in topological order (what the
     readers build with; a ModelError names what is not a tree)."""
     topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
@@ -57,7 +63,8 @@ class Robot:
     Build with :func:`kinetree.load` (a file or bundled name), a named constructor for text and data
     (:meth:`from_urdf`, :meth:`from_expression`, :meth:`from_dh`, :meth:`from_planar`) or
     :class:`kinetree.io.RobotBuilder` in a script; ``Robot(name, link_names, joints)`` and
-    :meth:`from_joints` are deprecated. ``source`` keeps the description the robot was read from (e.g. the parsed URDF), when there is
+    :meth:`from_joints` are deprecated. ``source`` keeps the description the robot was read from (e.g. the parsed
+    URDF), when there is
     one; ``source_expression`` the lecture product (:class:`kinetree.io.SourceExpression`) of a robot read from
     one, with its named constants. A plain value: derived data (names, limits, :attr:`arrays`) is computed once
     on first use; compiled state lives in the engine the caller holds (:func:`kinetree.compile`).
@@ -71,7 +78,7 @@ class Robot:
 
     @classmethod
     def from_joints(cls, name: str, link_names: Sequence[str], joints: Sequence[Joint], *,
-                    source: Any = None) -> "Robot":
+                    source: Any = None) -> Robot:
         """Deprecated (a ``DeprecationWarning``): :class:`kinetree.io.RobotBuilder` in a script, or
         :meth:`from_urdf` for URDF text. Checks that ``joints`` join ``link_names`` into one tree and orders
         both topologically."""
@@ -99,7 +106,7 @@ class Robot:
             raise ModelError("; ".join(p.message for p in problems))
 
     @classmethod
-    def from_urdf(cls, source: Any, *, strict: bool = True) -> "Robot":
+    def from_urdf(cls, source: Any, *, strict: bool = True) -> Robot:
         """From URDF text (a str starting with ``<``) or a parsed :class:`kinetree.io.urdf.UrdfRobot`;
         ``strict=False`` repairs as docs/conventions.md says. A file is :func:`kinetree.load`'s (a path here
         still works, with a ``DeprecationWarning``)."""
@@ -115,7 +122,7 @@ class Robot:
 
     @classmethod
     def from_expression(cls, expression: str, params: Mapping[str, float] | None = None,
-                        **kwargs: Any) -> "Robot":
+                        **kwargs: Any) -> Robot:
         """From the lecture's product of elementary transforms, e.g. ``"Rz(θ1) Tz(−L) Rx(θ2)"``
         (keywords ``name``, ``limits`` per joint, ``link_names``; docs/conventions.md, "Expressions")."""
         from kinetree.io._expression import robot_from_expression
@@ -123,7 +130,7 @@ class Robot:
         return robot_from_expression(expression, params, **kwargs)
 
     @classmethod
-    def from_dh(cls, rows: Any, *, convention: str | None = None, **kwargs: Any) -> "Robot":
+    def from_dh(cls, rows: Any, *, convention: str | None = None, **kwargs: Any) -> Robot:
         """From a DH table: rows (:class:`kinetree.io.DHRow`) with ``convention`` "standard" or "modified".
         A DH TOML file (which names its convention) is :func:`kinetree.load`'s (a path here still works,
         with a ``DeprecationWarning``)."""
@@ -140,7 +147,7 @@ class Robot:
         return robot_from_dh(rows, convention=convention, **kwargs)
 
     @classmethod
-    def from_planar(cls, structure: Any, lengths: Sequence[float] | None = None, **kwargs: Any) -> "Robot":
+    def from_planar(cls, structure: Any, lengths: Sequence[float] | None = None, **kwargs: Any) -> Robot:
         """A planar chain in the course convention as a spatial robot in the plane z = 0: a structure
         (``"RPR"``) with one length or angle per joint (``base``, ``gripper``, ``name``, ``limits`` as
         :meth:`kinetree.planar.PlanarChain.from_structure`), or a :class:`~kinetree.planar.PlanarChain`

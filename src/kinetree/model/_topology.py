@@ -11,7 +11,7 @@ from typing import Callable, Mapping, Sequence
 
 from kinetree._errors import close_names, did_you_mean
 
-__all__ = ["SUGGESTED_NAMES", "TreeProblem", "TreeProblemKind", "Topology", "mimic_problems", "tree_topology"]
+__all__ = ["SUGGESTED_NAMES", "Topology", "TreeProblem", "TreeProblemKind", "mimic_problems", "tree_topology"]
 
 #: The most distinct misspelt names one check suggests close names for ("did you mean …?"): each suggestion
 #: compares the name with every valid one, so a file with thousands of broken names would take quadratic time.

@@ -130,7 +130,7 @@ class PlanarChain:
     @classmethod
     def from_structure(cls, structure: str, lengths: Sequence[float], *, base: Sequence[float] = (0.0, 0.0, 0.0),
                        gripper: float = 0.0, limits: Sequence[tuple[float, float]] | None = None,
-                       name: str | None = None) -> "PlanarChain":
+                       name: str | None = None) -> PlanarChain:
         """The chain of ``structure`` (e.g. "PRR") with one parameter per joint (see the class docstring)."""
         return cls(structure, lengths, base, gripper, limits, name)  # type: ignore[arg-type]
 

@@ -22,8 +22,8 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from kinetree.planning._plan import PLANNERS, PlanResult, plan, resample, shortcut
     from kinetree.planning._many import plan_many
+    from kinetree.planning._plan import PLANNERS, PlanResult, plan, resample, shortcut
     from kinetree.planning._request import Request, RequestError
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)

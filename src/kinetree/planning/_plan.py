@@ -91,7 +91,7 @@ def _configuration(nq: int, q: Any, what: str) -> np.ndarray:
 
 
 def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Sequence[str] | None = None,
-         planner: str = "rrt_connect", goal_bias: float = 0.05, range: float | None = None,  # noqa: A002
+         planner: str = "rrt_connect", goal_bias: float = 0.05, range: float | None = None,
          max_step: float | None = None, time_limit: float = 5.0, max_iterations: int = 100_000,
          simplify: bool = True, shortcut_iterations: int = 100, clearance: float = 0.001, resolution: float = 0.01,
          vectorized: bool = False, rng: Any = None, link: str | None = None, ik_solutions: int = 16) -> PlanResult:
@@ -157,8 +157,8 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
             return unsolved(reason)
     r_start, r_goal = check.clearance_radius(x_start), check.clearance_radius(x_goal)
     if range is None:  # a fifth of the widest joint range
-        range = 0.2 * float(np.max(space.upper - space.lower, initial=0.0)) or 1.0  # noqa: A001
-    range = _positive("range", range)  # noqa: A001
+        range = 0.2 * float(np.max(space.upper - space.lower, initial=0.0)) or 1.0  # noqa: A001 - the option is range, as in OMPL
+    range = _positive("range", range)  # noqa: A001 - the option is range, as in OMPL
     deadline = t0 + time_limit
     t_search = time.perf_counter()
     if planner == "rrt_connect":

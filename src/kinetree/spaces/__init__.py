@@ -13,8 +13,8 @@ Conventions: docs/conventions.md; lengths in metres, angles in radians, poses in
 from kinetree._lazy import lazy_exports
 from kinetree.spaces._dask import DaskError, dask_client
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, sample_metric
-from kinetree.spaces._sampling import METHODS, ConfigurationSampler
 from kinetree.spaces._plane import Plane, motion_plane
+from kinetree.spaces._sampling import METHODS, ConfigurationSampler
 from kinetree.spaces._task import TaskSamples, sample_task_space, task_space
 from kinetree.spaces._workspace import OrientationConstraint, Workspace, WorkspaceWarning, workspace
 

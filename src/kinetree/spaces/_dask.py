@@ -11,8 +11,7 @@ from __future__ import annotations
 import contextlib
 from typing import Any, Callable, Iterator
 
-from kinetree._errors import KinetreeError
-from kinetree._errors import require
+from kinetree._errors import KinetreeError, require
 from kinetree.spaces._occupancy import ChunkStats
 from kinetree.spaces._sampling import BLOCK, chunk_ranges
 
@@ -59,7 +58,7 @@ def dask_client(scheduler: str | None = None, workers: int | None = None, *, pro
 def _workers(client: Any) -> int:
     try:
         return max(len(client.scheduler_info().get("workers", {})), 1)
-    except Exception:  # noqa: BLE001
+    except Exception:  # noqa: BLE001 - a scheduler that cannot say counts as one worker
         return 1
 
 

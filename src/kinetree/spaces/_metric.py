@@ -31,7 +31,6 @@ from kinetree.engine._metrics import _scaled_singular_values, _yoshikawa
 from kinetree.model import Robot
 from kinetree.spaces._plane import Plane, motion_plane
 
-
 __all__ = ["MetricSummary", "WorkspaceMetric", "check_metric", "sample_metric"]
 
 
@@ -45,7 +44,7 @@ class WorkspaceMetric(enum.Enum):
     INVERSE_CONDITION = "inverse_condition"
 
     @classmethod
-    def parse(cls, metric: "WorkspaceMetric | str") -> "WorkspaceMetric":
+    def parse(cls, metric: WorkspaceMetric | str) -> WorkspaceMetric:
         """``metric`` as a member; the error lists the valid names."""
         return parse_choice(cls, metric, "metric", "kinetree.spaces.WorkspaceMetric")
 

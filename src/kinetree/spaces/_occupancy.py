@@ -84,14 +84,14 @@ class CellCounts:
     _pending_size: int = field(default=0, repr=False)
 
     @classmethod
-    def of_codes(cls, codes: np.ndarray, values: np.ndarray | None = None) -> "CellCounts":
+    def of_codes(cls, codes: np.ndarray, values: np.ndarray | None = None) -> CellCounts:
         """The cells of a raw (unsorted, repeated) code array, each counted once per occurrence; with
         ``values (n,)`` (one per code), each cell's largest value."""
         unique, inverse, counts = np.unique(np.asarray(codes, dtype=np.int64), return_inverse=True,
                                             return_counts=True)
         return cls(unique, counts.astype(np.int64), None if values is None else _maxima(unique.size, inverse, values))
 
-    def add(self, other: "CellCounts") -> None:
+    def add(self, other: CellCounts) -> None:
         """Add the cells (and hits, and maxima) of ``other``."""
         other = other.merged()
         self._pending.append((other.codes, other.counts, other.maxima))
@@ -115,7 +115,7 @@ class CellCounts:
         self.codes, self.counts, self.maxima = unique, summed, maxima
         self._pending, self._pending_size = [], 0
 
-    def merged(self) -> "CellCounts":
+    def merged(self) -> CellCounts:
         """Self, with every pending part merged in."""
         self._merge()
         return self
@@ -146,7 +146,7 @@ class ValueStats:
     bins: CellCounts = field(default_factory=CellCounts)
 
     @classmethod
-    def of_values(cls, values: np.ndarray) -> "ValueStats":
+    def of_values(cls, values: np.ndarray) -> ValueStats:
         """The stats of ``values (n,)``, each ≥ 0 (−0.0 counts as 0.0)."""
         values = np.ascontiguousarray(values, dtype=np.float64) + 0.0  # −0.0 + 0.0 is +0.0
         if values.size == 0:
@@ -154,7 +154,7 @@ class ValueStats:
         keys = values.view(np.int64) >> _DROPPED_BITS
         return cls(int(values.size), float(values.min()), float(values.max()), CellCounts.of_codes(keys))
 
-    def add(self, other: "ValueStats") -> None:
+    def add(self, other: ValueStats) -> None:
         """Merge ``other`` into self."""
         self.samples += other.samples
         self.lo, self.hi = min(self.lo, other.lo), max(self.hi, other.hi)
@@ -196,7 +196,7 @@ class ChunkStats:
 
     @classmethod
     def of_points(cls, samples: int, p_root_link: np.ndarray, coordinates: np.ndarray,
-                  resolution: float, values: np.ndarray | None = None) -> "ChunkStats":
+                  resolution: float, values: np.ndarray | None = None) -> ChunkStats:
         """Stats of accepted positions ``p_root_link (n, 3)`` whose cell coordinates are ``coordinates (n, d)``,
         and of their ``values (n,)`` (≥ 0) when given."""
         out = cls(samples=samples, accepted=len(p_root_link))
@@ -210,7 +210,7 @@ class ChunkStats:
             out.fine = CellCounts.of_codes(cell_codes(coordinates, resolution / 2))
         return out
 
-    def add(self, other: "ChunkStats") -> None:
+    def add(self, other: ChunkStats) -> None:
         """Merge ``other`` into self."""
         self.samples += other.samples
         self.accepted += other.accepted

@@ -29,8 +29,8 @@ from kinetree._errors import ConfigurationError
 from kinetree.model import Robot, default_end_link
 from kinetree.spaces._metric import MetricSummary, WorkspaceMetric, check_metric, sample_metric
 from kinetree.spaces._occupancy import ChunkStats, boundary_cells, cell_indices
-from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
 from kinetree.spaces._plane import Plane, motion_plane
+from kinetree.spaces._sampling import BLOCK, ConfigurationSampler, chunk_ranges
 from kinetree.spaces._task import reach_bound, task_space
 
 __all__ = ["MIN_SAMPLES_PER_CELL", "OrientationConstraint", "Workspace", "WorkspaceSpec", "WorkspaceWarning",
@@ -168,7 +168,7 @@ class Workspace:
             f"{self.measure}_fine": self.value_fine,
             "boundary_cells": self.boundary_cells,
             "boundary_bias": self.boundary_bias,
-            "cells": int(len(self.cells)),
+            "cells": len(self.cells),
             "planar": self.plane is not None,
         }
         if self.plane is not None:
@@ -275,7 +275,7 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
         raise ConfigurationError(f"samples must be a positive integer, got {samples!r}")
     grid_points = None
     if method == "grid":
-        grid_points = max(int(math.floor(samples ** (1.0 / max(robot.nq, 1)) + 1e-9)), 1)
+        grid_points = max(math.floor(samples ** (1.0 / max(robot.nq, 1)) + 1e-9), 1)
         samples = grid_points ** robot.nq
     sampler = ConfigurationSampler(robot, method, seed, grid_points)
     plane = motion_plane(robot, link)

@@ -7,6 +7,7 @@ same group; ``T_a_b.apply(p_b)`` for points). Planar elementary transforms live 
 
 from . import plane
 from ._checks import SpatialInputError
+from ._elementary import Rx, Ry, Rz, Tx, Ty, Tz
 from ._functional import (
     axis_angle_to_matrix,
     hat,
@@ -33,7 +34,6 @@ from ._functional import (
     vee,
     xyphi_to_se2,
 )
-from ._elementary import Rx, Ry, Rz, Tx, Ty, Tz
 from ._se2 import SE2
 from ._se3 import SE3
 from ._so2 import SO2

@@ -6,15 +6,15 @@ depend on the group (no group is a subclass of another).
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Iterator, Sequence, TypeVar
+from typing import Any, ClassVar, Iterator, Sequence
 
 import numpy as np
+from typing_extensions import Self
 
 from ._checks import SpatialInputError, as_float_array
 
 __all__ = ["MatrixGroupMixin", "fmt_vector"]
 
-_G = TypeVar("_G", bound="MatrixGroupMixin")
 
 
 def fmt_vector(v: np.ndarray) -> str:
@@ -48,13 +48,13 @@ class MatrixGroupMixin:
         object.__setattr__(self, "matrix", m)
 
     @classmethod
-    def identity(cls: type[_G], batch_shape: int | Sequence[int] = ()) -> _G:
+    def identity(cls, batch_shape: int | Sequence[int] = ()) -> Self:
         """The identity element, repeated over ``batch_shape``: matrix shape ``(*batch_shape, n, n)``."""
         n = cls._dim()
         return cls(np.broadcast_to(np.eye(n), _batch_shape_tuple(batch_shape) + (n, n)))  # type: ignore[call-arg]
 
     @classmethod
-    def from_matrix(cls: type[_G], matrix: Any, *, atol: float = 1e-9) -> _G:
+    def from_matrix(cls, matrix: Any, *, atol: float = 1e-9) -> Self:
         """Validated construction: shape ``(*batch, n, n)``, orthonormal rotation block with det +1 (to ``atol``)."""
         name = f"{cls.__name__}.from_matrix"
         n, k = cls._dim(), cls._ROT_DIM
@@ -92,7 +92,7 @@ class MatrixGroupMixin:
         """The (read-only) matrix: ``(*batch, n, n)``."""
         return self.matrix
 
-    def __getitem__(self: _G, index: Any) -> _G:
+    def __getitem__(self, index: Any) -> Self:
         """Index the batch dimensions only: ``Ts[0]``, ``Ts[:, 1]``; the matrix dimensions are kept."""
         if not self.batch_shape:
             raise TypeError(f"cannot index an unbatched {type(self).__name__} (batch_shape == ())")
@@ -104,11 +104,11 @@ class MatrixGroupMixin:
             raise TypeError(f"len() of an unbatched {type(self).__name__} (batch_shape == ())")
         return self.batch_shape[0]
 
-    def __iter__(self: _G) -> Iterator[_G]:
+    def __iter__(self) -> Iterator[Self]:
         for i in range(len(self)):
             yield self[i]
 
-    def __matmul__(self: _G, other: Any) -> _G:
+    def __matmul__(self, other: Any) -> Self:
         """Group composition with batch broadcasting: ``T_a_c = T_a_b @ T_b_c`` (same group only)."""
         if type(other) is not type(self):
             raise TypeError(

@@ -18,31 +18,31 @@ def _translation(d: np.ndarray, axis: int) -> SE3:
     return SE3(homogeneous(np.eye(3), p))
 
 
-def Rx(theta: np.ndarray) -> SE3:  # noqa: N802 (lecture notation)
+def Rx(theta: np.ndarray) -> SE3:
     """Pure rotation about x by ``theta: (*batch,)``."""
     return SE3(homogeneous(rot_x(theta), np.zeros(3)))
 
 
-def Ry(theta: np.ndarray) -> SE3:  # noqa: N802
+def Ry(theta: np.ndarray) -> SE3:
     """Pure rotation about y by ``theta: (*batch,)``."""
     return SE3(homogeneous(rot_y(theta), np.zeros(3)))
 
 
-def Rz(theta: np.ndarray) -> SE3:  # noqa: N802
+def Rz(theta: np.ndarray) -> SE3:
     """Pure rotation about z by ``theta: (*batch,)``."""
     return SE3(homogeneous(rot_z(theta), np.zeros(3)))
 
 
-def Tx(d: np.ndarray) -> SE3:  # noqa: N802
+def Tx(d: np.ndarray) -> SE3:
     """Pure translation by ``d: (*batch,)`` along x."""
     return _translation(d, 0)
 
 
-def Ty(d: np.ndarray) -> SE3:  # noqa: N802
+def Ty(d: np.ndarray) -> SE3:
     """Pure translation by ``d: (*batch,)`` along y."""
     return _translation(d, 1)
 
 
-def Tz(d: np.ndarray) -> SE3:  # noqa: N802
+def Tz(d: np.ndarray) -> SE3:
     """Pure translation by ``d: (*batch,)`` along z."""
     return _translation(d, 2)

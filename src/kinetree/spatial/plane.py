@@ -15,7 +15,7 @@ from ._so2 import rot2
 __all__ = ["R", "Tx", "Ty"]
 
 
-def R(theta: np.ndarray) -> SE2:  # noqa: N802 (lecture notation)
+def R(theta: np.ndarray) -> SE2:
     """Pure rotation by ``theta: (*batch,)`` (counter-clockwise)."""
     return SE2(homogeneous(rot2(theta), np.zeros(2)))
 
@@ -27,11 +27,11 @@ def _translation(d: np.ndarray, axis: int) -> SE2:
     return SE2(homogeneous(np.eye(2), p))
 
 
-def Tx(d: np.ndarray) -> SE2:  # noqa: N802
+def Tx(d: np.ndarray) -> SE2:
     """Pure translation by ``d: (*batch,)`` along x."""
     return _translation(d, 0)
 
 
-def Ty(d: np.ndarray) -> SE2:  # noqa: N802
+def Ty(d: np.ndarray) -> SE2:
     """Pure translation by ``d: (*batch,)`` along y."""
     return _translation(d, 1)

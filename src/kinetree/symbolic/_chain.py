@@ -170,7 +170,7 @@ def origins(robot: Robot) -> Origins:
 
 def _expression_origins(robot: Robot, src: Any) -> Origins | None:
     taken = {n for j in robot.joints for n in coordinate_names(j)}
-    if any(name in taken or "theta" + name[1:] in taken and name.startswith("θ") for name, _ in src.params):
+    if any(name in taken or ("theta" + name[1:] in taken and name.startswith("θ")) for name, _ in src.params):
         return None  # a constant named theta1 (or θ1, printed alike) beside the joint θ1: one symbol for two
     symbols = {name: parameter_symbol(name) for name, _ in src.params}
     values = tuple((symbols[name], number(v)) for name, v in src.params)

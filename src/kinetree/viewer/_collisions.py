@@ -20,8 +20,8 @@ from kinetree.viz._render import HIGHLIGHT_RGBA, OBSTACLE_RGBA, obstacle_meshes
 
 __all__ = ["CollisionOverlay"]
 
-_RED = tuple(int(round(255 * c)) for c in HIGHLIGHT_RGBA[:3])
-_OBSTACLE = tuple(int(round(255 * c)) for c in OBSTACLE_RGBA[:3])
+_RED = tuple(round(255 * c) for c in HIGHLIGHT_RGBA[:3])
+_OBSTACLE = tuple(round(255 * c) for c in OBSTACLE_RGBA[:3])
 
 
 class CollisionOverlay:

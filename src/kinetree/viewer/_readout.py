@@ -7,6 +7,7 @@ frame; RPY is URDF's ``R = Rz(yaw) Ry(pitch) Rx(roll)``; quaternions are given i
 from __future__ import annotations
 
 import math
+from typing import Iterable
 
 import numpy as np
 
@@ -15,7 +16,7 @@ from kinetree.spatial import matrix_to_quat_wxyz, matrix_to_quat_xyzw, matrix_to
 __all__ = ["format_pose", "pose_markdown"]
 
 
-def _vec(values, digits: int) -> str:  # noqa: ANN001
+def _vec(values: Iterable[float], digits: int) -> str:
     return "(" + ", ".join(f"{0.0 if abs(v) < 0.5 * 10 ** -digits else v:.{digits}f}" for v in values) + ")"
 
 

@@ -11,9 +11,12 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Literal, Mapping, Sequence
 
 from kinetree._errors import KinetreeError, URDFError
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["ModelSource", "ReloadEvent", "Reloader", "diagnostics_text", "watched_files"]
 
@@ -28,7 +31,7 @@ class ModelSource:
     args: Mapping[str, object] = field(default_factory=dict)
     package_roots: tuple[str, ...] = ()
 
-    def load(self):  # noqa: ANN201 - a Robot
+    def load(self) -> Robot:
         """The robot the file describes now; raises what :func:`kinetree.load` raises."""
         from kinetree._load import load
 
@@ -47,7 +50,7 @@ def diagnostics_text(error: BaseException) -> str:
     return f"internal error: {type(error).__name__}: {error}"
 
 
-_INCLUDE = re.compile(r"<xacro:include\b[^>]*?\bfilename\s*=\s*([\"'])(.*?)\1", re.S)
+_INCLUDE = re.compile(r"<xacro:include\b[^>]*?\bfilename\s*=\s*([\"'])(.*?)\1", re.DOTALL)
 _FIND = re.compile(r"\$\(find\s+([^)\s]+)\)")
 
 
@@ -127,7 +130,7 @@ class Reloader:
         self._snapshot()
         try:
             robot = self.source.load()
-        except Exception as e:  # the viewer must survive any broken edit
+        except Exception as e:  # noqa: BLE001 - the viewer must survive any broken edit
             self.diagnostics = diagnostics_text(e)
             return ReloadEvent("failed", self.robot, self.diagnostics)
         self.robot, self.diagnostics = robot, ""

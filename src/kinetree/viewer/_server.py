@@ -13,6 +13,7 @@ import os
 import sys
 import threading
 import time
+from types import ModuleType
 from typing import Any, Sequence
 
 import numpy as np
@@ -20,22 +21,25 @@ import numpy as np
 from kinetree._errors import KinetreeError, MissingDependencyError
 from kinetree.model import default_end_link
 from kinetree.spatial import matrix_to_quat_wxyz
-from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viewer._collisions import CollisionOverlay
-from kinetree.viewer._path_player import PathPlayer
 from kinetree.viewer._ik_handle import IKHandle
 from kinetree.viewer._page import reload_line, set_page_title, status_html, tab_title
+from kinetree.viewer._path_player import PathPlayer
 from kinetree.viewer._readout import pose_markdown
 from kinetree.viewer._reload import ModelSource, Reloader
-from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
 from kinetree.viewer._sliders import (
-    SliderSpec, carry_over_values, configuration_from_sliders, slider_specs,
+    SliderSpec,
+    carry_over_values,
+    configuration_from_sliders,
+    slider_specs,
 )
+from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
+from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
 
 __all__ = ["Viewer"]
 
 
-def _viser():  # noqa: ANN202
+def _viser() -> ModuleType:
     try:
         import viser
     except ImportError:
@@ -44,7 +48,8 @@ def _viser():  # noqa: ANN202
 
 
 def _rgb(rgba: Sequence[float]) -> tuple[int, int, int]:
-    return tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])  # type: ignore[return-value]
+    out = tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])  # noqa: RUF046 - numpy float32's round() is a float
+    return out  # type: ignore[return-value]
 
 
 class Viewer:
@@ -265,7 +270,7 @@ class Viewer:
     def _make_scene(self, scene: Scene, Ts_root_link: np.ndarray) -> None:
         scene_api = self.server.scene
         axes = 0.15 * self._size
-        for i, link in enumerate(scene.link_names):
+        for i, _link in enumerate(scene.link_names):
             frame = scene_api.add_frame(f"/robot/link{i}", show_axes=bool(self._show_frames.value),
                                         axes_length=axes, axes_radius=axes / 25)
             self._frames.append(frame)
@@ -367,7 +372,7 @@ class Viewer:
                     continue
                 time.sleep(min(interval, 0.1))  # let an editor finish writing
                 self.reload()
-            except Exception as e:  # keep watching whatever happens; say it in the page and the terminal
+            except Exception as e:  # noqa: BLE001 - keep watching whatever happens; say it in the page and the terminal
                 message = f"internal error while reloading: {type(e).__name__}: {e}"
                 print(f"kinetree view: {message}", file=sys.stderr, flush=True)
                 with self._lock:

@@ -10,12 +10,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from kinetree.joints import JointType
 from kinetree.spatial import matrix_to_quat_xyzw, matrix_to_rpy, quat_xyzw_to_matrix, rpy_to_matrix
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from kinetree.model import Robot
 
 __all__ = ["SliderSpec", "carry_over_values", "configuration_from_sliders", "slider_specs", "sliders_from_configuration"]
 
@@ -111,7 +116,7 @@ def configuration_from_sliders(robot, specs: tuple[SliderSpec, ...],  # noqa: AN
     return q
 
 
-def sliders_from_configuration(robot, specs: tuple[SliderSpec, ...], q) -> dict[str, float]:  # noqa: ANN001
+def sliders_from_configuration(robot: Robot, specs: tuple[SliderSpec, ...], q: ArrayLike) -> dict[str, float]:
     """The slider values that show configuration ``q`` (clipped to each slider's range)."""
     q = np.asarray(q, dtype=float)
     out: dict[str, float] = {}

@@ -70,7 +70,7 @@ class MeshLoader:
                 cached = _read(path, self.max_faces)
             except NeedsPycollada as e:
                 return LoadedMesh(placeholder_mesh(), None, path, f"mesh {uri!r} ({path}): {e}")
-            except Exception as e:  # trimesh raises many kinds (ValueError, KeyError, ImportError, …)
+            except Exception as e:  # noqa: BLE001 - trimesh raises many kinds (ValueError, KeyError, ImportError, …)
                 return LoadedMesh(placeholder_mesh(), None, path,
                                   f"mesh {uri!r} ({path}) could not be read: {type(e).__name__}: {e}")
             with self._lock:

@@ -72,7 +72,7 @@ def draw_planar_robot(robot: Robot, q: Any = None, *, ax: Any = None, plane: Pla
     Ts_root_link = robot.fk(q)
     p = plane.coordinates(Ts_root_link[:, :3, 3])
     scale = _scale(robot, p)
-    for i, joint in enumerate(robot.joints):
+    for i in range(len(robot.joints)):
         a, b = p[robot.parent_indices[i]], p[i + 1]
         ax.plot([a[0], b[0]], [a[1], b[1]], "-", color=_LINK_COLOUR, lw=6, solid_capstyle="round", zorder=2)
     _base_symbol(ax, p[0], scale)

@@ -15,7 +15,7 @@ from typing import Literal, Sequence
 import numpy as np
 
 from kinetree.io.urdf._resolve import base_dir_of_file
-from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
+from kinetree.io.urdf._types import Box, Capsule, Collision, Cylinder, Mesh, Sphere, Visual
 from kinetree.spatial import homogeneous, rpy_to_matrix
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viz._shapes import TriangleMesh, box_mesh, capsule_mesh, cylinder_mesh, sphere_mesh
@@ -123,7 +123,7 @@ def build_scene(robot, *, package_roots: Sequence[str | os.PathLike[str]] = (), 
     return Scene(robot.name, tuple(robot.link_names), tuple(geometries), tuple(warnings))
 
 
-def _geometry(link: str, kind: Kind, index: int, element, loader: MeshLoader) -> SceneGeometry:  # noqa: ANN001
+def _geometry(link: str, kind: Kind, index: int, element: Visual | Collision, loader: MeshLoader) -> SceneGeometry:
     T_link_geometry = _origin_matrix(element.origin)
     rgba = COLLISION_RGBA if kind == "collision" else DEFAULT_RGBA
     material = getattr(element, "material", None)

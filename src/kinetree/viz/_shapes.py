@@ -22,12 +22,12 @@ class TriangleMesh(NamedTuple):
     vertices: np.ndarray
     faces: np.ndarray
 
-    def transformed(self, T_a_shape: np.ndarray) -> "TriangleMesh":
+    def transformed(self, T_a_shape: np.ndarray) -> TriangleMesh:
         """The same mesh with its vertices mapped into frame a: ``p_a = R p_shape + t``."""
         T = np.asarray(T_a_shape, dtype=float)
         return TriangleMesh(self.vertices @ T[:3, :3].T + T[:3, 3], self.faces)
 
-    def scaled(self, scale: tuple[float, float, float]) -> "TriangleMesh":
+    def scaled(self, scale: tuple[float, float, float]) -> TriangleMesh:
         """Each vertex coordinate multiplied by ``scale``; faces flipped when the scale mirrors."""
         s = np.asarray(scale, dtype=float)
         faces = self.faces[:, ::-1] if np.prod(s) < 0 else self.faces
@@ -110,7 +110,7 @@ def decimate(mesh: TriangleMesh, max_faces: int) -> TriangleMesh:
         return mesh
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     extent = float(np.max(hi - lo)) or 1.0
-    cells = max(8, int(round(math.sqrt(max_faces / 2.0))) * 2)
+    cells = max(8, round(math.sqrt(max_faces / 2.0)) * 2)
     best = mesh
     for _ in range(30):
         out = _cluster(mesh, lo, extent / cells)

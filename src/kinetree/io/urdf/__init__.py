@@ -2,8 +2,11 @@
 
 ``read_urdf(path)`` / ``parse_urdf_string(text)`` return a ``UrdfRobot`` or raise ``URDFError`` with every
 diagnostic found; ``check_urdf`` returns the diagnostics without raising, each mesh file that cannot be found
-among them; ``resolve_mesh_path`` finds mesh files (reading a URDF never touches them). The XML is parsed safely: no entity expansion, no network.
+among them; ``resolve_mesh_path`` finds mesh files (reading a URDF never touches them). The XML is parsed safely:
+no entity expansion, no network.
 """
+
+from kinetree._lazy import lazy_exports
 
 from ._read import check_urdf, check_urdf_string, parse_urdf_string, read_urdf
 from ._resolve import resolve_mesh_path
@@ -32,18 +35,16 @@ from ._types import (
     UrdfRobot,
     Visual,
 )
-from kinetree._lazy import lazy_exports
 
 # the writer loads on first use (reading, e.g. the CLI's fk, never needs it)
 __getattr__, __dir__ = lazy_exports(__name__, {"urdf_to_string": "kinetree.io.urdf._write",
                                                "write_urdf": "kinetree.io.urdf._write"})
 
 __all__ = [
+    "JOINT_TYPES",
     "Box",
     "Calibration",
     "Capsule",
-    "check_urdf",
-    "check_urdf_string",
     "Collision",
     "Cylinder",
     "Dynamics",
@@ -51,16 +52,11 @@ __all__ = [
     "Geometry",
     "Inertia",
     "Inertial",
-    "JOINT_TYPES",
     "Material",
     "Mesh",
     "Origin",
-    "parse_urdf_string",
-    "read_urdf",
-    "resolve_mesh_path",
     "SafetyController",
     "Sphere",
-    "urdf_to_string",
     "UrdfJoint",
     "UrdfJointType",
     "UrdfLimit",
@@ -68,5 +64,11 @@ __all__ = [
     "UrdfMimic",
     "UrdfRobot",
     "Visual",
+    "check_urdf",
+    "check_urdf_string",
+    "parse_urdf_string",
+    "read_urdf",
+    "resolve_mesh_path",
+    "urdf_to_string",
     "write_urdf",
 ]

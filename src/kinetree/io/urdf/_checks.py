@@ -160,7 +160,8 @@ def check_mimics(joints: list[UrdfJoint], report: Report) -> list[UrdfJoint]:
 def check_reach(joints: Sequence[UrdfJoint], root: str, report: Report) -> None:
     """Report what float64 kinematics cannot represent (``kinetree.model._reach``): an overflowing composed
     mimic at its ``<mimic>``, a link beyond reach at the ``<origin>``, or the ``<limit>`` / ``<mimic>`` that
-    sets the motion, of the joint that takes it there (whichever moves it further). ``joints`` must form a valid tree with valid mimics."""
+    sets the motion, of the joint that takes it there (whichever moves it further). ``joints`` must form a valid
+    tree with valid mimics."""
     spans = []
     for j in joints:
         x, y, z = j.origin.xyz

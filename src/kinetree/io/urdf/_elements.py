@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Callable, Iterator
 
 from lxml import etree
+from lxml.etree import _Element as Element
 
 from ._report import Report
 from ._types import (
@@ -26,7 +27,7 @@ SHAPES = ("box", "cylinder", "sphere", "mesh", "capsule")
 _MATERIAL_PARTS = frozenset(("color", "texture"))
 
 
-def extra(elem) -> Extra:
+def extra(elem: Element) -> Extra:
     """``elem`` kept verbatim."""
     tag = elem.tag
     if tag[0] == "{":
@@ -35,7 +36,7 @@ def extra(elem) -> Extra:
     return Extra(tag, etree.tostring(elem, encoding="unicode", with_tail=False), elem.sourceline or 0)
 
 
-def children(elem) -> Iterator:
+def children(elem: Element) -> Iterator:
     """The element children of ``elem`` (comments, processing instructions and entities skipped)."""
     return elem.iterchildren(etree.Element)
 
@@ -46,7 +47,7 @@ def children(elem) -> Iterator:
 # tag): known tags are str, so only the fallback branch needs the ``type(tag) is str`` test.
 
 
-def singletons(elem, known: frozenset[str], what: str, report: Report,
+def singletons(elem: Element, known: frozenset[str], what: str, report: Report,
                extras: list[Extra]) -> dict[str, object]:
     """Children of ``elem`` by tag for tags that may appear once; unknown children go to ``extras``.
 
@@ -65,7 +66,7 @@ def singletons(elem, known: frozenset[str], what: str, report: Report,
     return found
 
 
-def parts(elem, tags: tuple[str, ...], what: str, report: Report, extras: list[Extra]) -> list:
+def parts(elem: Element, tags: tuple[str, ...], what: str, report: Report, extras: list[Extra]) -> list:
     """As :func:`singletons` for a few known tags, in one pass without a dict: the first child of each
     tag of ``tags`` (None where there is none), in the order of ``tags``."""
     found: list = [None] * len(tags)
@@ -82,7 +83,7 @@ def parts(elem, tags: tuple[str, ...], what: str, report: Report, extras: list[E
     return found
 
 
-def repeated(child, first, what: str, report: Report) -> None:
+def repeated(child: Element, first: Element, what: str, report: Report) -> None:
     """Report ``child``, a second element of the tag of ``first`` in ``what`` (repairable: it is ignored)."""
     report.repair(child.sourceline, f"{what} has a second <{child.tag}> (the first is at line "
                   f"{first.sourceline})", "the second is ignored")
@@ -91,7 +92,7 @@ def repeated(child, first, what: str, report: Report) -> None:
 _ZERO3 = (0.0, 0.0, 0.0)
 
 
-def read_origin(elem, report: Report) -> Origin:
+def read_origin(elem: Element, report: Report) -> Origin:
     """``<origin xyz rpy>`` or ``<origin xyz quat_xyzw>``; ``elem=None`` gives the identity."""
     if elem is None:
         return IDENTITY
@@ -109,7 +110,7 @@ def read_origin(elem, report: Report) -> Origin:
     return Origin(xyz, rpy, elem.sourceline or 0)  # type: ignore[arg-type]
 
 
-def _rpy_from_quat_xyzw(quat: tuple[float, ...], elem, report: Report) -> tuple[float, float, float]:
+def _rpy_from_quat_xyzw(quat: tuple[float, ...], elem: Element, report: Report) -> tuple[float, float, float]:
     """(roll, pitch, yaw) with R(q) = Rz(yaw) Ry(pitch) Rx(roll); the quaternion is normalised first,
     and the gimbal-lock rule is the library's (``kinetree.spatial.matrix_to_rpy``)."""
     import numpy as np
@@ -124,13 +125,13 @@ def _rpy_from_quat_xyzw(quat: tuple[float, ...], elem, report: Report) -> tuple[
     return (float(roll), float(pitch), float(yaw))
 
 
-def _box(e, r: Report) -> Geometry | None:
+def _box(e: Element, r: Report) -> Geometry | None:
     size = r.floats(e, "size", 3, None, "nonneg")
     return None if size is None else Box(size, e.sourceline or 0)  # type: ignore[arg-type]
 
 
 def _round(kind: type) -> Callable[[object, Report], Geometry | None]:
-    def read(e, r: Report) -> Geometry | None:
+    def read(e: Element, r: Report) -> Geometry | None:
         radius = r.number(e, "radius", None, "nonneg")
         length = r.number(e, "length", None, "nonneg")
         if radius is None or length is None:
@@ -139,12 +140,12 @@ def _round(kind: type) -> Callable[[object, Report], Geometry | None]:
     return read
 
 
-def _sphere(e, r: Report) -> Geometry | None:
+def _sphere(e: Element, r: Report) -> Geometry | None:
     radius = r.number(e, "radius", None, "nonneg")
     return None if radius is None else Sphere(radius, e.sourceline or 0)
 
 
-def _mesh(e, r: Report) -> Geometry | None:
+def _mesh(e: Element, r: Report) -> Geometry | None:
     filename = e.get("filename")
     scale = r.floats(e, "scale", 3, (1.0, 1.0, 1.0))
     if not filename:
@@ -158,7 +159,7 @@ _SHAPE_READERS = {"box": _box, "cylinder": _round(Cylinder), "capsule": _round(C
                   "sphere": _sphere, "mesh": _mesh}
 
 
-def read_geometry(elem, owner: str, line: int, report: Report, extras: list[Extra]) -> Geometry | None:
+def read_geometry(elem: Element, owner: str, line: int, report: Report, extras: list[Extra]) -> Geometry | None:
     """The single shape inside ``<geometry>``; None (with an error) when absent or invalid."""
     if elem is None:
         report.error(line, f"{owner} has no <geometry>")
@@ -180,7 +181,7 @@ def read_geometry(elem, owner: str, line: int, report: Report, extras: list[Extr
     return _SHAPE_READERS[shapes[0].tag](shapes[0], report)
 
 
-def read_material(elem, report: Report, extras: list[Extra], *, top_level: bool) -> Material | None:
+def read_material(elem: Element, report: Report, extras: list[Extra], *, top_level: bool) -> Material | None:
     """``<material name>`` with optional ``<color rgba>`` and ``<texture filename>``."""
     name = elem.get("name")  # urdfdom accepts an empty name; only a missing one is an error
     if name is None:

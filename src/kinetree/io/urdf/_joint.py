@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from lxml.etree import _Element as Element
+
 from kinetree._errors import did_you_mean
 
 from ._elements import read_origin, singletons
@@ -43,7 +45,7 @@ class JointRead(NamedTuple):
     complete: bool  # has a name and both link names
 
 
-def read_joint(elem, report: Report) -> JointRead:
+def read_joint(elem: Element, report: Report) -> JointRead:
     """One ``<joint>``; always returns a joint (placeholders where required parts are missing)."""
     line = elem.sourceline or 0
     get = elem.get
@@ -114,7 +116,7 @@ def read_joint(elem, report: Report) -> JointRead:
                      name is not None and parent is not None and child is not None)
 
 
-def _link_name(elem, role: str, what: str, line: int, report: Report) -> str | None:
+def _link_name(elem: Element, role: str, what: str, line: int, report: Report) -> str | None:
     """The ``link`` of ``<parent>``/``<child>`` (``elem``); None, reported, when it or its name is missing."""
     if elem is None:
         report.error(line, f"{what} has no <{role}> element")
@@ -125,18 +127,18 @@ def _link_name(elem, role: str, what: str, line: int, report: Report) -> str | N
     return value
 
 
-def _line_of(elem) -> int:
+def _line_of(elem: Element) -> int:
     return 0 if elem is None else elem.sourceline or 0
 
 
-def _required_or_zero(e, attr: str, what: str, report: Report) -> float:
+def _required_or_zero(e: Element, attr: str, what: str, report: Report) -> float:
     if e.get(attr) is None:
         report.repair(e.sourceline, f"<limit> of {what} has no {attr!r} attribute (required)", f"using {attr}=0")
         return 0.0
     return report.number(e, attr, 0.0)  # type: ignore[return-value]
 
 
-def _read_limit(e, what: str, kind: str | None, report: Report) -> UrdfLimit:
+def _read_limit(e: Element, what: str, kind: str | None, report: Report) -> UrdfLimit:
     values = report.numbers(e, _LIMIT)
     if values is not None:
         lower, upper, effort, velocity = values
@@ -151,7 +153,7 @@ def _read_limit(e, what: str, kind: str | None, report: Report) -> UrdfLimit:
     return UrdfLimit(lower, upper, effort, velocity, e.sourceline or 0)  # type: ignore[arg-type]
 
 
-def _read_safety(e, what: str, report: Report) -> SafetyController:
+def _read_safety(e: Element, what: str, report: Report) -> SafetyController:
     values = report.numbers(e, _SAFETY)
     if values is not None:
         return SafetyController(*values, e.sourceline or 0)  # type: ignore[arg-type]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from lxml.etree import _Element as Element
+
 from ._elements import extra, parts, read_geometry, read_material, read_origin, repeated
 from ._report import Report
 from ._types import Collision, Extra, Inertia, Inertial, UrdfLink, Visual
@@ -13,7 +15,7 @@ _INERTIAL_PARTS, _VISUAL_PARTS, _COLLISION_PARTS = ("origin", "mass", "inertia")
     ("origin", "geometry")
 
 
-def read_link(elem, report: Report) -> UrdfLink | None:
+def read_link(elem: Element, report: Report) -> UrdfLink | None:
     """One ``<link>``; None when it has no name (reported). Materials are resolved later."""
     name = elem.get("name")
     if name is None or not name.strip():
@@ -48,7 +50,7 @@ def read_link(elem, report: Report) -> UrdfLink | None:
     return UrdfLink(name, inertial, tuple(visuals), tuple(collisions), tuple(extras), elem.sourceline or 0)
 
 
-def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Inertial | None:
+def _read_inertial(elem: Element, what: str, report: Report, extras: list[Extra]) -> Inertial | None:
     """``<inertial>``. What is missing has no kinematic effect and other readers (sdformat's test files
     have ``<inertial>`` without ``<inertia>``) take it as zero: repairable, 0 in lenient mode. A value
     that is given but bad stays an error."""
@@ -80,7 +82,7 @@ def _read_inertial(elem, what: str, report: Report, extras: list[Extra]) -> Iner
     return Inertial(origin, mass, Inertia(*values, line), elem.sourceline or 0)  # type: ignore[arg-type]
 
 
-def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual | None:
+def _read_visual(elem: Element, what: str, report: Report, extras: list[Extra]) -> Visual | None:
     owner = f"<visual> of {what}"
     origin_elem, geometry_elem, material_elem = parts(elem, _VISUAL_PARTS, owner, report, extras)
     origin = read_origin(origin_elem, report)
@@ -93,7 +95,7 @@ def _read_visual(elem, what: str, report: Report, extras: list[Extra]) -> Visual
     return Visual(elem.get("name"), origin, geometry, material, elem.sourceline or 0)
 
 
-def _read_collision(elem, what: str, report: Report, extras: list[Extra]) -> Collision | None:
+def _read_collision(elem: Element, what: str, report: Report, extras: list[Extra]) -> Collision | None:
     owner = f"<collision> of {what}"
     origin_elem, geometry_elem = parts(elem, _COLLISION_PARTS, owner, report, extras)
     origin = read_origin(origin_elem, report)

@@ -8,6 +8,7 @@ from dataclasses import replace
 from typing import Sequence, Union
 
 from lxml import etree
+from lxml.etree import _Element as Element
 
 from kinetree._errors import Diagnostic, URDFError
 
@@ -106,7 +107,7 @@ def check_urdf_string(text: str | bytes, *, filename: str = "<string>", strict: 
     return report.sorted()
 
 
-def read_urdf_element(root, *, filename: str, strict: bool = True) -> UrdfRobot:
+def read_urdf_element(root: Element, *, filename: str, strict: bool = True) -> UrdfRobot:
     """Read an lxml ``<robot>`` element built in code (its ``sourceline`` values become the lines of the
     diagnostics), with exactly the checks of ``read_urdf``; raises ``URDFError``."""
     report = Report(filename, strict)
@@ -154,7 +155,7 @@ def _read_bytes(file: str, max_bytes: int, report: Report) -> bytes | None:
     return data if _size_ok(len(data), max_bytes, report) else None
 
 
-_COMMENT = re.compile(rb"<!--.*?(?:-->|\Z)", re.S)
+_COMMENT = re.compile(rb"<!--.*?(?:-->|\Z)", re.DOTALL)
 _ELEMENT = re.compile(rb"<[A-Za-z_:]")
 
 
@@ -171,7 +172,7 @@ def _entity_line(data: bytes) -> int:
     return data.count(b"\n", 0, index) + 1 if index >= 0 else 1
 
 
-def _load(data: bytes, report: Report, encoding: str | None):
+def _load(data: bytes, report: Report, encoding: str | None) -> Element | None:
     """The root element, or None with the error reported. Entities are never expanded nor fetched."""
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
                              huge_tree=False, remove_comments=False, encoding=encoding)
@@ -213,7 +214,7 @@ def _parse(data: bytes, report: Report, encoding: str | None, meshes: MeshCheck 
     return robot
 
 
-def _read_robot(root, report: Report, meshes: MeshCheck | None = None) -> UrdfRobot | None:
+def _read_robot(root: Element, report: Report, meshes: MeshCheck | None = None) -> UrdfRobot | None:
     name = report.name(root, "name", "<robot>")
     version = root.get("version", "1.0")
     match = _VERSION.match(version.strip())

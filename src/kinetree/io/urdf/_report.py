@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from typing import Literal
 
+from lxml.etree import _Element as Element
+
 from kinetree._errors import Diagnostic, shorten
 
 __all__ = ["Report"]
@@ -81,7 +83,7 @@ class Report:
     # and nothing else is computed. An absent attribute with a default costs one test; anything else
     # (a missing required attribute, a bad value) goes to ``_floats_slow``, which writes the diagnostic.
 
-    def floats(self, elem, attr: str, n: int, default: tuple[float, ...] | None,
+    def floats(self, elem: Element, attr: str, n: int, default: tuple[float, ...] | None,
                sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...] | None:
         """Attribute ``attr`` of ``elem`` as ``n`` finite floats; ``default`` when absent or bad.
 
@@ -97,7 +99,7 @@ class Report:
             return default
         return self._floats_slow(elem, attr, text, n, default, sign)
 
-    def number(self, elem, attr: str, default: float | None,
+    def number(self, elem: Element, attr: str, default: float | None,
                sign: Literal["any", "nonneg"] = "any") -> float | None:
         """Attribute ``attr`` of ``elem`` as one finite float (see ``floats``)."""
         text = elem.get(attr)
@@ -111,7 +113,7 @@ class Report:
         values = self._floats_slow(elem, attr, text, 1, None if default is None else (default,), sign)
         return None if values is None else values[0]
 
-    def numbers(self, elem, attrs: tuple[str, ...]) -> list[float] | None:
+    def numbers(self, elem: Element, attrs: tuple[str, ...]) -> list[float] | None:
         """The attributes ``attrs`` of ``elem``, each one finite float, when all are present and valid;
         else None, with nothing reported (the caller then reads them one by one, for the diagnostics)."""
         get, parsed = elem.get, self._parsed
@@ -130,7 +132,7 @@ class Report:
             out.append(values[0])
         return out
 
-    def _floats_slow(self, elem, attr: str, text: str | None, n: int, default: tuple[float, ...] | None,
+    def _floats_slow(self, elem: Element, attr: str, text: str | None, n: int, default: tuple[float, ...] | None,
                      sign: str) -> tuple[float, ...] | None:
         """``floats`` for a missing or bad attribute: the default, with the diagnostic."""
         if text is None:
@@ -152,13 +154,13 @@ class Report:
         self.error(elem.sourceline, f'{elem.tag} {attr}="{shorten(text)}": expected {_what(n, sign)}{got}')
         return default
 
-    def optional_number(self, elem, attr: str) -> float | None:
+    def optional_number(self, elem: Element, attr: str) -> float | None:
         """A numeric attribute whose absence means "not given" (None)."""
         if elem.get(attr) is None:
             return None
         return self.number(elem, attr, 0.0)
 
-    def name(self, elem, attr: str, what: str) -> str | None:
+    def name(self, elem: Element, attr: str, what: str) -> str | None:
         """A required, non-empty name attribute; reports ``what`` when missing."""
         value = elem.get(attr)
         if value is None or not value.strip():

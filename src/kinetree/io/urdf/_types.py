@@ -15,7 +15,7 @@ Spec: http://wiki.ros.org/urdf/XML (``robot``, ``link``, ``joint``, ``material``
 from __future__ import annotations
 
 from dataclasses import MISSING, dataclass, field, fields
-from typing import Literal, TypeVar, Union
+from typing import Literal, TypeVar
 
 from kinetree._errors import Diagnostic
 
@@ -71,7 +71,7 @@ def _value_type(cls: type[_T]) -> type[_T]:
     params = ", ".join(f.name if f.default is MISSING else f"{f.name}=_default_{f.name}" for f in own)
     stores = "".join(f"\n    d[{f.name!r}] = {f.name}" for f in own)
     namespace = {f"_default_{f.name}": f.default for f in own if f.default is not MISSING}
-    exec(f"def __init__(self, {params}):\n    d = self.__dict__{stores}", namespace)  # noqa: S102
+    exec(f"def __init__(self, {params}):\n    d = self.__dict__{stores}", namespace)
     init = namespace["__init__"]
     init.__qualname__ = f"{cls.__qualname__}.__init__"
     init.__annotations__ = cls.__init__.__annotations__
@@ -174,7 +174,7 @@ class Mesh:
     line: int = _line()
 
 
-Geometry = Union[Box, Cylinder, Capsule, Sphere, Mesh]
+Geometry = Box | Cylinder | Capsule | Sphere | Mesh
 
 
 @_value_type

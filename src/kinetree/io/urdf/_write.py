@@ -11,9 +11,10 @@ from __future__ import annotations
 import heapq
 import math
 import os
-from typing import Iterable, Iterator, Union
+from typing import TYPE_CHECKING, Any, Iterable, Iterator, Union
 
 from lxml import etree
+from lxml.etree import _Element as Element
 
 from kinetree._errors import KinetreeError
 
@@ -38,6 +39,9 @@ from ._types import (
     Visual,
 )
 
+if TYPE_CHECKING:
+    from kinetree.model import Robot
+
 __all__ = ["urdf_to_string", "write_urdf"]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -53,7 +57,7 @@ _KNOWN_IN = {
 }
 
 
-def write_urdf(robot, path: PathLike | None = None) -> str:
+def write_urdf(robot: Robot, path: PathLike | None = None) -> str:
     """The URDF text of ``robot`` (a ``UrdfRobot``, or a ``kinetree.Robot`` read from one); writes ``path`` too.
 
     The text starts with an XML declaration and is written to ``path`` (when given) as UTF-8. Order: the
@@ -70,7 +74,7 @@ def write_urdf(robot, path: PathLike | None = None) -> str:
     return text
 
 
-def urdf_to_string(robot) -> str:
+def urdf_to_string(robot: Robot) -> str:
     """The URDF text of ``robot``, exactly as ``write_urdf`` writes it (XML declaration included)."""
     data = _urdf_data(robot)
     writer = _Writer()
@@ -79,7 +83,7 @@ def urdf_to_string(robot) -> str:
     return DECLARATION + etree.tostring(root, encoding="unicode") + "\n"
 
 
-def _urdf_data(robot) -> UrdfRobot:
+def _urdf_data(robot: Robot) -> UrdfRobot:
     if isinstance(robot, UrdfRobot):
         return robot
     from kinetree.model import Robot  # numpy: only for a kinematic Robot, already loaded then
@@ -118,7 +122,7 @@ def _absent(origin: Origin) -> bool:
 
 def _by_line(*groups: Iterable) -> Iterator:
     """The items of ``groups`` merged by ``line`` (0, built in code: last); each group keeps its own order."""
-    def key(item) -> float:
+    def key(item: Any) -> float:
         return item.line if item.line > 0 else math.inf
     return heapq.merge(*groups, key=key)
 
@@ -134,7 +138,7 @@ class _Writer:
 
     # -- layout ------------------------------------------------------------------------------------------
 
-    def indent(self, elem, depth: int) -> None:
+    def indent(self, elem: Element, depth: int) -> None:
         """Two-space indentation for the elements written here; the inside of an extra is not touched."""
         kids = list(elem)
         if not kids or id(elem) in self.verbatim_ids:
@@ -146,7 +150,7 @@ class _Writer:
             self.indent(kid, depth + 1)
         kids[-1].tail = "\n" + INDENT * depth
 
-    def extra(self, parent, extra: Extra, where: str, level: str) -> None:
+    def extra(self, parent: Element, extra: Extra, where: str, level: str) -> None:
         try:
             elem = etree.fromstring(extra.xml.encode("utf-8"), self.parser)
         except etree.XMLSyntaxError as exc:
@@ -178,21 +182,21 @@ class _Writer:
                 self.extra(root, item, f"robot {robot.name!r}", "robot")
         return root
 
-    def material(self, parent, material: Material, where: str) -> None:
+    def material(self, parent: Element, material: Material, where: str) -> None:
         elem = etree.SubElement(parent, "material", name=material.name)
         if material.color is not None:
             etree.SubElement(elem, "color", rgba=_nums(material.color, f"{where} color rgba"))
         if material.texture is not None:
             etree.SubElement(elem, "texture", filename=material.texture)
 
-    def origin(self, parent, origin: Origin, where: str) -> None:
+    def origin(self, parent: Element, origin: Origin, where: str) -> None:
         if not _absent(origin):
             etree.SubElement(parent, "origin", xyz=_nums(origin.xyz, f"{where} origin xyz"),
                              rpy=_nums(origin.rpy, f"{where} origin rpy"))
 
     # -- link ----------------------------------------------------------------------------------------------
 
-    def link(self, parent, link: UrdfLink) -> None:
+    def link(self, parent: Element, link: UrdfLink) -> None:
         elem = etree.SubElement(parent, "link", name=link.name)
         where = f"link {link.name!r}"
         inertial = () if link.inertial is None else (link.inertial,)
@@ -206,7 +210,7 @@ class _Writer:
             else:
                 self.extra(elem, item, where, "link")
 
-    def inertial(self, parent, inertial: Inertial, where: str) -> None:
+    def inertial(self, parent: Element, inertial: Inertial, where: str) -> None:
         elem = etree.SubElement(parent, "inertial")
         where = f"<inertial> of {where}"
         self.origin(elem, inertial.origin, where)
@@ -215,17 +219,17 @@ class _Writer:
         etree.SubElement(elem, "inertia", **{key: _num(getattr(i, key), f"{where} inertia {key}")
                                              for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")})
 
-    def visual(self, parent, visual: Visual, where: str) -> None:
+    def visual(self, parent: Element, visual: Visual, where: str) -> None:
         elem, where = self._shape(parent, "visual", visual, where)
         if visual.material is not None and visual.material.reference:
             etree.SubElement(elem, "material", name=visual.material.name)  # a bare reference, as it was
         elif visual.material is not None:
             self.material(elem, visual.material, f"{where} material {visual.material.name!r}")
 
-    def collision(self, parent, collision: Collision, where: str) -> None:
+    def collision(self, parent: Element, collision: Collision, where: str) -> None:
         self._shape(parent, "collision", collision, where)
 
-    def _shape(self, parent, tag: str, shape: Visual | Collision, where: str):  # noqa: ANN001, ANN202
+    def _shape(self, parent: Element, tag: str, shape: Visual | Collision, where: str) -> tuple[Element, str]:
         """``<visual>``/``<collision>`` with its name, origin and geometry; returns it and its context."""
         elem = etree.SubElement(parent, tag)
         if shape.name is not None:
@@ -235,7 +239,7 @@ class _Writer:
         self.geometry(elem, shape.geometry, where)
         return elem, where
 
-    def geometry(self, parent, geometry: Geometry, where: str) -> None:
+    def geometry(self, parent: Element, geometry: Geometry, where: str) -> None:
         elem = etree.SubElement(parent, "geometry")
         if isinstance(geometry, Box):
             etree.SubElement(elem, "box", size=_nums(geometry.size, f"{where} box size"))
@@ -255,7 +259,7 @@ class _Writer:
 
     # -- joint ---------------------------------------------------------------------------------------------
 
-    def joint(self, parent, joint: UrdfJoint) -> None:
+    def joint(self, parent: Element, joint: UrdfJoint) -> None:
         elem = etree.SubElement(parent, "joint", name=joint.name, type=joint.type)
         where = f"joint {joint.name!r}"
         self.origin(elem, joint.origin, where)
@@ -281,7 +285,7 @@ class _Writer:
         for extra in joint.extras:
             self.extra(elem, extra, where, "joint")
 
-    def calibration(self, parent, calibration: Calibration, where: str) -> None:
+    def calibration(self, parent: Element, calibration: Calibration, where: str) -> None:
         elem = etree.SubElement(parent, "calibration")
         for key in ("rising", "falling", "reference_position"):
             value = getattr(calibration, key)
