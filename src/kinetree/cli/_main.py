@@ -262,7 +262,7 @@ def main(argv: list[str] | None = None) -> None:
     except click.exceptions.Exit as e:
         sys.exit(e.exit_code)
     except click.NoSuchOption as e:
-        e.possibilities = e.possibilities or _long_options_like(e)
+        e.possibilities = e.possibilities or _long_options_like(e)  # type: ignore[misc]  # click: Final, read later
         e.show()
         sys.exit(e.exit_code)
     except click.ClickException as e:

@@ -30,7 +30,7 @@ def is_mechanism(model: str | None) -> bool:
     try:
         import tomllib
     except ImportError:  # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
+        import tomli as tomllib
     from kinetree.io._dh import is_mechanism_table
 
     text = Path(model).read_text(encoding="utf-8", errors="replace")

@@ -21,37 +21,24 @@ from __future__ import annotations
 
 import os
 import threading
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence, cast
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError, require
 from kinetree.collision._bounds import boxes_apart, local_box
+from kinetree.collision._coal import coal_geometry
 from kinetree.collision._scene import Scene
 from kinetree.collision._shapes import Shape, rigid_bodies, robot_shapes
 from kinetree.collision._spheres import cover_gap, placed, sphere_cover
 from kinetree.collision._srdf import Srdf, read_srdf
 
+if TYPE_CHECKING:
+    from kinetree.model import Robot
+
 __all__ = ["METHODS", "Checker"]
 
 METHODS = ("exact", "spheres")
-
-
-def _coal_geometry(coal: Any, shape: Shape) -> Any:
-    if shape.kind == "box":
-        return coal.Box(*shape.size)
-    if shape.kind == "sphere":
-        return coal.Sphere(shape.size[0])
-    if shape.kind == "cylinder":
-        return coal.Cylinder(shape.size[0], shape.size[1])
-    if shape.kind == "capsule":
-        return coal.Capsule(shape.size[0], shape.size[1])
-    model = coal.BVHModelOBBRSS()
-    model.beginModel(len(shape.faces), len(shape.vertices))
-    model.addVertices(np.asarray(shape.vertices, dtype=float))
-    model.addTriangles(np.asarray(shape.faces, dtype=np.int64))
-    model.endModel()
-    return model
 
 
 class Checker:
@@ -89,6 +76,28 @@ class Checker:
         "threads",
     )
 
+    robot: Robot
+    shapes: tuple[Shape, ...]
+    obstacles: tuple[Shape, ...]
+    pairs: np.ndarray  # (n_pairs, 2) shape indices: robot shapes, then obstacles
+    padding: float
+    method: str
+    srdf: Srdf | None
+    threads: int | None
+    names: tuple[str, ...]
+    _link_index: list[int]
+    _T_link_shape: np.ndarray
+    _centers: np.ndarray
+    _radii: np.ndarray
+    _covers: tuple[Any, ...] | None
+    _boxes: tuple[Any, ...] | None
+    _fixed: np.ndarray
+    _objects: list[Any] | None
+    _static: dict[tuple[int, int], bool] | None
+    _native: Any
+    _padded: dict[float, Checker]
+    _lock: threading.Lock
+
     def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
                  method: str = "exact", meshes: str = "error", threads: int | None = None) -> None:
@@ -103,8 +112,8 @@ class Checker:
             srdf = read_srdf(srdf, robot.link_names)
         scene = Scene() if scene is None else scene.in_root_frame(robot)
         shapes = robot_shapes(robot, package_roots=package_roots, meshes=meshes)
-        obstacles = tuple(_expand_points(o) for o in scene.obstacles)
-        obstacles = tuple(s for group in obstacles for s in group)
+        groups = tuple(_expand_points(o) for o in scene.obstacles)
+        obstacles = tuple(s for group in groups for s in group)
         body = rigid_bodies(robot)
         pairs = []
         for i, a in enumerate(shapes):
@@ -134,6 +143,7 @@ class Checker:
             "_boxes": tuple(local_box(x) for x in every) if method == "spheres" else None,
             "_fixed": _fixed_pairs(robot, shapes, pairs),
         }
+        value: Any
         for name, value in (("robot", robot), ("shapes", shapes), ("obstacles", obstacles), ("pairs", pairs),
                             ("padding", padding), ("method", method), ("srdf", srdf), ("threads", threads),
                             *derived.items(), ("_objects", None), ("_static", None), ("_native", None),
@@ -158,8 +168,8 @@ class Checker:
             with self._lock:
                 if self._objects is None:
                     object.__setattr__(self, "_objects",
-                                       [_coal_geometry(coal, s) for s in self.shapes + self.obstacles])
-        return coal, self._objects
+                                       [coal_geometry(coal, s) for s in self.shapes + self.obstacles])
+        return coal, cast("list[Any]", self._objects)  # set just above
 
     def _compiled(self) -> Any:
         """The native model (``kinetree._collide``, coal's C++ narrow phase), or None where it was not built."""
@@ -205,7 +215,7 @@ class Checker:
                            for i, j in self.pairs[self._fixed]}
                 with self._lock:
                     object.__setattr__(self, "_static", answers)
-        return self._static
+        return cast("dict[tuple[int, int], bool]", self._static)  # set just above
 
     def with_padding(self, padding: float) -> Checker:
         """The same checker at another ``padding`` (m, ≥ 0), sharing its shapes, pairs and covers, with its own
@@ -233,17 +243,19 @@ class Checker:
         if static is not None:
             return static
         if self._covers is not None:  # boxes apart: so are the shapes (as the compiled core decides)
-            if boxes_apart(T[i], self._boxes[i], T[j], self._boxes[j], self.padding):
+            boxes = cast("tuple[Any, ...]", self._boxes)  # made with the covers
+            if boxes_apart(T[i], boxes[i], T[j], boxes[j], self.padding):
                 return False
             return self._cover_gap(T, i, j) <= self.padding
         coal, objects = self._coal()
         return self._collide(coal, objects, T, i, j)
 
     def _cover_gap(self, T: np.ndarray, i: int, j: int) -> float:
-        a = placed(self._covers[i], T[i])
-        if self._covers[j] is None:  # an obstacle primitive: its solid
+        covers = cast("tuple[Any, ...]", self._covers)  # the sphere mode's
+        a = placed(covers[i], T[i])
+        if covers[j] is None:  # an obstacle primitive: its solid
             return cover_gap(a, None, self.obstacles[j - len(self.shapes)], T[j])
-        return cover_gap(a, placed(self._covers[j], T[j]))
+        return cover_gap(a, placed(covers[j], T[j]))
 
     def _collide(self, coal: Any, objects: list[Any], T: np.ndarray, i: int, j: int) -> bool:
         request = coal.CollisionRequest()
@@ -319,7 +331,8 @@ class Checker:
                 break
             i, j = (int(x) for x in self.pairs[p])
             if (self._covers is not None and (i, j) not in self._static_answers()
-                    and not boxes_apart(T[0, i], self._boxes[i], T[0, j], self._boxes[j], self.padding)):
+                    and not boxes_apart(T[0, i], cast("tuple[Any, ...]", self._boxes)[i], T[0, j],
+                                        cast("tuple[Any, ...]", self._boxes)[j], self.padding)):
                 d = max(float(lower[p]), self._cover_gap(T[0], i, j))
                 if d < best:
                     best, best_pair = d, (names[i], names[j])
@@ -353,7 +366,7 @@ def _expand_points(shape: Shape) -> tuple[Shape, ...]:
     if shape.kind != "points":
         return (shape,)
     out = []
-    for k, p in enumerate(shape.vertices):
+    for k, p in enumerate(cast(np.ndarray, shape.vertices)):  # a point cloud's points
         T = np.eye(4)
         T[:3, 3] = p
         out.append(Shape(f"{shape.owner}[{k}]", 0, "sphere", shape.size, T, label="point"))

@@ -27,7 +27,7 @@ def load_yaml(path: str | os.PathLike[str]) -> Any:
     """The data of a YAML file, each mapping a dict with ``.line`` (1-based); SceneError when unreadable."""
     yaml = require("reading MoveIt YAML", "yaml", extra="collision")
 
-    class Loader(yaml.SafeLoader):
+    class Loader(yaml.SafeLoader):  # type: ignore[name-defined]  # yaml comes from require() at run time
         pass
 
     def mapping(loader: Any, node: Any) -> _Map:

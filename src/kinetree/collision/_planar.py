@@ -35,6 +35,10 @@ class PlanarChecker:
     ``(m, 2)`` in the chain's base frame. Immutable; needs shapely (the collision extra)."""
 
     __slots__ = ("_tree", "chain", "obstacles", "self_collision")
+    chain: Any  # a kinetree.planar.PlanarChain
+    obstacles: tuple[Any, ...]  # shapely polygons
+    self_collision: bool
+    _tree: Any  # shapely's STRtree of the obstacles
 
     def __init__(self, chain: Any, obstacles: Sequence[Any] = (), *, self_collision: bool = True) -> None:
         shapely = require("planar collision checking", "shapely", extra="collision")

@@ -21,7 +21,7 @@ from __future__ import annotations
 import hashlib
 import heapq
 import threading
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -248,14 +248,14 @@ def sphere_cover(shape: Any) -> np.ndarray:
         faces = np.ascontiguousarray(shape.faces, dtype=np.int64)
         key = hashlib.blake2b(vertices.tobytes() + b"|" + faces.tobytes(), digest_size=20).digest()
         with _LOCK:
-            rows = _MESH_COVERS.get(key)
-        if rows is None:
-            rows = _grown(_mesh(vertices, faces))
+            known = _MESH_COVERS.get(key)
+        if known is None:
+            known = _grown(_mesh(vertices, faces))
             with _LOCK:
-                _MESH_COVERS[key] = rows
+                _MESH_COVERS[key] = known
                 while len(_MESH_COVERS) > _REMEMBERED:
                     _MESH_COVERS.pop(next(iter(_MESH_COVERS)))
-        return rows
+        return known
     return _grown(rows)
 
 
@@ -290,6 +290,6 @@ def cover_gap(a: np.ndarray, b: np.ndarray | None, shape_b: Any = None, T_root_b
     if not len(a) or (b is not None and not len(b)):
         return float("inf")
     if b is None:
-        return float(sphere_primitive_gaps(a[:, :3], a[:, 3], shape_b, T_root_b).min())
+        return float(sphere_primitive_gaps(a[:, :3], a[:, 3], shape_b, cast(np.ndarray, T_root_b)).min())
     d = np.linalg.norm(a[:, None, :3] - b[None, :, :3], axis=2) - a[:, None, 3] - b[None, :, 3]
     return float(d.min())

@@ -65,7 +65,7 @@ def write_srdf(robot: Any, *, samples: int = DEFAULT_SAMPLES, seed: int = 0, alw
     def per_link_pair(hit: np.ndarray) -> np.ndarray:  # (B, n_shape_pairs) → (B, n_link_pairs): any shape pair
         return np.stack([hit[:, m].any(axis=1) for m in members], axis=1)
 
-    reasons: dict[tuple[str, str], str] = {}
+    reasons: dict[tuple[str, ...], str] = {}  # (link, link), sorted
     adjacent = _adjacent(robot, {s.owner for s in shapes})
     for key in keys:
         if frozenset(key) in adjacent:

@@ -20,7 +20,7 @@ def parse_choice(cls: type, value: Any, what: str, where: str) -> Any:
     try:
         return cls(value)
     except ValueError:
-        valid = ", ".join(repr(m.value) for m in cls)
+        valid = ", ".join(repr(m.value) for m in cls)  # type: ignore[attr-defined]  # cls is an Enum
         raise ConfigurationError(f"{what} must be one of {valid} (or {where}), got {value!r}") from None
 
 

@@ -148,7 +148,7 @@ class Engine:
         B = math.prod(batch)
         if B == 0:
             return out
-        q2 = np.require(q, np.float64, "CA").reshape(B, self.arrays.nq)
+        q2 = np.require(q, np.float64, ["C", "A"]).reshape(B, self.arrays.nq)
         out4 = out.reshape((B, self.plan.n_out, 4, 4))
         run_fk_batch(self, q, q2, out4)
         return out
@@ -197,7 +197,7 @@ class Engine:
         out = np.empty(shape) if out is None else check_out(out, shape)
         B = math.prod(batch)
         if B:
-            q2 = np.require(q, np.float64, "CA").reshape(B, arrays.nq)
+            q2 = np.require(q, np.float64, ["C", "A"]).reshape(B, arrays.nq)
             points = (np.zeros((1, 3)) if point is None else np.array(  # (a copy: apart from out)
                 np.broadcast_to(point, batch + (3,)) if point.ndim > 1 else point[None], dtype=np.float64
             ).reshape(-1, 3))
@@ -217,5 +217,5 @@ def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None 
     if generated is not None:
         warnings.warn("kinetree.compile(generated=...) has no effect and will be removed: the native kernels "
                       "need no per-robot generated code; drop the argument", DeprecationWarning, stacklevel=2)
-    return Engine(robot.arrays, link, None if links is None else tuple(links) if not isinstance(links, str) else links,
-                  threads)
+    chosen = None if links is None else tuple(links) if not isinstance(links, str) else links  # a str: Engine refuses it
+    return Engine(robot.arrays, link, chosen, threads)  # type: ignore[arg-type]

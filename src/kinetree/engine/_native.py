@@ -39,7 +39,7 @@ def _check(mod: ModuleType) -> None:
     expected = {"STEP_SIZE": STEP.itemsize, "FK_CHUNK": c.FK_CHUNK, "JACOBIAN_CHUNK": c.JACOBIAN_CHUNK,
                 "IK_CHUNK": c.IK_CHUNK, "BIG_ANGLE": c.BIG_ANGLE, "QUAT_MIN": c.QUAT_MIN, "QUAT_MAX": c.QUAT_MAX}
     for enum_type in (c.ErrorBit, c.FrameCode, c.Motion):
-        expected.update({m.name: int(m) for m in enum_type})
+        expected.update({str(m.name): int(m) for m in enum_type})
     expected.update({m.name if m is not c.StateSlot.SIZE else "STATE_SIZE": int(m) for m in c.StateSlot})
     wrong = [f"{k} = {getattr(mod, k, None)!r}, expected {v!r}" for k, v in expected.items()
              if getattr(mod, k, None) != v]

@@ -62,7 +62,8 @@ def sphere(radius: float, *, xyz: Vec3 = (0, 0, 0), material: MaterialSpec = Non
 def mesh(filename: str, *, scale: Vec3 | None = None, xyz: Vec3 = (0, 0, 0), rpy: Vec3 = (0, 0, 0),
          material: MaterialSpec = None, name: str | None = None) -> Shape:
     """A mesh file (``package://`` or a path); it is never opened for kinematics."""
-    return Shape(Mesh(filename, tuple(scale) if scale is not None else (1.0, 1.0, 1.0)), tuple(xyz), tuple(rpy),
+    sx, sy, sz = (1.0, 1.0, 1.0) if scale is None else scale
+    return Shape(Mesh(filename, (float(sx), float(sy), float(sz))), tuple(xyz), tuple(rpy),
                  material, name)
 
 
@@ -78,7 +79,7 @@ def _num(x: object) -> str:
 def _nums(values: object) -> str:
     if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
         return _num(values)
-    return " ".join(_num(v) for v in values)  # type: ignore[union-attr]
+    return " ".join(_num(v) for v in values)
 
 
 _HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the kinetree package
@@ -106,7 +107,7 @@ class RobotBuilder:
         self._root = etree.Element("robot", name=str(name))
         self._root.sourceline = line
 
-    def _element(self, parent: Element, tag: str, line: int, **attributes: str) -> Element:
+    def _element(self, parent: Element, tag: str, line: int, **attributes: str | None) -> Element:
         elem = etree.SubElement(parent, tag, {k: v for k, v in attributes.items() if v is not None})
         elem.sourceline = line
         return elem
@@ -191,7 +192,7 @@ class RobotBuilder:
             if tuple(xyz) != (0, 0, 0) or tuple(rpy) != (0, 0, 0):
                 raise ModelError(f"joint {name!r}: give the origin as xyz/rpy or as origin=, not both")
             T = np.asarray(origin.as_matrix() if hasattr(origin, "as_matrix") else origin, dtype=float)
-            xyz, rpy = T[:3, 3], matrix_to_rpy(T[:3, :3])
+            xyz, rpy = tuple(T[:3, 3]), tuple(matrix_to_rpy(T[:3, :3]))
         self._element(elem, "origin", line, xyz=_nums(xyz), rpy=_nums(rpy))
         self._element(elem, "parent", line, link=parent)
         self._element(elem, "child", line, link=child)

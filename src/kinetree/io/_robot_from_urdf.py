@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from kinetree._errors import Diagnostic, ModelError, URDFError
 from kinetree.joints import Joint, JointType, Limits, Mimic
 from kinetree.model import Robot
@@ -54,7 +56,7 @@ def robot_from_urdf(urdf) -> Robot:  # noqa: ANN001 - an io.urdf UrdfRobot
         if uj.mimic is not None and jtype.can_mimic:  # a <mimic> on a fixed joint has no effect
             mimic = Mimic(uj.mimic.joint, uj.mimic.multiplier, uj.mimic.offset)
         try:
-            joints.append(Joint(uj.name, jtype, uj.parent, uj.child, _origin_rows(uj.origin), tuple(uj.axis),
+            joints.append(Joint(uj.name, jtype, uj.parent, uj.child, np.array(_origin_rows(uj.origin)), tuple(uj.axis),
                                 limits, mimic))
         except ModelError as e:  # the reader should have caught it: still say where
             raise URDFError([Diagnostic(urdf.file, uj.line, "error", str(e))]) from None

@@ -109,7 +109,7 @@ class Mimic:
     offset: float = 0.0
 
 
-def planar_basis(axis: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+def planar_basis(axis: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """In-plane basis (e1, e2) of a planar joint with unit normal ``axis``, e1 × e2 = axis.
 
     Axis ±z → (±x, y), ±x → (±y, z), ±y → (±z, x). Any other axis: take the dominant component k
@@ -221,7 +221,8 @@ class Joint:
         if q.shape[-1:] != (nq,):
             raise ConfigurationError(f"joint {self.name!r} ({self.type.value}) takes {nq} coordinates, "
                                      f"got an array of shape {q.shape}")
-        return motion_matrix(self.type.motion_kind, self._n, self._aligned, self._basis, q, self.name)
+        derived = self.__dict__  # set in __post_init__, outside the dataclass fields
+        return motion_matrix(self.type.motion_kind, derived["_n"], derived["_aligned"], derived["_basis"], q, self.name)
 
 
 def motion_matrix(kind: MotionKind, axis: np.ndarray, aligned: tuple[int, float] | None,
@@ -236,7 +237,7 @@ def motion_matrix(kind: MotionKind, axis: np.ndarray, aligned: tuple[int, float]
         out[..., :3, :3] = np.eye(3)
         out[..., :3, 3] = q[..., :1] * axis
     elif kind == MotionKind.PLANAR:
-        e1, e2 = basis
+        e1, e2 = basis  # type: ignore[misc]  # a planar joint has its basis
         out[..., :3, :3] = _rotation(axis, aligned, q[..., 2])
         out[..., :3, 3] = q[..., :1] * e1 + q[..., 1:2] * e2
     elif kind == MotionKind.FLOATING:

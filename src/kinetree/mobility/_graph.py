@@ -97,7 +97,7 @@ def degree_two_chains(between: Sequence[tuple[str, str]], ground: Sequence[str])
         links, joints = _walk(start, inner, incident, between)
         done.update(links)
         chains.append((links, joints))
-    legs = []
+    legs: list[tuple[list[str], list[int]]] = []
     for links, joints in chains:
         for size in range(1, len(links) + 1):
             for first in range(len(links) - size + 1):
@@ -106,10 +106,10 @@ def degree_two_chains(between: Sequence[tuple[str, str]], ground: Sequence[str])
     return legs
 
 
-def _walk(start: str, inner: set[str], incident: Mapping[str, list[str]], between: Mapping[str, tuple[str, str]]
-          ) -> tuple[list[str], list[str]]:
+def _walk(start: str, inner: set[str], incident: Mapping[str, list[int]], between: Sequence[tuple[str, str]]
+          ) -> tuple[list[str], list[int]]:
     """The maximal chain through ``start``: links in order and the len + 1 joints around them."""
-    def other_end(link: str, joint: str) -> str:
+    def other_end(link: str, joint: int) -> str:
         a, b = between[joint]
         return b if a == link else a
 

@@ -9,7 +9,7 @@ cannot spin about a line in the plane).
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from typing import NamedTuple, Sequence, cast
 
 import numpy as np
 
@@ -60,7 +60,9 @@ def idle_freedoms(mechanism: Mechanism, twists: Sequence[np.ndarray], columns: S
         first, last = path[0], path[-1]
         if len(twists[first]) == 0 or len(twists[last]) == 0:
             continue  # a fixed end joint cannot let the leg spin (and may have no point)
-        a, b = norm.point(joints[first].at), norm.point(joints[last].at)
+        # the analysis runs on complete geometry only: every joint has its point
+        at_first, at_last = cast("tuple[float, ...]", joints[first].at), cast("tuple[float, ...]", joints[last].at)
+        a, b = norm.point(at_first), norm.point(at_last)
         if np.linalg.norm(b - a) <= tol:
             continue  # the end joints coincide: no line to spin about
         u = (b - a) / np.linalg.norm(b - a)
@@ -77,7 +79,7 @@ def idle_freedoms(mechanism: Mechanism, twists: Sequence[np.ndarray], columns: S
                 vectors = candidate
                 found.append(IdleFreedom(
                     tuple(links), (joints[first].name, joints[last].name),
-                    (tuple(joints[first].at), tuple(joints[last].at)), tuple(float(c) for c in u)))
+                    (tuple(at_first), tuple(at_last)), tuple(float(c) for c in u)))
     return found, vectors
 
 

@@ -122,7 +122,7 @@ def mobility(mechanism: Mechanism, *, tol: float = 1e-9) -> Mobility:
     loops = [graph.loop(c, joints[c].between) for c in graph.chords]
     loop_names = tuple(tuple(joints[j].name for j in sorted(loop)) for loop in loops)
     freedoms = tuple(label for j in joints for label in freedom_labels(j))
-    base = dict(space=mechanism.space, grubler=count, constraints=m * len(loops), tolerance=float(tol),
+    base: dict[str, Any] = dict(space=mechanism.space, grubler=count, constraints=m * len(loops), tolerance=float(tol),
                 loops=loop_names, freedoms=freedoms)
     missing = mechanism.missing_geometry()
     if missing:

@@ -14,7 +14,7 @@ linear and angular parts are comparable and a rank tolerance is meaningful at an
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Sequence, cast
 
 import numpy as np
 
@@ -69,7 +69,7 @@ def freedom_twists(joint: MechanismJoint, space: Space, norm: Normalisation) -> 
     kind = joint.type
     if kind is PairType.FIXED:
         return np.zeros((0, space.m))
-    p = norm.point(joint.at)
+    p = norm.point(cast("tuple[float, ...]", joint.at))  # the analysis runs on complete geometry only
     if space is Space.PLANAR:
         if kind is PairType.R:
             sign = 1.0 if joint.axis is None else joint.axis[2]
@@ -85,7 +85,7 @@ def freedom_twists(joint: MechanismJoint, space: Space, norm: Normalisation) -> 
         return slide[None]
     turn = _rotation(p, axis)
     if kind is PairType.H:
-        turn[:3] += joint.pitch / norm.length * axis
+        turn[:3] += cast(float, joint.pitch) / norm.length * axis  # an H joint has its pitch
         return turn[None]
     return np.stack([turn, slide]) if kind is PairType.C else turn[None]
 

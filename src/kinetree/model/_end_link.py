@@ -111,8 +111,8 @@ def _tool_frame(robot: Robot, start: int) -> int:
     if best is not None:
         return best
     link = start
-    while len(fixed := [j for j in robot.children(robot.link_names[link]) if j.type is JointType.FIXED]) == 1:
-        link = robot.link_index(fixed[0].child)
+    while len(joints := [j for j in robot.children(robot.link_names[link]) if j.type is JointType.FIXED]) == 1:
+        link = robot.link_index(joints[0].child)
     return link
 
 

@@ -6,7 +6,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Mapping, Sequence
+from typing import Any, Literal, Mapping, Sequence, cast
 
 import numpy as np
 
@@ -144,7 +144,7 @@ class Robot:
             return load_dh(rows)
         if convention is None:
             raise ConfigurationError('from_dh(rows) needs convention="standard" or convention="modified"')
-        return robot_from_dh(rows, convention=convention, **kwargs)
+        return robot_from_dh(rows, convention=cast(Literal["standard", "modified"], convention), **kwargs)
 
     @classmethod
     def from_planar(cls, structure: Any, lengths: Sequence[float] | None = None, **kwargs: Any) -> Robot:

@@ -181,8 +181,8 @@ def tree_topology(
     # links but no root: every link has a parent, so walking up from any comes back round, a cycle (reported)
     if problems:
         return None, problems
-    order = tuple(parent_of[link] for link in link_order[1:])
-    return Topology(root=roots[0], link_order=tuple(link_order), joint_order=order), []
+    joint_order = tuple(parent_of[link] for link in link_order[1:])
+    return Topology(root=roots[0], link_order=tuple(link_order), joint_order=joint_order), []
 
 
 def mimic_problems(joint_names: Sequence[str], leader_of: Mapping[str, str]) -> list[TreeProblem]:

@@ -145,7 +145,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         raise ConfigurationError(f"the goal differs from the start in coordinate {k}, which is not planned "
                                  f"(planned: {', '.join(space.names)})")
     x_start, x_goal = space.planned(start_q), space.planned(goal_q)
-    done = dict(joints=space.names, index=space.index, velocity_limits=_velocities(space))
+    done: dict[str, Any] = dict(joints=space.names, index=space.index, velocity_limits=_velocities(space))
 
     def unsolved(reason: str, iterations: int = 0, searching: float = 0.0) -> PlanResult:
         return PlanResult(False, np.empty((0, len(space.base))), iterations, time.perf_counter() - t0, reason,

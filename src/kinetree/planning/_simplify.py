@@ -10,6 +10,7 @@ edges are valid (and the path is no longer); :func:`resample` cuts every edge in
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -78,8 +79,9 @@ def smooth_states(validity: Validity, path: np.ndarray, passes: int = 3,
     return path
 
 
-def resample_states(validity: Validity, path: np.ndarray, max_step: float) -> np.ndarray:
-    """Every edge cut into equal steps of at most ``max_step`` (max norm); the waypoints kept."""
+def resample_states(validity: Validity | Any, path: np.ndarray, max_step: float | None) -> np.ndarray:
+    """Every edge cut into equal steps of at most ``max_step`` (max norm; None: as they are); the waypoints
+    kept. Only ``validity.space`` is read."""
     if max_step is None or len(path) < 2:
         return np.array(path, dtype=float)
     out = [path[:1]]

@@ -15,13 +15,16 @@ included; ``vectorized=True`` asks it for a batch ``(B, nq) -> (B,)`` at once.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.planning._motion import displacement, motion_bounds
 from kinetree.planning._space import Space
+
+if TYPE_CHECKING:
+    from kinetree.collision import Checker
 
 __all__ = ["Validity"]
 
@@ -45,7 +48,7 @@ class Validity:
         if isinstance(validity, Checker):
             if validity.robot.nq != len(space.base):
                 raise ConfigurationError("the checker is for another robot than the one planned")
-            self.checker = validity
+            self.checker: Checker | None = validity
             self.bounds = motion_bounds(space, validity)
             self.fn: Callable[[np.ndarray], bool] | None = None
         elif callable(validity):
@@ -61,9 +64,16 @@ class Validity:
         """Whether edges are proven free (a Checker) rather than sampled (a callable)."""
         return self.checker is not None
 
+    def _geometry(self) -> Checker:
+        """The Checker (where there is one: edges are then proven, not sampled)."""
+        if self.checker is None:
+            raise TypeError("a validity callable has no collision geometry")
+        return self.checker
+
     def _at_level(self, k: int) -> Any:
         """The checker with its padding grown by level ``k``'s interval length (kept with the checker)."""
-        return self.checker.with_padding(self.checker.padding + self.length(k))
+        checker = self._geometry()
+        return checker.with_padding(checker.padding + self.length(k))
 
     def length(self, k: int) -> float:
         """Level ``k``'s interval length (displacement, m): ``clearance · 2**(levels − k)``."""
@@ -84,7 +94,7 @@ class Validity:
                                              f"{q.shape[1]}) configurations, got shape {np.shape(self.fn(q))}")
                 return out
             return np.array([bool(self.fn(qi)) for qi in q], dtype=bool)
-        checker = self.checker if level is None else self._at_level(level)
+        checker = self._geometry() if level is None else self._at_level(level)
         return ~np.asarray(checker.in_collision(q), dtype=bool).reshape(len(x))
 
     def why_not(self, x: np.ndarray, what: str) -> str:
@@ -97,10 +107,11 @@ class Validity:
             return "" if self.free(x[None])[0] else f"the {what} is not valid (the validity callable says so)"
         if self.free(np.asarray(x, dtype=float)[None])[0]:
             return ""
-        pairs = self.checker.colliding_pairs(self.space.full(x))
+        checker = self._geometry()
+        pairs = checker.colliding_pairs(self.space.full(x))
         if pairs:
             shown = ", ".join(f"{a}–{b}" for a, b in pairs[:4]) + (" …" if len(pairs) > 4 else "")
-            if self.checker.method == "spheres":  # the covers bulge: say so, and what decides by the meshes
+            if checker.method == "spheres":  # the covers bulge: say so, and what decides by the meshes
                 return (f"the {what} is in collision by the sphere covers: {shown} (the covers reach up to about "
                         "a centimetre beyond the meshes; a Checker with method='exact' decides by the meshes)")
             return f"the {what} is in collision: {shown}"

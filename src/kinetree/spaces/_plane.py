@@ -55,7 +55,8 @@ def motion_plane(robot: Robot, link: str | None = None) -> Plane | None:
     link = default_end_link(robot) if link is None else link
     path = robot.path_to(link)
     Ts_root_link = robot.fk(robot.neutral_configuration())
-    normals, directions = [], []
+    normals: list[np.ndarray] = []
+    directions: list[np.ndarray] = []
     for i in path:
         joint = robot.joints[i]
         if joint.type is JointType.FIXED:
@@ -70,9 +71,10 @@ def motion_plane(robot: Robot, link: str | None = None) -> Plane | None:
         if any(np.linalg.norm(np.cross(n, m)) > _TOL for m in normals) or any(abs(d @ n) > _TOL for d in directions):
             return None
     else:
-        n = _normal_of_directions(directions)
-        if n is None:
+        found = _normal_of_directions(directions)
+        if found is None:
             return None
+        n = found
     k = int(np.argmax(np.abs(n)))
     n = n if n[k] > 0 else -n
     e1, e2 = planar_basis(n)

@@ -97,7 +97,7 @@ class ConfigurationSampler:
     def size(self) -> int | None:
         """Number of samples in the stream: ``k**d`` for ``grid``, ``2**30`` for ``sobol``, else None (unbounded)."""
         if self.method == "grid":
-            return int(self.grid_points) ** self.dimension  # type: ignore[operator]
+            return int(self.grid_points or 0) ** self.dimension  # (checked ≥ 1 for a grid)
         return _SOBOL_MAX if self.method == "sobol" else None
 
     def unit(self, start: int, stop: int) -> np.ndarray:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Any, Sequence, cast
 
 import numpy as np
 
@@ -93,7 +93,7 @@ class WorkspaceSpec:
         task = task_space(robot, self.sampler.configurations(start, stop), self.link, self.constraint is not None)
         q, p = task.q, task.p_root_link
         if self.constraint is not None:
-            accepted = self.constraint.accepts(task.R_root_link)
+            accepted = self.constraint.accepts(cast(np.ndarray, task.R_root_link))  # asked for above
             q, p = q[accepted], p[accepted]
         values = None if self.metric is None else sample_metric(robot, q, self.link, self.metric, self.plane)
         coordinates = self.plane.coordinates(p) if self.plane is not None else p

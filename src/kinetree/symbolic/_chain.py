@@ -60,7 +60,7 @@ def joint_values(robot: Robot) -> list[tuple[Any, ...]]:
     """For every joint of ``robot.joints``, its coordinates as expressions of q: a mimic joint
     ``multiplier · leader + offset`` of its (resolved) leader's symbol, a fixed joint ``()``."""
     q = joint_symbols(robot)
-    out = []
+    out: list[tuple[Any, ...]] = []
     for j, c in zip(robot.joints, robot.coordinates):
         if j.type is JointType.FIXED:
             out.append(())

@@ -50,7 +50,7 @@ def fk(robot: Robot | PlanarChain, link: str | int | None = None, *, simplify: b
     kinematics"."""
     simplifier = Simplifier(simplify, budget)
     if isinstance(robot, PlanarChain):
-        T = chain_pose(robot, link, simplifier).T
+        T = chain_pose(robot, link, simplifier).T  # type: ignore[arg-type]  # a chain's frame: an int or None
     else:
         link = check_link(robot, link)
         T = path_poses(robot, link, simplifier).T_root_link
@@ -80,7 +80,7 @@ def planar_pose(robot: Robot | PlanarChain, link: str | int | None = None, *, si
     names the joint that turns otherwise."""
     simplifier = Simplifier(simplify, budget)
     if isinstance(robot, PlanarChain):
-        pose = chain_pose(robot, link, simplifier)
+        pose = chain_pose(robot, link, simplifier)  # type: ignore[arg-type]  # a chain's frame: an int or None
         simplifier.warn("the flange pose" if link is None else f"the pose of frame {link}")
         return PlanarPose(pose.T[0, 2], pose.T[1, 2], pose.phi)
     link = check_link(robot, link)

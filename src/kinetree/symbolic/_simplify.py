@@ -72,7 +72,7 @@ class Simplifier:
                 "collected there (give a larger budget= to simplify them)"), stacklevel=3)
 
 
-def _trig_pairs(term: Any) -> list[tuple[Any, Any, Any, Any]]:
+def _trig_pairs(term: Any) -> list[tuple[Any, Any, Any]]:
     """``(rest, (f, a), (g, b))`` for each pair of distinct sin/cos factors of a product ``term``."""
     factors = term.args if term.is_Mul else (term,)
     trig = [f for f in factors if isinstance(f, (sympy.sin, sympy.cos))]

@@ -153,7 +153,7 @@ class Viewer:
                 self._install(event.robot, self.slider_values(), event.warnings)
             else:
                 self._show_status(event.diagnostics, failed=True)
-            print(reload_line(self._source.path.name, event.robot if event.status == "loaded" else None,
+            print(reload_line(self._source.path.name if self._source else "", event.robot if event.status == "loaded" else None,
                               event.diagnostics, self.robot is not None), file=sys.stderr, flush=True)
         return event.status
 

@@ -50,7 +50,8 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
     return path
 
 
-def _picture(robot: Any, q: Any, kind: str, package_roots: Sequence[str | os.PathLike[str]], size: tuple[int, int],
+def _picture(robot: Any, q: Any, kind: Literal["visual", "collision"], package_roots: Sequence[str | os.PathLike[str]],
+             size: tuple[int, int],
              elevation: float, azimuth: float, title: str | None, obstacles: Any = None,
              highlight: tuple[str, ...] = ()) -> Any:
     """The matplotlib Figure :func:`render` saves."""

@@ -161,9 +161,9 @@ def animate_robot(robot: Robot, qs: Sequence[Any], path: str | Path, *, fps: int
     require("animations", "matplotlib", extra="plot")
     from matplotlib import animation
 
-    qs = robot.check_configuration(qs)
-    if qs.ndim != 2 or len(qs) < 1:
-        raise ConfigurationError(f"{robot.name}: a trajectory has shape (T, {robot.nq}), got {qs.shape}")
+    Q = robot.check_configuration(qs)
+    if Q.ndim != 2 or len(Q) < 1:
+        raise ConfigurationError(f"{robot.name}: a trajectory has shape (T, {robot.nq}), got {Q.shape}")
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".gif":
@@ -176,9 +176,9 @@ def animate_robot(robot: Robot, qs: Sequence[Any], path: str | Path, *, fps: int
         raise ConfigurationError(f"cannot write an animation as {path.name!r}; valid suffixes are: '.gif', '.mp4'")
     planar = motion_plane(robot, default_end_link(robot)) is not None
     fig, ax = new_figure(projection=None if planar else "3d")
-    limits = _trajectory_limits(robot, qs, planar)
+    limits = _trajectory_limits(robot, Q, planar)
     with writer.saving(fig, str(path), dpi=100):
-        for q in qs:
+        for q in Q:
             ax.clear()
             draw_robot(robot, q, ax=ax)
             if planar:

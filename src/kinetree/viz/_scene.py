@@ -133,7 +133,7 @@ def _geometry(link: str, kind: Kind, index: int, element: Visual | Collision, lo
         mesh, label = _primitive(geometry)
         if kind == "visual" and urdf_rgba is not None:
             rgba = urdf_rgba
-        return SceneGeometry(link, kind, index, label, mesh, T_link_geometry, rgba)  # type: ignore[arg-type]
+        return SceneGeometry(link, kind, index, label, mesh, T_link_geometry, rgba)
     loaded = loader.load(geometry.filename)
     label = Path(geometry.filename).name or geometry.filename
     if loaded.warning is not None:
@@ -141,7 +141,7 @@ def _geometry(link: str, kind: Kind, index: int, element: Visual | Collision, lo
         return SceneGeometry(link, kind, index, f"{why}: {label}", loaded.mesh, T_link_geometry,
                              PLACEHOLDER_RGBA, loaded.warning)
     if kind == "visual":
-        rgba = urdf_rgba or loaded.rgba or DEFAULT_RGBA  # type: ignore[assignment]
+        rgba = urdf_rgba or loaded.rgba or DEFAULT_RGBA
     return SceneGeometry(link, kind, index, label, loaded.mesh.scaled(geometry.scale), T_link_geometry, rgba)
 
 

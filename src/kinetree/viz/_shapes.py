@@ -48,7 +48,8 @@ def _revolved(profile: np.ndarray, segments: int) -> TriangleMesh:
     """Revolve ``profile`` (rows (r, z), bottom to top, r = 0 only at the ends) about the z axis."""
     angles = np.linspace(0.0, 2 * math.pi, segments, endpoint=False)
     ring = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    vertices, rows = [], []
+    vertices: list[list[float]] = []
+    rows: list[list[int]] = []
     for r, z in profile:
         if r == 0.0:
             rows.append([len(vertices)])

@@ -20,7 +20,7 @@ from kinetree.model._topology import TreeProblemKind, mimic_problems, tree_topol
 from ._joint import CAN_MIMIC, JointRead
 from ._report import Report
 from ._resolve import missing_mesh_message, resolve_mesh_path
-from ._types import JOINT_TYPES, Material, Mesh, UrdfJoint, UrdfLink, Visual
+from ._types import JOINT_TYPES, Collision, Material, Mesh, UrdfJoint, UrdfLink, Visual
 
 __all__ = ["MESH_SEVERITIES", "MeshCheck", "check_meshes", "check_mimics", "check_reach", "check_tree",
            "resolve_materials"]
@@ -46,7 +46,7 @@ class MeshCheck(NamedTuple):
                                      + ", ".join(repr(m) for m in MESH_SEVERITIES))
         if isinstance(package_roots, (str, os.PathLike)):  # one root given bare: not its characters
             package_roots = (package_roots,)
-        return cls(tuple(package_roots), base_dir, severity)
+        return cls(tuple(package_roots), base_dir, severity)  # type: ignore[arg-type]  # checked above
 
 
 def check_meshes(links: Sequence[UrdfLink], check: MeshCheck, report: Report) -> None:
@@ -59,7 +59,8 @@ def check_meshes(links: Sequence[UrdfLink], check: MeshCheck, report: Report) ->
     say = report.error if check.severity == "error" else report.warn
     found: dict[str, bool] = {}  # each file name is looked for once
     for link in links:
-        for element in (*link.visuals, *link.collisions):
+        elements: tuple[Visual | Collision, ...] = (*link.visuals, *link.collisions)
+        for element in elements:
             mesh = element.geometry
             if not isinstance(mesh, Mesh):
                 continue
@@ -98,7 +99,7 @@ def check_tree(links: Sequence[UrdfLink], reads: Sequence[JointRead], robot_line
     by_joint: dict[str, list[JointRead]] = defaultdict(list)
     for read in reads:
         by_joint[read.joint.name].append(read)
-    repeats: dict[tuple[TreeProblemKind, str], int] = defaultdict(int)
+    repeats: dict[tuple[TreeProblemKind, str | None], int] = defaultdict(int)
     for problem in problems:
         kind = problem.kind
         nth = 0  # which element of that name: the k-th duplicate is reported at occurrence k (0 is the first)
@@ -172,7 +173,7 @@ def check_reach(joints: Sequence[UrdfJoint], root: str, report: Report) -> None:
                           None if mimic is None else (mimic.joint, mimic.multiplier, mimic.offset)))
     by_name = {j.name: j for j in joints}
     for problem in reach_problems(spans, root):
-        joint = by_name[problem.joint]
+        joint = by_name[str(problem.joint)]  # reach problems all name their joint
         line = joint.line
         if problem.kind is TreeProblemKind.MIMIC_NOT_REPRESENTABLE and joint.mimic is not None:
             line = joint.mimic.line or line
@@ -207,20 +208,20 @@ def resolve_materials(top_level: Sequence[Material], links: list[UrdfLink],
         visuals = []
         changed = False
         for visual in link.visuals:
-            material = visual.material
-            if material is not None and material.color is None and material.texture is None:
-                defined = known.get(material.name)
+            used = visual.material
+            if used is not None and used.color is None and used.texture is None:
+                defined = known.get(used.name)
                 if defined is None:
                     listed = ", ".join(repr(name) for name in known) or "(none)"
-                    report.warn(material.line, f"material {material.name!r} of a visual of link "
+                    report.warn(used.line, f"material {used.name!r} of a visual of link "
                                 f"{link.name!r} is not defined; materials are: {listed}; "
                                 "the visual has no color")
                 else:
-                    resolved = Material(material.name, defined.color, defined.texture, material.line, True)
+                    resolved = Material(used.name, defined.color, defined.texture, used.line, True)
                     visual = Visual(visual.name, visual.origin, visual.geometry, resolved, visual.line)
                     changed = True
-            elif material is not None and material.name not in known:
-                known[material.name] = material
+            elif used is not None and used.name not in known:
+                known[used.name] = used
             visuals.append(visual)
         # (the constructor rather than dataclasses.replace: the same link, without replace's field walk)
         out.append(UrdfLink(link.name, link.inertial, tuple(visuals), link.collisions, link.extras, link.line)

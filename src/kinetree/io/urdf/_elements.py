@@ -48,7 +48,7 @@ def children(elem: Element) -> Iterator:
 
 
 def singletons(elem: Element, known: frozenset[str], what: str, report: Report,
-               extras: list[Extra]) -> dict[str, object]:
+               extras: list[Extra]) -> dict[str, Element]:
     """Children of ``elem`` by tag for tags that may appear once; unknown children go to ``extras``.
 
     A repeated known child is a repairable problem (the first one is used, as urdfdom does).
@@ -193,13 +193,13 @@ def read_material(elem: Element, report: Report, extras: list[Extra], *, top_lev
         c = parts["color"]
         rgba = report.floats(c, "rgba", 4, None)
         if rgba is not None and not all(0.0 <= v <= 1.0 for v in rgba):
-            report.error(c.sourceline, f'color rgba="{c.get("rgba")}": expected 4 numbers in [0, 1]')  # type: ignore
+            report.error(c.sourceline, f'color rgba="{c.get("rgba")}": expected 4 numbers in [0, 1]')
         # An invalid color is an error (the read fails); the placeholder keeps it a definition, so that
         # no second, misleading "material not defined" error follows.
         color = rgba if rgba is not None else (0.0, 0.0, 0.0, 0.0)
     if "texture" in parts:
         t = parts["texture"]
-        texture = t.get("filename") or None  # type: ignore[attr-defined]  # <texture/> is legal: no texture
+        texture = t.get("filename") or None  # <texture/> is legal: no texture
     if name is None:
         return None
     return Material(name, color, texture, elem.sourceline or 0)  # type: ignore[arg-type]

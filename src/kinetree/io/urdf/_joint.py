@@ -87,7 +87,7 @@ def read_joint(elem: Element, report: Report) -> JointRead:
         values = report.numbers(e, _DYNAMICS)
         if values is None:  # one by one: defaults and diagnostics
             values = [report.number(e, "damping", 0.0), report.number(e, "friction", 0.0)]
-        dynamics = Dynamics(*values, e.sourceline or 0)  # type: ignore[arg-type]
+        dynamics = Dynamics(*values, e.sourceline or 0)  # type: ignore[arg-type, call-arg]  # the two fields
     if (e := part("limit")) is not None:
         limit = _read_limit(e, what, kind, report)
     elif kind in _NEEDS_LIMIT:
@@ -99,7 +99,7 @@ def read_joint(elem: Element, report: Report) -> JointRead:
         multiplier = report.number(e, "multiplier", 1.0)
         offset = report.number(e, "offset", 0.0)
         if leader is not None:
-            mimic = UrdfMimic(leader, multiplier, offset, e.sourceline or 0)  # type: ignore[arg-type]
+            mimic = UrdfMimic(leader, multiplier, offset, e.sourceline or 0)
             if kind in _JOINT_TYPES and kind not in CAN_MIMIC:
                 # real files do this (Talos grippers made fixed): the <mimic> has no effect on a
                 # joint without a coordinate, so it is kept in the data and ignored by the model
@@ -135,7 +135,7 @@ def _required_or_zero(e: Element, attr: str, what: str, report: Report) -> float
     if e.get(attr) is None:
         report.repair(e.sourceline, f"<limit> of {what} has no {attr!r} attribute (required)", f"using {attr}=0")
         return 0.0
-    return report.number(e, attr, 0.0)  # type: ignore[return-value]
+    return report.number(e, attr, 0.0)
 
 
 def _read_limit(e: Element, what: str, kind: str | None, report: Report) -> UrdfLimit:
@@ -147,20 +147,20 @@ def _read_limit(e: Element, what: str, kind: str | None, report: Report) -> Urdf
         upper = report.number(e, "upper", 0.0)
         effort = _required_or_zero(e, "effort", what, report)
         velocity = _required_or_zero(e, "velocity", what, report)
-    if kind in _NEEDS_LIMIT and lower > upper:  # type: ignore[operator]
+    if kind in _NEEDS_LIMIT and lower > upper:
         report.error(e.sourceline, f'<limit> of {what}: lower="{e.get("lower")}" is greater than '
                      f'upper="{e.get("upper")}"; expected lower <= upper')
-    return UrdfLimit(lower, upper, effort, velocity, e.sourceline or 0)  # type: ignore[arg-type]
+    return UrdfLimit(lower, upper, effort, velocity, e.sourceline or 0)
 
 
 def _read_safety(e: Element, what: str, report: Report) -> SafetyController:
     values = report.numbers(e, _SAFETY)
     if values is not None:
-        return SafetyController(*values, e.sourceline or 0)  # type: ignore[arg-type]
+        return SafetyController(*values, e.sourceline or 0)  # type: ignore[arg-type, call-arg]  # the four fields
     if e.get("k_velocity") is None:
         report.repair(e.sourceline, f"<safety_controller> of {what} has no 'k_velocity' attribute (required)",
                       "using k_velocity=0")
-    return SafetyController(report.number(e, "soft_lower_limit", 0.0),  # type: ignore[arg-type]
+    return SafetyController(report.number(e, "soft_lower_limit", 0.0),
                             report.number(e, "soft_upper_limit", 0.0),
                             report.number(e, "k_position", 0.0),
                             report.number(e, "k_velocity", 0.0), e.sourceline or 0)

@@ -69,7 +69,8 @@ def _read_inertial(elem: Element, what: str, report: Report, extras: list[Extra]
         report.repair(elem.sourceline, f"<inertial> of {what} has no <inertia>", "the inertia is taken as zero")
         values = [0.0] * len(_INERTIA)
     else:
-        values = report.numbers(inertia_elem, _INERTIA)
+        given = report.numbers(inertia_elem, _INERTIA)
+        values = None if given is None else list(given)
         if values is None:  # one by one, for the diagnostics
             absent = [key for key in _INERTIA if inertia_elem.get(key) is None]
             if absent:
@@ -79,7 +80,7 @@ def _read_inertial(elem: Element, what: str, report: Report, extras: list[Extra]
     if mass is None or None in values:
         return None
     line = 0 if inertia_elem is None else inertia_elem.sourceline or 0
-    return Inertial(origin, mass, Inertia(*values, line), elem.sourceline or 0)  # type: ignore[arg-type]
+    return Inertial(origin, mass, Inertia(*values, line), elem.sourceline or 0)  # type: ignore[arg-type, call-arg]  # six values, none None
 
 
 def _read_visual(elem: Element, what: str, report: Report, extras: list[Extra]) -> Visual | None:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Literal, overload
 
 from lxml.etree import _Element as Element
 
@@ -83,6 +83,12 @@ class Report:
     # and nothing else is computed. An absent attribute with a default costs one test; anything else
     # (a missing required attribute, a bad value) goes to ``_floats_slow``, which writes the diagnostic.
 
+    @overload
+    def floats(self, elem: Element, attr: str, n: int, default: tuple[float, ...],
+               sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...]: ...
+    @overload
+    def floats(self, elem: Element, attr: str, n: int, default: None,
+               sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...] | None: ...
     def floats(self, elem: Element, attr: str, n: int, default: tuple[float, ...] | None,
                sign: Literal["any", "nonneg"] = "any") -> tuple[float, ...] | None:
         """Attribute ``attr`` of ``elem`` as ``n`` finite floats; ``default`` when absent or bad.
@@ -99,6 +105,11 @@ class Report:
             return default
         return self._floats_slow(elem, attr, text, n, default, sign)
 
+    @overload
+    def number(self, elem: Element, attr: str, default: float, sign: Literal["any", "nonneg"] = "any") -> float: ...
+    @overload
+    def number(self, elem: Element, attr: str, default: None, sign: Literal["any", "nonneg"] = "any"
+               ) -> float | None: ...
     def number(self, elem: Element, attr: str, default: float | None,
                sign: Literal["any", "nonneg"] = "any") -> float | None:
         """Attribute ``attr`` of ``elem`` as one finite float (see ``floats``)."""

@@ -15,7 +15,7 @@ Spec: http://wiki.ros.org/urdf/XML (``robot``, ``link``, ``joint``, ``material``
 from __future__ import annotations
 
 from dataclasses import MISSING, dataclass, field, fields
-from typing import Literal, TypeVar
+from typing import TYPE_CHECKING, Any, Literal, TypeVar
 
 from kinetree._errors import Diagnostic
 
@@ -51,12 +51,20 @@ JOINT_TYPES: tuple[str, ...] = ("fixed", "revolute", "continuous", "prismatic", 
 
 
 def _line() -> int:
-    return field(default=0, compare=False)  # type: ignore[return-value]
+    return field(default=0, compare=False)
 
 
 _T = TypeVar("_T")
 
 
+if TYPE_CHECKING:  # a type checker sees the frozen dataclass each value type is
+    from typing_extensions import dataclass_transform
+else:
+    def dataclass_transform(**_: Any) -> Any:
+        return lambda f: f
+
+
+@dataclass_transform(frozen_default=True)
 def _value_type(cls: type[_T]) -> type[_T]:
     """``@dataclass(frozen=True)``, with an ``__init__`` that fills the instance dict directly.
 
@@ -65,7 +73,7 @@ def _value_type(cls: type[_T]) -> type[_T]:
     makes the same instance; the class stays frozen (assignment raises ``FrozenInstanceError``).
     """
     cls = dataclass(frozen=True)(cls)
-    own = fields(cls)
+    own = fields(cls)  # type: ignore[arg-type]  # a dataclass since the line above
     if hasattr(cls, "__post_init__") or any(f.default_factory is not MISSING or f.kw_only for f in own):
         raise TypeError(f"{cls.__name__}: _value_type makes no __post_init__ call, default_factory or kw_only")
     params = ", ".join(f.name if f.default is MISSING else f"{f.name}=_default_{f.name}" for f in own)
@@ -75,7 +83,7 @@ def _value_type(cls: type[_T]) -> type[_T]:
     init = namespace["__init__"]
     init.__qualname__ = f"{cls.__qualname__}.__init__"
     init.__annotations__ = cls.__init__.__annotations__
-    cls.__init__ = init  # type: ignore[misc]
+    cls.__init__ = init  # type: ignore[method-assign]
     return cls
 
 
