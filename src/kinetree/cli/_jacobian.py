@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from kinetree.cli._source import end_link, parse_q, robot_from_options, source_options
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["jacobian"]
 
@@ -15,7 +18,7 @@ _ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 _FRAMES = ("local_world_aligned", "local", "world")
 
 
-def _column_labels(robot: Any) -> list[str]:
+def _column_labels(robot: Robot) -> list[str]:
     from kinetree.engine import velocity_columns
 
     labels = [""] * robot.dof

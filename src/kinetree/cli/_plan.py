@@ -4,11 +4,14 @@ free against the URDF's collision geometry; exit status 1 when no path is found.
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from kinetree.cli._source import parse_q, robot_from_options, source_options
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["plan_command"]
 
@@ -86,7 +89,7 @@ def plan_command(request_file: str | None, start_text: str | None, goal_text: st
         raise SystemExit(1)
 
 
-def _goal(robot: Any, start: Any, text: str, parse: Any) -> Any:
+def _goal(robot: Robot, start: Any, text: str, parse: Any) -> Any:
     """The goal: all nq numbers, or name=value pairs over the start."""
     import numpy as np
 

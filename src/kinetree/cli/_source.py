@@ -134,7 +134,7 @@ def robot_from_options(model: str | None, expr: str | None, params: tuple[str, .
     return robot
 
 
-def end_link(robot: Any, link: str | None) -> str:
+def end_link(robot: Robot, link: str | None) -> str:
     """``link`` when given (an unknown name is the error listing the links), else the robot's default end link
     (``kinetree.model.default_end_link``), said on stderr: every command that needs one picks it the same way."""
     if link is not None:

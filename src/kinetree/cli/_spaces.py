@@ -13,12 +13,15 @@ import json
 import math
 import time
 import warnings
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
 from kinetree._errors import ConfigurationError, KinetreeError
 from kinetree.cli._source import check_picture_path, end_link, parse_q, robot_from_options, source_options
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["SPACES_COMMANDS", "animate", "cspace", "plot", "workspace"]
 
@@ -49,7 +52,7 @@ def _save(fig: Any, path: str, dpi: int) -> None:
     click.echo(f"wrote {path}", err=True)
 
 
-def _run(robot: Any, options: dict[str, Any], scheduler: str | None, workers: int | None, progress: bool) -> Any:
+def _run(robot: Robot, options: dict[str, Any], scheduler: str | None, workers: int | None, progress: bool) -> Any:
     """The workspace, in process or on Dask (``--scheduler``, ``--workers N``, or big jobs on a local cluster)."""
     from kinetree.spaces import dask_client, workspace
     from kinetree.spaces._dask import DASK_THRESHOLD
@@ -87,7 +90,7 @@ def _text(ws: Any, seconds: float) -> str:
     return "\n".join(lines)
 
 
-def _zero_metric_note(ws: Any, robot: Any) -> str | None:
+def _zero_metric_note(ws: Any, robot: Robot) -> str | None:
     """A hint when the metric is 0 at every sample (fewer joints than rows move the link)."""
     if ws.metric is None or not ws.metric.samples or ws.metric.max > 0:
         return None

@@ -10,11 +10,14 @@ from __future__ import annotations
 import shutil
 import time
 import warnings
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import click
 
 from kinetree._errors import KinetreeError, ModelError, require
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["check_symbolic_options", "print_symbolic_jacobian", "print_symbolic_pose"]
 
@@ -48,7 +51,7 @@ def _derive(what: Callable[[], Any]) -> tuple[Any, float]:
     return result, seconds
 
 
-def _header(robot: Any, what: str, latex: bool) -> None:
+def _header(robot: Robot, what: str, latex: bool) -> None:
     import sympy
 
     from kinetree import symbolic
@@ -106,7 +109,7 @@ def _stats(seconds: float, exprs: Sequence[Any]) -> None:
     click.echo(f"derived in {seconds:.2f} s: {ops} operations (sympy.count_ops), {chars} characters", err=True)
 
 
-def print_symbolic_pose(robot: Any, link: str, latex: bool) -> None:
+def print_symbolic_pose(robot: Robot, link: str, latex: bool) -> None:
     """``T_root_link(q)`` of ``link``, and (x, y, φ) when the path turns about z only."""
     from kinetree import symbolic
 
@@ -131,7 +134,7 @@ def print_symbolic_pose(robot: Any, link: str, latex: bool) -> None:
     _stats(seconds, list(T))
 
 
-def print_symbolic_jacobian(robot: Any, link: str, frame: str, columns: Sequence[str], latex: bool) -> None:
+def print_symbolic_jacobian(robot: Robot, link: str, frame: str, columns: Sequence[str], latex: bool) -> None:
     """The Jacobian of ``link`` in ``frame`` (linear rows first), entries labelled by row and column."""
     from kinetree import symbolic
 

@@ -98,7 +98,7 @@ class Checker:
     _padded: dict[float, Checker]
     _lock: threading.Lock
 
-    def __init__(self, robot: Any, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
+    def __init__(self, robot: Robot, *, srdf: str | os.PathLike[str] | Srdf | None = None, scene: Scene | None = None,
                  package_roots: Sequence[str | os.PathLike[str]] = (), padding: float = 0.0,
                  method: str = "exact", meshes: str = "error", threads: int | None = None) -> None:
         if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
@@ -126,7 +126,7 @@ class Checker:
         self._set(robot, shapes, obstacles, np.array(pairs, dtype=np.int64).reshape(-1, 2), padding, method, srdf,
                   threads)
 
-    def _set(self, robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
+    def _set(self, robot: Robot, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
              srdf: Srdf | None, threads: int | None = None, covers: tuple | None = None) -> None:
         pairs.setflags(write=False)
         every = shapes + obstacles
@@ -346,7 +346,7 @@ class Checker:
         return best, best_pair
 
 
-def _fixed_pairs(robot: Any, shapes: tuple, pairs: np.ndarray) -> np.ndarray:
+def _fixed_pairs(robot: Robot, shapes: tuple, pairs: np.ndarray) -> np.ndarray:
     """``(k,)`` the indices of the pairs that cannot move: a shape on the root link's rigid body against an
     obstacle (read-only)."""
     body = rigid_bodies(robot)
@@ -379,7 +379,7 @@ def _obstacle_name(shape: Shape) -> str:
     return name[: name.rindex("[")] if shape.label == "point" and name.endswith("]") else name
 
 
-def _rebuild(robot: Any, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
+def _rebuild(robot: Robot, shapes: tuple, obstacles: tuple, pairs: np.ndarray, padding: float, method: str,
              srdf: Srdf | None, threads: int | None = None, covers: tuple | None = None) -> Checker:
     checker = Checker.__new__(Checker)
     checker._set(robot, shapes, obstacles, pairs, padding, method, srdf, threads, covers)

@@ -14,13 +14,16 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree._errors import did_you_mean
 from kinetree.collision._obstacle import UNIT_TOL, SceneError
 from kinetree.collision._shapes import Shape, read_mesh, rigid_bodies
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["Scene", "SceneError"]
 
@@ -118,7 +121,7 @@ class Scene:
         return self._with(Shape(name, 0, "points", _positive(radius, 1, what, "radius"), np.eye(4),
                                 np.ascontiguousarray(p), label=f"{len(p)} points"))
 
-    def in_root_frame(self, robot: Any) -> Scene:
+    def in_root_frame(self, robot: Robot) -> Scene:
         """The scene with every obstacle posed in ``robot``'s root frame: one given in a link's frame (a
         MoveIt ``header.frame_id``) moved by that link's pose, which must not move (the root link, a link
         fixed to it); ``world`` is the planning frame, the root's, unless the robot has a link of that name.

@@ -14,7 +14,7 @@ import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal, Sequence
+from typing import TYPE_CHECKING, Any, Literal, Sequence
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from kinetree.io._mesh_files import read_mesh_file
 from kinetree.io.urdf._resolve import base_dir_of_file, missing_mesh_message, resolve_mesh_path
 from kinetree.io.urdf._types import Box, Capsule, Cylinder, Mesh, Sphere
 from kinetree.spatial import homogeneous, rpy_to_matrix
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["MeshError", "Shape", "ShapeKind", "rigid_bodies", "robot_shapes"]
 
@@ -90,7 +93,7 @@ class Shape:
         return float(np.max(np.linalg.norm(self.vertices - self._local_center(), axis=1)) + extra)
 
 
-def rigid_bodies(robot: Any) -> dict[str, str]:
+def rigid_bodies(robot: Robot) -> dict[str, str]:
     """Each link's rigid body: the link at the top of its chain of fixed joints."""
     body: dict[str, str] = {}
     for name in robot.link_names:
@@ -130,7 +133,7 @@ def primitive_shape(owner: str, index: int, geometry: Any, T: np.ndarray, line: 
     raise TypeError(f"not a primitive: {geometry!r}")
 
 
-def robot_shapes(robot: Any, *, package_roots: Sequence[str | os.PathLike[str]] = (),
+def robot_shapes(robot: Robot, *, package_roots: Sequence[str | os.PathLike[str]] = (),
                  base_dir: str | os.PathLike[str] | None = None, meshes: str = "error") -> tuple[Shape, ...]:
     """Every collision shape of ``robot`` (links in ``robot.link_names`` order, each link's in file
     order) from the URDF data it was read from; a link without ``<collision>`` has none. ``meshes``:

@@ -16,7 +16,7 @@ sample, not proven free: more samples make it more certain.
 from __future__ import annotations
 
 import os
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Sequence
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -25,13 +25,16 @@ from kinetree.collision._checker import Checker, _rebuild
 from kinetree.collision._compiled import run_hits
 from kinetree.collision._shapes import robot_shapes
 
+if TYPE_CHECKING:
+    from kinetree.model import Robot
+
 __all__ = ["DEFAULT_SAMPLES", "write_srdf"]
 
 DEFAULT_SAMPLES = 10_000
 ALWAYS = 0.95
 
 
-def _adjacent(robot: Any, with_geometry: set[str]) -> set[frozenset[str]]:
+def _adjacent(robot: Robot, with_geometry: set[str]) -> set[frozenset[str]]:
     pairs = set()
     for link in robot.link_names:
         if link not in with_geometry:
@@ -44,7 +47,7 @@ def _adjacent(robot: Any, with_geometry: set[str]) -> set[frozenset[str]]:
     return pairs
 
 
-def write_srdf(robot: Any, *, samples: int = DEFAULT_SAMPLES, seed: int = 0, always: float = ALWAYS,
+def write_srdf(robot: Robot, *, samples: int = DEFAULT_SAMPLES, seed: int = 0, always: float = ALWAYS,
                package_roots: Sequence[str | os.PathLike[str]] = (), meshes: str = "error") -> str:
     """The text of an SRDF whose ``<disable_collisions>`` pairs are those of the module docstring."""
     if samples < 1:

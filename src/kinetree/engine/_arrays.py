@@ -7,7 +7,7 @@ and every compiled kernel read only this (never a joint's attributes): one descr
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Sequence
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 
@@ -15,7 +15,7 @@ from kinetree._errors import NameNotFoundError
 from kinetree.joints import Joint, MotionKind, planar_basis
 from kinetree.joints._types import aligned_axis
 
-__all__ = ["KinematicArrays"]
+__all__ = ["KinematicArrays", "RobotLike"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,3 +150,16 @@ class KinematicArrays:
     def basis(self, i: int) -> tuple[np.ndarray, np.ndarray] | None:
         """Joint i's planar basis (e1, e2), None unless it is planar."""
         return (self.planar_e1[i], self.planar_e2[i]) if self.kind[i] == MotionKind.PLANAR else None
+
+
+class RobotLike(Protocol):
+    """A robot as the engine reads it: a :class:`kinetree.Robot` (the engine sits below the model, so it names
+    what it uses rather than the class)."""
+
+    @property
+    def arrays(self) -> KinematicArrays: ...
+
+    @property
+    def dof(self) -> int: ...
+
+    def check_configuration(self, q: Any) -> np.ndarray: ...

@@ -18,7 +18,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from kinetree._errors import ConfigurationError
-from kinetree.engine._arrays import KinematicArrays
+from kinetree.engine._arrays import KinematicArrays, RobotLike
 from kinetree.engine._choices import FRAME_CODES, JacobianFrame
 from kinetree.engine._compiled_batch import jacobian_rows, run_fk_batch
 from kinetree.engine._plan import Plan, build_plan
@@ -205,7 +205,7 @@ class Engine:
         return out
 
 
-def compile(robot: Any, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001 - kinetree.compile is the public name
+def compile(robot: RobotLike, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001 - kinetree.compile is the public name
             threads: int | None = None, generated: bool | None = None) -> Engine:
     """The compiled FK engine of ``robot`` for ``link`` (None: every link) or ``links=[...]``.
 

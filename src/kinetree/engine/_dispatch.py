@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from kinetree._errors import ConfigurationError
+from kinetree.engine._arrays import RobotLike
 from kinetree.engine._choices import FKMethod
 from kinetree.engine._compiled import Engine
 from kinetree.engine._native import native, require_native
@@ -31,7 +32,7 @@ _AUTO, _FAST, _REFERENCE = FKMethod.AUTO, FKMethod.FAST, FKMethod.REFERENCE
 _ENGINES: dict[int, dict] = {}
 
 
-def default_engine(robot: Any, link: str | None) -> Engine:
+def default_engine(robot: RobotLike, link: str | None) -> Engine:
     """The engine ``Robot.fk`` uses for ``robot`` and ``link`` (generic kernels, every core)."""
     _engine_fk(robot, link)
     return _DEFAULTS[id(robot), link]
@@ -40,7 +41,7 @@ def default_engine(robot: Any, link: str | None) -> Engine:
 _DEFAULTS: dict[tuple[int, Any], Engine] = {}
 
 
-def _engine_fk(robot: Any, link: str | None) -> Any:
+def _engine_fk(robot: RobotLike, link: str | None) -> Any:
     if link is not None and not isinstance(link, str):
         raise ConfigurationError(f"link must be a link name or None (every link), got {link!r}")
     engines = _ENGINES.get(id(robot))
@@ -60,7 +61,7 @@ def _forget(key: int) -> None:
         _DEFAULTS.pop((key, link), None)
 
 
-def forward_kinematics(robot: Any, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
+def forward_kinematics(robot: RobotLike, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
                        method: FKMethod | str = _AUTO) -> np.ndarray:
     """Base-frame poses: ``q (*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
     ``(*batch, 4, 4)`` for one ``link``; ``out=`` (a writeable, C-contiguous float64 array of the result's

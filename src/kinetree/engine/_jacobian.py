@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from kinetree.engine._arrays import RobotLike
 from kinetree.engine._choices import FKMethod, JacobianFrame
 from kinetree.engine._dispatch import default_engine, use_compiled
 from kinetree.engine._twists import check_point, reference_jacobian
@@ -32,7 +33,7 @@ _DOF = {MotionKind.FIXED: 0, MotionKind.REVOLUTE: 1, MotionKind.PRISMATIC: 1, Mo
         MotionKind.FLOATING: 6}
 
 
-def velocity_columns(robot: Any) -> dict[str, slice]:
+def velocity_columns(robot: RobotLike) -> dict[str, slice]:
     """The columns of each actuated joint in a Jacobian (its velocity coordinates)."""
     arrays = robot.arrays
     index = {name: i for i, name in enumerate(arrays.joint_names)}
@@ -44,7 +45,7 @@ def velocity_columns(robot: Any) -> dict[str, slice]:
     return out
 
 
-def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
+def jacobian(robot: RobotLike, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
              point: Any = None, out: np.ndarray | None = None, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
     """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
     (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
@@ -72,7 +73,7 @@ def jacobian(robot: Any, q: Any, link: str, *, frame: JacobianFrame | str = Jaco
     return out
 
 
-def spatial_jacobian(robot: Any, q: Any, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
+def spatial_jacobian(robot: RobotLike, q: Any, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
     """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v``, the twist at the base origin: the
     ``"world"`` frame of :func:`jacobian`."""
     return jacobian(robot, q, link, frame=JacobianFrame.WORLD, method=method)

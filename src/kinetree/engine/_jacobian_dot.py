@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from kinetree._errors import ConfigurationError
+from kinetree.engine._arrays import RobotLike
 from kinetree.engine._choices import JacobianFrame
 from kinetree.engine._reference import reference_fk
 from kinetree.engine._twists import check_point, joint_twists, skew
@@ -33,7 +34,7 @@ def _ad(V: np.ndarray, S: np.ndarray) -> np.ndarray:
     return np.swapaxes(np.concatenate([np.cross(w, sv) + np.cross(v, sw), np.cross(w, sw)], axis=-1), -1, -2)
 
 
-def jacobian_derivative(robot: Any, q: Any, v: Any, link: str, *,
+def jacobian_derivative(robot: RobotLike, q: Any, v: Any, link: str, *,
                         frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED, point: Any = None,
                         out: np.ndarray | None = None) -> np.ndarray:
     """``J̇ (*batch, 6, dof)`` of ``link`` at ``q (*batch, nq)`` moving with velocity ``v (*batch, dof)``, in

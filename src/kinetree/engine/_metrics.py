@@ -17,6 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from kinetree._errors import ConfigurationError
+from kinetree.engine._arrays import RobotLike
 from kinetree.engine._choices import FKMethod
 from kinetree.engine._jacobian import jacobian
 
@@ -46,13 +47,13 @@ def _yoshikawa(J: np.ndarray) -> np.ndarray:
     return np.where(moving >= r, np.prod(sv[..., :r], axis=-1), 0.0)
 
 
-def _scaled_singular_values(robot: Any, J: np.ndarray) -> np.ndarray:
+def _scaled_singular_values(robot: RobotLike, J: np.ndarray) -> np.ndarray:
     Js = J.copy()
     Js[..., :3, :] /= robot.arrays.length_scale  # metres in units of the robot's size: they compare with radians
     return np.linalg.svd(Js, compute_uv=False) if Js.shape[-1] else np.zeros(Js.shape[:-2] + (0,))
 
 
-def jacobian_metrics(robot: Any, q: Any, link: str, *, point: Any = None,
+def jacobian_metrics(robot: RobotLike, q: Any, link: str, *, point: Any = None,
                      method: FKMethod | str = FKMethod.AUTO) -> JacobianMetrics:
     """The metrics of :class:`JacobianMetrics` of ``link`` at ``q (*batch, nq)``."""
     q = robot.check_configuration(q)
@@ -65,7 +66,7 @@ def jacobian_metrics(robot: Any, q: Any, link: str, *, point: Any = None,
     return JacobianMetrics(_yoshikawa(J), _yoshikawa(J[..., :3, :]), _yoshikawa(J[..., 3:, :]), condition, smin)
 
 
-def singular(robot: Any, q: Any, link: str, tol: float = 1e-6, *, method: FKMethod | str = FKMethod.AUTO) -> Any:
+def singular(robot: RobotLike, q: Any, link: str, tol: float = 1e-6, *, method: FKMethod | str = FKMethod.AUTO) -> Any:
     """``(*batch,)`` bool (a bool for one configuration): whether ``link`` is at a singularity at ``q``,
     σ_min ≤ tol · σ_max of its Jacobian (lengths in units of the robot's size; module docstring)."""
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real) or not 0 <= tol < 1:

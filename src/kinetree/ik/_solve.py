@@ -12,13 +12,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._constants import IK_CHUNK, Motion
 from kinetree.joints import JointType
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["IKResult", "Solver", "solve"]
 
@@ -77,7 +80,7 @@ def _columns(steps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return cols, qidx, rot
 
 
-def _bounds(robot: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _bounds(robot: Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(lo, hi, wrap)`` per coordinate: the box (±inf: none; quaternions not boxed), and the angles
     that wrap: 1 without limits (to (−π, π]), 2 with limits a turn or more apart (a turn back inside)."""
     lo, hi = np.array(robot.lower_limits, dtype=float), np.array(robot.upper_limits, dtype=float)
@@ -162,7 +165,7 @@ def _key(rng: Any) -> np.uint64:
                              f"{type(rng).__name__}")
 
 
-def _base(robot: Any, q0: Any, B: int, batch: tuple[int, ...], setup: dict) -> np.ndarray:
+def _base(robot: Robot, q0: Any, B: int, batch: tuple[int, ...], setup: dict) -> np.ndarray:
     """``(B or 1, nq)``: q0 (checked against the limits, to 1e-9) or the neutral configuration: seed 0 when
     q0 is given, and the value of every coordinate that does not move the link."""
     if q0 is None:
@@ -184,7 +187,7 @@ def _base(robot: Any, q0: Any, B: int, batch: tuple[int, ...], setup: dict) -> n
     return np.ascontiguousarray(np.clip(base, lo, hi))
 
 
-def _setup(robot: Any, lo: np.ndarray, hi: np.ndarray, moving: np.ndarray) -> dict:
+def _setup(robot: Robot, lo: np.ndarray, hi: np.ndarray, moving: np.ndarray) -> dict:
     """What drawing seeds needs: the sampling ranges, the coordinates drawn uniformly (moving, not a
     quaternion), the moving quaternions' starts, the limits and the neutral configuration."""
     quats = np.array([c.start + 3 for j, c in zip(robot.joints, robot.coordinates)
@@ -204,7 +207,7 @@ class Solver:
     ``Solver(robot, link, …).solve(target, q0=None, rng=None)``. Immutable and picklable; a result depends
     only on the solver and the call's arguments. See :func:`solve`."""
 
-    robot: Any
+    robot: Robot
     link: str
     seeds: int = DEFAULT_SEEDS
     position_only: bool = False
@@ -321,7 +324,7 @@ class Solver:
                         seed.reshape(batch))
 
 
-def solve(robot: Any, target: Any, link: str, *, q0: Any = None, seeds: int = DEFAULT_SEEDS, rng: Any = None,
+def solve(robot: Robot, target: Any, link: str, *, q0: Any = None, seeds: int = DEFAULT_SEEDS, rng: Any = None,
           position_only: bool = False, weights: Any = None, tol_position: float = 1e-6,
           tol_rotation: float = 1e-6, max_iterations: int = 100, threads: int | None = None) -> IKResult:
     """Configurations that put ``link`` at ``target`` — ``T_root_link (*batch, 4, 4)``, or a position

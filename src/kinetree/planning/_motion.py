@@ -14,9 +14,12 @@ a point is Σ_k q̇_k ω_k × (p − o_k) for revolute k and Σ q̇_k u_k for pr
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["displacement", "motion_bounds"]
 
@@ -30,7 +33,7 @@ def _reach(checker: Any) -> dict[str, float]:
     return out
 
 
-def _offset(j: Any, c: Any, robot: Any, space: Any) -> float:
+def _offset(j: Any, c: Any, robot: Robot, space: Any) -> float:
     """How far joint ``j``'s child frame can be from its parent's origin (a prismatic joint's largest travel
     added; a planar or floating joint's translation at the start)."""
     extra = 0.0

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -20,6 +20,9 @@ from kinetree.planning._rrt import rrt, rrt_connect
 from kinetree.planning._simplify import length, resample_states, shortcut_states, smooth_states
 from kinetree.planning._space import Space
 from kinetree.planning._validity import Validity
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["PLANNERS", "PlanResult", "plan", "resample", "shortcut"]
 
@@ -276,7 +279,7 @@ def shortcut(validity: Any, path: Any, *, max_iterations: int = 100, max_step: f
     return out
 
 
-def resample(path: Any, max_step: float, *, robot: Any = None) -> np.ndarray:
+def resample(path: Any, max_step: float, *, robot: Robot | None = None) -> np.ndarray:
     """``(K', nq)``: every edge of ``path (K, nq)`` cut into equal steps of at most ``max_step`` (max norm;
     with ``robot``, its continuous joints the short way round); the waypoints kept exactly."""
     path = _path(path)

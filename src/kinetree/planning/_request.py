@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree._errors import KinetreeError, did_you_mean
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["Request", "RequestError"]
 
@@ -74,7 +77,7 @@ class Request:
         return cls(tuple(start), tuple(goal), str(data.get("group_name") or ""), str(data.get("planner_id") or ""),
                    float(t) if isinstance(t, (int, float)) and t > 0 else None, file)
 
-    def configurations(self, robot: Any) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    def configurations(self, robot: Robot) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
         """``(start (nq,), goal (nq,), planned joints)`` for ``robot`` (module docstring)."""
         coords = {c.name: c for c in robot.coordinates}
         movable = [c.name for c in robot.coordinates if c.nq == 1]

@@ -10,11 +10,14 @@ coordinate moves within its limits. Distances are Euclidean over the planned coo
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from kinetree._errors import KinetreeError, did_you_mean
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["Space"]
 
@@ -27,7 +30,7 @@ class Space:
     ``upper (n,)``: their bounds (a continuous joint's: ±π, for sampling); ``base (nq,)``: every
     coordinate's value off the plan; ``names``: the planned joints."""
 
-    robot: Any
+    robot: Robot | None  # None: a box of limits (a validity callable)
     index: np.ndarray
     wrap: np.ndarray
     lower: np.ndarray
@@ -36,7 +39,7 @@ class Space:
     names: tuple[str, ...]
 
     @classmethod
-    def of(cls, robot: Any, base: np.ndarray, joints: Sequence[str] | None = None) -> Space:
+    def of(cls, robot: Robot, base: np.ndarray, joints: Sequence[str] | None = None) -> Space:
         """The planned coordinates of ``robot`` (those of ``joints`` only, when given), the rest at ``base``."""
         by_name = {j.name: j for j in robot.joints}
         planned = [(j, c) for j, c in zip(robot.joints, robot.coordinates)

@@ -29,7 +29,7 @@ class PlanarPose(NamedTuple):
     phi: Any
 
 
-def check_link(robot: Any, link: Any) -> str:
+def check_link(robot: Robot, link: Any) -> str:
     """``link`` as a link name of ``robot``; the error names the links."""
     if link is None:
         raise ConfigurationError(f"name the link: {robot.name} has links {', '.join(map(repr, robot.link_names))}")

@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import html
 import json
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["reload_line", "set_page_title", "status_html", "tab_title"]
 
@@ -29,7 +32,7 @@ def tab_title(robot_name: str | None, file_name: str | None = None) -> str:
     return f"kinetree — {name}" if name else "kinetree"
 
 
-def reload_line(file_name: str, robot: Any, diagnostics: str, has_robot: bool) -> str:
+def reload_line(file_name: str, robot: Robot | None, diagnostics: str, has_robot: bool) -> str:
     """What the terminal says after a reload: ``reloaded FILE: …`` or ``reload failed: file:line: …;
     keeping the previous model`` (a second and later diagnostic on lines of their own)."""
     if robot is not None and not diagnostics:

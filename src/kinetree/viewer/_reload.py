@@ -11,7 +11,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, Mapping, Sequence
+from typing import TYPE_CHECKING, Literal, Mapping, Sequence
 
 from kinetree._errors import KinetreeError, URDFError
 
@@ -95,7 +95,7 @@ class ReloadEvent:
     (``diagnostics`` says why; the last good robot stays). ``warnings`` are a good load's diagnostics."""
 
     status: Literal["unchanged", "loaded", "failed"]
-    robot: Any = None
+    robot: Robot | None = None
     diagnostics: str = ""
     warnings: tuple[str, ...] = ()
 
@@ -109,7 +109,7 @@ class Reloader:
 
     def __init__(self, source: ModelSource) -> None:
         self.source = source
-        self.robot: Any = None
+        self.robot: Robot | None = None
         self.diagnostics = ""
         self.files: tuple[Path, ...] = ()
         self._stamps: dict[Path, tuple[int, int] | None] = {}

@@ -14,7 +14,7 @@ import sys
 import threading
 import time
 from types import ModuleType
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -35,6 +35,9 @@ from kinetree.viewer._sliders import (
 )
 from kinetree.viz._meshes import DEFAULT_MAX_FACES, MeshLoader
 from kinetree.viz._scene import Scene, base_dir_of, build_scene, link_poses, robot_size
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["Viewer"]
 
@@ -64,7 +67,7 @@ class Viewer:
     ``(K, nq)``: a planned path on a time slider with a play button (``player``).
     """
 
-    def __init__(self, robot: Any, *, host: str = "127.0.0.1", port: int = 8080,
+    def __init__(self, robot: Robot | ModelSource, *, host: str = "127.0.0.1", port: int = 8080,
                  package_roots: Sequence[str | os.PathLike[str]] = (), watch: bool = True,
                  poll_interval: float = 0.3, max_faces: int = DEFAULT_MAX_FACES, scene: Any = None,
                  srdf: str | os.PathLike[str] | None = None, path: Any = None) -> None:
@@ -75,7 +78,7 @@ class Viewer:
         self._package_roots = tuple(str(r) for r in (self._source.package_roots if self._source else package_roots))
         self._max_faces = max_faces
         self._reloader = Reloader(self._source) if self._source else None
-        self.robot: Any = None
+        self.robot: Robot | None = None
         self.scene: Scene | None = None
         self.diagnostics = ""
         self.warnings: tuple[str, ...] = ()
@@ -93,11 +96,11 @@ class Viewer:
         self._gui()
         if self._reloader is not None:
             event = self._reloader.load()
-            if event.status == "loaded":
+            if event.status == "loaded" and event.robot is not None:
                 self._install(event.robot, {}, event.warnings)
             else:
                 self._show_status(event.diagnostics, failed=True)
-        else:
+        elif not isinstance(robot, ModelSource):
             self._install(robot, {}, tuple(str(d) for d in getattr(robot.source, "diagnostics", ())))
         try:
             self.player = PathPlayer(self, path) if path is not None else None
@@ -149,7 +152,7 @@ class Viewer:
             raise KinetreeError("this viewer shows a Robot object; reloading needs a file (view a path)")
         event = self._reloader.load()
         with self._lock:
-            if event.status == "loaded":
+            if event.status == "loaded" and event.robot is not None:
                 self._install(event.robot, self.slider_values(), event.warnings)
             else:
                 self._show_status(event.diagnostics, failed=True)
@@ -215,7 +218,7 @@ class Viewer:
             self.set_sliders(values)
 
     # ----- model ----------------------------------------------------------------------------------
-    def _install(self, robot: Any, old_values: dict[str, float], load_warnings: tuple[str, ...]) -> None:
+    def _install(self, robot: Robot, old_values: dict[str, float], load_warnings: tuple[str, ...]) -> None:
         """Show ``robot``: its scene, sliders (keeping ``old_values`` by label) and readout."""
         with self._lock, self.server.atomic():
             self.robot = robot

@@ -5,15 +5,18 @@ from __future__ import annotations
 import os
 import sys
 import time
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 from kinetree.viewer._reload import ModelSource
 from kinetree.viewer._server import Viewer
 
+if TYPE_CHECKING:
+    from kinetree.model import Robot
+
 __all__ = ["view"]
 
 
-def view(robot: Any, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
+def view(robot: Robot, *, host: str = "127.0.0.1", port: int = 8080, block: bool | None = None,
          package_roots: Sequence[str | os.PathLike[str]] = (), strict: bool = True,
          args: dict[str, object] | None = None, scene: Any = None,
          srdf: str | os.PathLike[str] | None = None) -> Viewer:

@@ -9,13 +9,16 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import Any, Literal, Sequence
+from typing import TYPE_CHECKING, Any, Literal, Sequence
 
 import numpy as np
 
 from kinetree.viz._meshes import MeshLoader
 from kinetree.viz._robot import draw_spatial_robot, equal_3d_axes, new_figure, one_configuration
 from kinetree.viz._scene import base_dir_of, build_scene, link_poses
+
+if TYPE_CHECKING:
+    from kinetree.model import Robot
 
 __all__ = ["render"]
 
@@ -34,7 +37,7 @@ def _shade(rgba: np.ndarray, normals: np.ndarray) -> np.ndarray:
     return out
 
 
-def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: Literal["visual", "collision"] = "visual",
+def render(robot: Robot, output: str | os.PathLike[str], q: Any = None, *, kind: Literal["visual", "collision"] = "visual",
            package_roots: Sequence[str | os.PathLike[str]] = (), size: tuple[int, int] = (800, 800),
            elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None, obstacles: Any = None,
            highlight: Sequence[str] = ()) -> str:
@@ -50,7 +53,7 @@ def render(robot: Any, output: str | os.PathLike[str], q: Any = None, *, kind: L
     return path
 
 
-def _picture(robot: Any, q: Any, kind: Literal["visual", "collision"], package_roots: Sequence[str | os.PathLike[str]],
+def _picture(robot: Robot, q: Any, kind: Literal["visual", "collision"], package_roots: Sequence[str | os.PathLike[str]],
              size: tuple[int, int],
              elevation: float, azimuth: float, title: str | None, obstacles: Any = None,
              highlight: tuple[str, ...] = ()) -> Any:
