@@ -160,3 +160,23 @@ def test_version_matches_metadata():
     from importlib.metadata import version
 
     assert kinetree.__version__ == version("kinetree")
+
+
+def test_the_entry_points_document_their_arguments_results_and_errors_in_one_style():
+    """The one way of each task says its arguments, what it returns and what it raises, in sections (as mink
+    does), each argument named as the signature names it."""
+    from kinetree import ik
+    from kinetree.collision import Checker
+    from kinetree.planning import plan
+    from kinetree.spaces import workspace
+
+    for f in (kinetree.load, kinetree.Robot.fk, kinetree.Robot.jacobian, kinetree.compile, ik.solve,
+              Checker, Checker.in_collision, plan, workspace):
+        doc = inspect.getdoc(f) or ""
+        sections = ("Args:", "Raises:") if inspect.isclass(f) else ("Args:", "Returns:", "Raises:")
+        assert all(f"\n{s}\n" in doc for s in sections), f"{f.__qualname__}: sections {sections} expected"
+        args = doc.split("Args:\n", 1)[1].split("\n\n", 1)[0]
+        named = {n.strip() for line in args.splitlines() if line.startswith("    ") and not line.startswith("     ")
+                 for n in line.split(":", 1)[0].split(",")}
+        parameters = set(inspect.signature(f.__init__ if inspect.isclass(f) else f).parameters) - {"self", "robot"}
+        assert named <= parameters, f"{f.__qualname__} documents {named - parameters}, not parameters of it"

@@ -88,13 +88,24 @@ def check_description(source: PathLike, *, strict: bool = True, args: Mapping[st
 
 def load(source: PathLike | Robot, *, strict: bool = True, args: Mapping[str, object] | None = None,
          package_roots: Sequence[PathLike] = ()) -> Robot:
-    """Load a robot from a URDF, ``.xacro`` or DH-table ``.toml`` file, or a bundled robot name
-    (see ``kinetree list``).
+    """Load a robot from a file or a bundled name: the one way for files.
 
-    ``strict`` (default) rejects every diagnostic listed in docs/conventions.md with ``file:line``;
-    ``strict=False`` repairs what can be repaired and keeps the warnings on ``robot.source``.
-    ``args`` are xacro arguments (``<xacro:arg>``); ``package_roots`` are the folders in which
-    ``$(find pkg)`` looks for packages (then ``$ROS_PACKAGE_PATH``).
+    Args:
+        source: a URDF, ``.xacro`` or DH-table ``.toml`` file, or a bundled robot name (``kinetree list``); a
+            :class:`Robot` is returned as it is.
+        strict: reject every diagnostic of docs/conventions.md with ``file:line`` (default); False repairs what
+            can be repaired and keeps the warnings on ``robot.source``.
+        args: xacro arguments (``<xacro:arg>``); ``.xacro`` files only.
+        package_roots: folders where ``$(find pkg)`` and ``package://`` look for packages (then
+            ``$ROS_PACKAGE_PATH``).
+
+    Returns:
+        The immutable :class:`Robot`.
+
+    Raises:
+        URDFError: the file's problems, each a ``Diagnostic`` at ``file:line``.
+        XacroError: xacro could not expand the file.
+        KinetreeError: no such file and no bundled robot of that name (with a did-you-mean).
     """
     if isinstance(source, Robot):
         return source

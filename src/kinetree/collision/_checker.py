@@ -44,13 +44,22 @@ METHODS = ("exact", "spheres")
 class Checker:
     """Collision checks of one robot against itself and a scene; immutable and picklable, built once.
 
-    ``Checker(robot, srdf=None, scene=None, package_roots=(), padding=0.0, method="exact",
-    meshes="error", threads=None)``: ``srdf`` a path (or a read :class:`Srdf`) whose ``<disable_collisions>``
-    pairs are left out; ``scene`` a :class:`Scene`; ``package_roots`` where ``package://`` meshes are found;
-    ``meshes="ignore"`` leaves out (with a warning) meshes that cannot be read; ``threads`` the most threads a
-    batch runs on (None: every core this process may use; a batch takes only the idle ones); ``method``
-    ``"exact"`` (against the collision geometry) or ``"spheres"`` (against sphere covers of the robot's
-    shapes: never misses a collision, may report one up to the covers' bulge early; module docstring)."""
+    Args:
+        robot: the :class:`~kinetree.Robot` whose URDF ``<collision>`` shapes are checked.
+        srdf: a path (or a read :class:`Srdf`) whose ``<disable_collisions>`` pairs are left out.
+        scene: the obstacles (a :class:`Scene`).
+        package_roots: where ``package://`` meshes are found.
+        padding: (m, ≥ 0) a pair closer than this is in collision.
+        method: ``"exact"`` (the collision geometry, coal's narrow phase) or ``"spheres"`` (sphere covers of the
+            robot's shapes: never misses a collision, may report one up to the covers' bulge early).
+        meshes: ``"error"``, or ``"ignore"`` to leave out (with a warning) meshes that cannot be read.
+        threads: the most threads a batch runs on (None: every core this process may use; a batch takes only
+            the idle ones).
+
+    Raises:
+        ValueError: a bad ``method`` or ``padding``. ConfigurationError: bad ``threads``.
+        MeshError: a mesh that cannot be read (with ``meshes="error"``). SRDFError, SceneError: at ``file:line``.
+    """
 
     __slots__ = (
         "_T_link_shape",
@@ -266,7 +275,17 @@ class Checker:
 
     # ----- the answers -----------------------------------------------------------------------------
     def in_collision(self, q: Any) -> bool | np.ndarray:
-        """``True`` when any checked pair is in collision at ``q (nq,)``; ``(*batch,)`` bools for a batch."""
+        """Whether any checked pair is in collision.
+
+        Args:
+            q: ``(nq,)`` or ``(*batch, nq)`` configurations; a batch runs in the compiled core on the idle cores.
+
+        Returns:
+            A bool for one configuration, ``(*batch,)`` bools for a batch.
+
+        Raises:
+            ConfigurationError: ``q`` of the wrong shape or not finite.
+        """
         model = self._compiled() if len(self.pairs) else None
         if model is not None:
             from kinetree.collision._compiled import run_native

@@ -207,12 +207,22 @@ class Engine:
 
 def compile(robot: RobotLike, link: str | None = None, *, links: Sequence[str] | None = None,  # noqa: A001 - kinetree.compile is the public name
             threads: int | None = None, generated: bool | None = None) -> Engine:
-    """The compiled FK engine of ``robot`` for ``link`` (None: every link) or ``links=[...]``.
+    """The compiled FK engine of ``robot``: the state a control or optimisation loop holds (``engine.fk(q, out)``).
 
-    ``threads``: big batches (``PARALLEL_MIN_WORK``) run on this many threads (default: every core this
-    process may use). The kernels are native code compiled when kinetree was installed: nothing is
-    compiled at run time. ``generated`` is accepted and ignored (with a DeprecationWarning): the per-robot
-    generated kernels it chose are gone, the generic native kernels being as fast.
+    Args:
+        link: one link (None: every link).
+        links: several links instead, in this order.
+        threads: the most threads a big batch (``PARALLEL_MIN_WORK``) runs on; None: every core this process may
+            use (a batch takes only the idle ones).
+        generated: accepted and ignored, with a ``DeprecationWarning`` (the per-robot kernels are gone).
+
+    Returns:
+        An :class:`~kinetree.engine.Engine`: ``fk``, and ``jacobian`` for one link; native code compiled when
+        kinetree was installed, nothing at run time.
+
+    Raises:
+        NativeCoreMissing: the native core is not built (it says why and how to get it).
+        NameNotFoundError: an unknown link.
     """
     if generated is not None:
         warnings.warn("kinetree.compile(generated=...) has no effect and will be removed: the native kernels "

@@ -63,12 +63,22 @@ def _forget(key: int) -> None:
 
 def forward_kinematics(robot: RobotLike, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
                        method: FKMethod | str = _AUTO) -> np.ndarray:
-    """Base-frame poses: ``q (*batch, nq) -> (*batch, n_links, 4, 4)`` in ``link_names`` order, or
-    ``(*batch, 4, 4)`` for one ``link``; ``out=`` (a writeable, C-contiguous float64 array of the result's
-    shape) is filled and returned. ``method`` (:class:`FKMethod` or its name): "auto" runs the compiled
-    native core (the numpy reference when it is not built, after one warning); "reference"; "fast" (native).
-    The rule and the paths: docs/conventions.md, "FK paths and the compiled engine". This function is
-    ``Robot.fk``."""
+    """Base-frame poses of every link, or of one: ``robot.fk(q, link=None)`` (docs/conventions.md, "FK paths").
+
+    Args:
+        q: ``(*batch, nq)`` configurations (docs/conventions.md has each joint type's coordinates).
+        link: one link's name; None: every link, in ``robot.link_names`` order.
+        out: a writeable, C-contiguous float64 array of the result's shape, filled and returned.
+        method: :class:`~kinetree.engine.FKMethod` or its name: ``"auto"`` (the native core; the numpy
+            reference, after one warning, where it is not built), ``"reference"`` or ``"fast"`` (native).
+
+    Returns:
+        ``T_root_link``: ``(*batch, n_links, 4, 4)``, or ``(*batch, 4, 4)`` for one ``link``.
+
+    Raises:
+        ConfigurationError: ``q`` of the wrong shape or not finite, a bad ``out`` or ``method``.
+        NameNotFoundError: an unknown ``link`` (with a did-you-mean).
+    """
     if (_COMPILED if method is _AUTO and _COMPILED is not None else use_compiled(method)):
         try:  # the common case first: an engine made by an earlier call
             fk = _ENGINES[id(robot)][link]

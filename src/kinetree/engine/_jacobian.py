@@ -47,11 +47,26 @@ def velocity_columns(robot: RobotLike) -> dict[str, slice]:
 
 def jacobian(robot: RobotLike, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
              point: Any = None, out: np.ndarray | None = None, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
-    """``J: (*batch, 6, robot.dof)``, linear rows first, of ``link`` at ``q (*batch, nq)`` in ``frame``
-    (module docstring); ``point (3,)`` or ``(*batch, 3)``, in the link frame, moves the reference point of
-    ``"local_world_aligned"`` and ``"local"`` off the link origin. ``out`` is filled and returned.
-    ``method`` as :meth:`Robot.fk` (the native core's kernels of ``kinetree.compile(robot, link)``),
-    or ``"central_difference"``: finite differences of the reference FK, to check derivations against."""
+    """The Jacobian of ``link``: ``V = J(q) @ v``, linear rows first: ``robot.jacobian(q, link)`` (module docstring).
+
+    Args:
+        q: ``(*batch, nq)`` configurations.
+        link: the link's name.
+        frame: :class:`~kinetree.engine.JacobianFrame` or its name: ``"local_world_aligned"`` (default),
+            ``"local"`` or ``"world"`` (Pinocchio's LOCAL_WORLD_ALIGNED, LOCAL, WORLD).
+        point: ``(3,)`` or ``(*batch, 3)`` in the link frame: the reference point of the two local frames
+            (default the link origin).
+        out: a float64 array of the result's shape, filled and returned.
+        method: as :meth:`Robot.fk`, or ``"central_difference"`` (finite differences of the reference FK, to
+            check derivations against).
+
+    Returns:
+        ``J``: ``(*batch, 6, robot.dof)``.
+
+    Raises:
+        ConfigurationError: a bad ``q``, ``frame``, ``point``, ``out`` or ``method``; ``point`` with ``"world"``.
+        NameNotFoundError: an unknown ``link``.
+    """
     if method == "central_difference":
         frame = JacobianFrame.parse(frame)
         arrays = robot.arrays

@@ -327,17 +327,34 @@ class Solver:
 def solve(robot: Robot, target: Any, link: str, *, q0: Any = None, seeds: int = DEFAULT_SEEDS, rng: Any = None,
           position_only: bool = False, weights: Any = None, tol_position: float = 1e-6,
           tol_rotation: float = 1e-6, max_iterations: int = 100, threads: int | None = None) -> IKResult:
-    """Configurations that put ``link`` at ``target`` — ``T_root_link (*batch, 4, 4)``, or a position
-    ``(*batch, 3)`` with ``position_only`` — within every joint's limits.
+    """Configurations that put ``link`` at ``target``, within every joint's limits (Levenberg–Marquardt on the pose
+    error, in the native core; docs/conventions.md, "Inverse kinematics").
 
-    Levenberg–Marquardt on the pose error (docs/conventions.md, "Inverse kinematics"), from ``q0`` (seed
-    0, when given) then random configurations within the limits until one converges; a target's seeds come
-    from a stream keyed by the target itself and ``rng`` (None: key 0; an int: that key; a Generator: one
-    draw), so its result depends on nothing else — not the other targets of the batch, nor the threads: position error ≤
-    ``tol_position`` (m) and rotation error ≤ ``tol_rotation`` (rad). Only the joints on the path to
-    ``link`` move; the others keep ``q0`` (or the neutral configuration). ``weights``: 6 (x y z, rx ry rz)
-    or 2 (position, rotation) non-negative weights of the error. Runs in the native core. In a
-    loop over targets, make a :class:`Solver` once and call its ``solve``.
+    Seeds: ``q0`` first (when given), then random configurations within the limits until one converges; a
+    target's seeds come from a stream keyed by the target itself and ``rng``, so its result depends on nothing
+    else (not the batch's other targets, nor the threads). Only the joints on the path to ``link`` move; the others
+    keep ``q0`` (or the neutral configuration). In a loop over targets, make a :class:`Solver` once.
+
+    Args:
+        target: ``T_root_link (*batch, 4, 4)``, or a position ``(*batch, 3)`` with ``position_only``.
+        link: the link's name.
+        q0: ``(nq,)`` or ``(*batch, nq)``: the first seed, and the values of the joints that do not move.
+        seeds: the most seeds tried per target.
+        rng: None (key 0), an int key, or a ``numpy.random.Generator`` (one draw).
+        position_only: reach the position only.
+        weights: 6 (x y z, rx ry rz) or 2 (position, rotation) non-negative weights of the error.
+        tol_position, tol_rotation: convergence: position error ≤ ``tol_position`` (m) and rotation error ≤
+            ``tol_rotation`` (rad).
+        max_iterations: per seed.
+        threads: the most threads a batch runs on (None: every core this process may use).
+
+    Returns:
+        An :class:`IKResult`: ``q (*batch, nq)``, ``converged (*batch,)``, the errors, iterations and seed.
+
+    Raises:
+        ConfigurationError: a target of the wrong shape or not rigid, bad weights or tolerances.
+        NameNotFoundError: an unknown ``link``.
+        NativeCoreMissing: the native core is not built.
     """
     return Solver(robot, link, seeds=seeds, position_only=position_only, weights=weights, tol_position=tol_position,
                   tol_rotation=tol_rotation, max_iterations=max_iterations, threads=threads).solve(target, q0=q0,

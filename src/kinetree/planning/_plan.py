@@ -98,18 +98,33 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
          max_step: float | None = None, time_limit: float = 5.0, max_iterations: int = 100_000,
          simplify: bool = True, shortcut_iterations: int = 100, clearance: float = 0.001, resolution: float = 0.01,
          vectorized: bool = False, rng: Any = None, link: str | None = None, ik_solutions: int = 16) -> PlanResult:
-    """A path from ``start`` to ``goal`` (each ``(nq,)``) valid by ``validity``: a
-    :class:`kinetree.collision.Checker` (the robot's revolute, continuous and prismatic joints planned, or only
-    ``joints``; every segment proven free, :mod:`kinetree.planning._validity`), or a callable ``q -> bool``
-    (True: valid) with ``limits=(lower, upper)`` (edges sampled every ``resolution``; ``vectorized``: it takes
-    ``(B, nq)`` and returns ``(B,)``). ``planner``: one of
-    :data:`PLANNERS`; ``range``: the longest extension (default a fifth of the widest joint range);
-    ``goal_bias``: RRT's chance of sampling the goal; ``max_step``: the largest step between returned
-    waypoints (max norm); ``clearance`` (m): the finest interval of the proof (an edge closer than about this
-    to an obstacle is refused); ``rng``:
-    None (seed 0), an int seed or a Generator — the same arguments give the same path. A ``goal`` of shape
-    ``(4, 4)`` is a pose ``T_root_link`` for ``link``: up to ``ik_solutions`` collision-free IK solutions
-    are tried, the nearest to the start first, until one connects (:mod:`kinetree.planning._goals`)."""
+    """A path from ``start`` to ``goal`` valid along every segment (the guarantee: :mod:`kinetree.planning._validity`).
+
+    Args:
+        validity: a :class:`kinetree.collision.Checker` (every segment proven free against its geometry), or a
+            callable ``q -> bool`` (True: valid) with ``limits`` (edges sampled every ``resolution``).
+        start, goal: ``(nq,)`` configurations; a ``goal`` of shape ``(4, 4)`` is a pose ``T_root_link`` of
+            ``link``, reached by the nearest of up to ``ik_solutions`` collision-free IK solutions that connects.
+        limits: ``(lower, upper)``, each ``(nq,)``: where a callable's planner samples.
+        joints: the joints planned (a Checker's default: every revolute, continuous and prismatic one).
+        planner: one of :data:`PLANNERS`. goal_bias: RRT's chance of sampling the goal.
+        range: the longest extension (default a fifth of the widest joint range).
+        max_step: the largest step between returned waypoints (max norm; None: as planned).
+        time_limit: seconds from the call, always honoured. max_iterations: extensions.
+        simplify, shortcut_iterations: random shortcuts, then smoothing.
+        clearance: (m) the proof's finest interval: an edge closer than about this to an obstacle is refused.
+        resolution: a callable's sampling step (max norm). vectorized: the callable takes ``(B, nq)``.
+        rng: None (seed 0), an int seed or a Generator: the same arguments give the same path.
+
+    Returns:
+        A :class:`PlanResult`: ``solved``, ``path (K, nq)`` (``path[0]`` the start and ``path[-1]`` the goal,
+        exactly), ``reason`` when unsolved (the colliding pair, the joint out of its limits, the limit reached),
+        the times, iterations and checks.
+
+    Raises:
+        ConfigurationError: a validity that is neither, configurations of the wrong shape, a goal that differs
+            from the start in a coordinate not planned, bad options.
+    """
     t0 = time.perf_counter()
     from kinetree.collision import Checker
 

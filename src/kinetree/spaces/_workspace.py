@@ -257,18 +257,33 @@ def workspace(robot: Robot, link: str | None = None, *, samples: int = 100_000, 
               method: str = "uniform", seed: int = 0, orientation: OrientationConstraint | None = None,
               metric: WorkspaceMetric | str | None = None, chunk_size: int | None = None, client: Any = None,
               progress: bool = False) -> Workspace:
-    """Sample ``samples`` configurations and measure the workspace of ``link`` (default:
-    :func:`~kinetree.model.default_end_link`) at ``resolution`` (m; default: about 20 samples per cell over the
-    reach's bounding box, rounded down to 1, 2 or 5 × 10^k; the result's ``resolution`` says which).
+    """Sample configurations within the joint limits and measure the workspace of ``link`` from an occupancy grid.
 
-    ``method``/``seed``: the sample stream (``grid`` uses ``floor(samples^(1/nq))`` points per coordinate).
-    ``metric`` (a :class:`~kinetree.spaces.WorkspaceMetric` or its name, e.g. ``"manipulability"``): also
-    the Jacobian metric of each accepted sample at its own configuration — the result's ``metric`` (min,
-    median, max) and ``cell_metric_max`` (the largest per cell); per-sample values: :func:`task_space`.
-    ``client``: a ``distributed.Client`` to run the chunks on (None: in this process). ``progress``: show a
-    progress bar on stderr for jobs longer than about a second. The result does not depend on
-    ``chunk_size`` (default 65536 samples in process, up to 262144 on Dask) nor on the workers. A
-    :class:`WorkspaceWarning` says when the samples cannot support the measure (:func:`sampling_problem`).
+    The result does not depend on ``chunk_size`` nor on the workers: the same arguments give the same bits in
+    process and on Dask. A :class:`WorkspaceWarning` says when the samples cannot support the measure
+    (:func:`sampling_problem`).
+
+    Args:
+        link: the link (default :func:`~kinetree.model.default_end_link`).
+        samples: how many configurations. method, seed: the stream (``"uniform"``, ``"sobol"``, ``"halton"``,
+            ``"grid"``: ``floor(samples^(1/nq))`` points per coordinate).
+        resolution: (m) the cell size; default about 20 samples per cell over the reach's bounding box, rounded
+            down to 1, 2 or 5 × 10^k (the result says which).
+        orientation: an :class:`OrientationConstraint`: only samples that meet it count (the dexterous
+            workspace).
+        metric: a :class:`~kinetree.spaces.WorkspaceMetric` or its name (``"manipulability"``, …): also the
+            Jacobian metric of each accepted sample (min, median, max; the largest per cell).
+        chunk_size: samples per chunk (default 65536 in process, up to 262144 on Dask).
+        client: a ``distributed.Client`` to run the chunks on (None: in this process).
+        progress: a progress bar on stderr for jobs longer than about a second.
+
+    Returns:
+        A :class:`Workspace`: bounds ``(2, 3)``, reach, the area (planar motion, in its plane) or volume, the
+        occupied cells.
+
+    Raises:
+        ConfigurationError: bad ``samples``, ``resolution``, ``method``, ``metric`` (``"planar"`` for a spatial
+            link) or ``chunk_size``. NameNotFoundError: an unknown ``link``.
     """
     link = default_end_link(robot) if link is None else robot.link_names[robot.link_index(link)]
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
