@@ -178,5 +178,5 @@ def test_the_entry_points_document_their_arguments_results_and_errors_in_one_sty
         args = doc.split("Args:\n", 1)[1].split("\n\n", 1)[0]
         named = {n.strip() for line in args.splitlines() if line.startswith("    ") and not line.startswith("     ")
                  for n in line.split(":", 1)[0].split(",")}
-        parameters = set(inspect.signature(f.__init__ if inspect.isclass(f) else f).parameters) - {"self", "robot"}
+        parameters = set(inspect.signature(f.__init__ if inspect.isclass(f) else f).parameters) - {"self"}
         assert named <= parameters, f"{f.__qualname__} documents {named - parameters}, not parameters of it"

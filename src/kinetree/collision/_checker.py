@@ -27,7 +27,7 @@ import numpy as np
 
 from kinetree._errors import ConfigurationError, require
 from kinetree.collision._bounds import boxes_apart, local_box
-from kinetree.collision._coal import coal_geometry
+from kinetree.collision._coal import coal_geometry, coal_transform, expand_points
 from kinetree.collision._scene import Scene
 from kinetree.collision._shapes import Shape, rigid_bodies, robot_shapes
 from kinetree.collision._spheres import cover_gap, placed, sphere_cover
@@ -121,7 +121,7 @@ class Checker:
             srdf = read_srdf(srdf, robot.link_names)
         scene = Scene() if scene is None else scene.in_root_frame(robot)
         shapes = robot_shapes(robot, package_roots=package_roots, meshes=meshes)
-        groups = tuple(_expand_points(o) for o in scene.obstacles)
+        groups = tuple(expand_points(o) for o in scene.obstacles)
         obstacles = tuple(s for group in groups for s in group)
         body = rigid_bodies(robot)
         pairs = []
@@ -270,7 +270,7 @@ class Checker:
         request = coal.CollisionRequest()
         request.security_margin = self.padding
         result = coal.CollisionResult()
-        return bool(coal.collide(objects[i], _transform(coal, T[i]), objects[j], _transform(coal, T[j]), request,
+        return bool(coal.collide(objects[i], coal_transform(coal, T[i]), objects[j], coal_transform(coal, T[j]), request,
                                  result))
 
     # ----- the answers -----------------------------------------------------------------------------
@@ -358,7 +358,7 @@ class Checker:
                 continue
             coal, objects = self._coal()
             result = coal.DistanceResult()
-            d = float(coal.distance(objects[i], _transform(coal, T[0, i]), objects[j], _transform(coal, T[0, j]),
+            d = float(coal.distance(objects[i], coal_transform(coal, T[0, i]), objects[j], coal_transform(coal, T[0, j]),
                                     coal.DistanceRequest(), result))
             if d < best:
                 best, best_pair = d, (names[i], names[j])
@@ -374,22 +374,6 @@ def _fixed_pairs(robot: Robot, shapes: tuple, pairs: np.ndarray) -> np.ndarray:
     out = np.array([p for p, (i, j) in enumerate(pairs) if j >= n and body[shapes[i].owner] == root], dtype=np.int64)
     out.setflags(write=False)
     return out
-
-
-def _transform(coal: Any, T: np.ndarray) -> Any:
-    return coal.Transform3s(np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]))
-
-
-def _expand_points(shape: Shape) -> tuple[Shape, ...]:
-    """A point cloud as one sphere obstacle per point (named ``name[k]``); other obstacles as they are."""
-    if shape.kind != "points":
-        return (shape,)
-    out = []
-    for k, p in enumerate(cast(np.ndarray, shape.vertices)):  # a point cloud's points
-        T = np.eye(4)
-        T[:3, 3] = p
-        out.append(Shape(f"{shape.owner}[{k}]", 0, "sphere", shape.size, T, label="point"))
-    return tuple(out)
 
 
 def _obstacle_name(shape: Shape) -> str:

@@ -1,4 +1,5 @@
-"""A shape as coal's geometry (the exact narrow phase's Python path; the compiled core builds its own)."""
+"""Shapes as coal sees them (the exact narrow phase's Python path; the compiled core builds its own), and a
+point cloud as the sphere obstacles both check."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import numpy as np
 
 from kinetree.collision._shapes import Shape
 
-__all__ = ["coal_geometry"]
+__all__ = ["coal_geometry", "coal_transform", "expand_points"]
 
 
 def coal_geometry(coal: Any, shape: Shape) -> Any:
@@ -28,3 +29,20 @@ def coal_geometry(coal: Any, shape: Shape) -> Any:
     model.addTriangles(np.asarray(faces, dtype=np.int64))
     model.endModel()
     return model
+
+
+def coal_transform(coal: Any, T: np.ndarray) -> Any:
+    """coal's rigid transform of ``T (4, 4)``."""
+    return coal.Transform3s(np.ascontiguousarray(T[:3, :3]), np.ascontiguousarray(T[:3, 3]))
+
+
+def expand_points(shape: Shape) -> tuple[Shape, ...]:
+    """A point cloud as one sphere obstacle per point (named ``name[k]``); other obstacles as they are."""
+    if shape.kind != "points":
+        return (shape,)
+    out = []
+    for k, p in enumerate(cast(np.ndarray, shape.vertices)):  # a point cloud's points
+        T = np.eye(4)
+        T[:3, 3] = p
+        out.append(Shape(f"{shape.owner}[{k}]", 0, "sphere", shape.size, T, label="point"))
+    return tuple(out)
