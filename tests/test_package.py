@@ -180,3 +180,18 @@ def test_the_entry_points_document_their_arguments_results_and_errors_in_one_sty
                  for n in line.split(":", 1)[0].split(",")}
         parameters = set(inspect.signature(f.__init__ if inspect.isclass(f) else f).parameters) - {"self"}
         assert named <= parameters, f"{f.__qualname__} documents {named - parameters}, not parameters of it"
+
+
+def test_only_declared_dependencies_are_imported_at_run_time():
+    """typing_extensions (a type checker's) is installed here by the linters but is no dependency of kinetree:
+    every package imports, and FK runs, with it blocked."""
+    code = ("import builtins\nreal = builtins.__import__\n"
+            "def guarded(name, *args, **kwargs):\n"
+            "    if name.split('.')[0] == 'typing_extensions':\n        raise ImportError('not a dependency')\n"
+            "    return real(name, *args, **kwargs)\n"
+            "builtins.__import__ = guarded\n"
+            "import kinetree, numpy as np\n"
+            "for name in " + repr(PUBLIC) + ":\n    __import__(name)\n"
+            "print(kinetree.load('planar_3r').fk(np.zeros(3)).shape)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == "(5, 4, 4)", out.stderr

@@ -6,12 +6,14 @@ depend on the group (no group is a subclass of another).
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Iterator, Sequence
+from typing import TYPE_CHECKING, Any, ClassVar, Iterator, Sequence
 
 import numpy as np
-from typing_extensions import Self
 
 from ._checks import SpatialInputError, as_float_array
+
+if TYPE_CHECKING:  # (typing.Self is Python 3.11+; typing_extensions is not a dependency at run time)
+    from typing_extensions import Self
 
 __all__ = ["MatrixGroupMixin", "fmt_vector"]
 
