@@ -166,12 +166,13 @@ def test_the_entry_points_document_their_arguments_results_and_errors_in_one_sty
     """The one way of each task says its arguments, what it returns and what it raises, in sections (as mink
     does), each argument named as the signature names it."""
     from kinetree import ik
-    from kinetree.collision import Checker
-    from kinetree.planning import plan
+    from kinetree.collision import Checker, Scene
+    from kinetree.planning import PlanResult, Request, plan, plan_many, resample, shortcut
     from kinetree.spaces import workspace
 
     for f in (kinetree.load, kinetree.Robot.fk, kinetree.Robot.jacobian, kinetree.compile, ik.solve,
-              Checker, Checker.in_collision, plan, workspace):
+              Checker, Checker.in_collision, Scene.from_moveit, plan, shortcut, resample, plan_many,
+              Request.from_moveit, PlanResult.time_parametrize, workspace):
         doc = inspect.getdoc(f) or ""
         sections = ("Args:", "Raises:") if inspect.isclass(f) else ("Args:", "Returns:", "Raises:")
         assert all(f"\n{s}\n" in doc for s in sections), f"{f.__qualname__}: sections {sections} expected"

@@ -149,7 +149,18 @@ class Scene:
 
     @classmethod
     def from_moveit(cls, path: str | os.PathLike[str]) -> Scene:
-        """The collision objects of a MoveIt planning-scene YAML file (module docstring)."""
+        """The collision objects of a MoveIt planning scene (module docstring has the format).
+
+        Args:
+            path: a ``moveit_msgs/PlanningScene`` YAML file.
+
+        Returns:
+            A :class:`Scene`: an object of several shapes gives obstacles ``id``, ``id/1``, …
+
+        Raises:
+            SceneError: at ``file:line``: not YAML, an unknown primitive (with a did-you-mean), bad dimensions or a
+                quaternion that is not unit length, duplicate ids.
+        """
         from kinetree.collision._moveit import moveit_obstacles
 
         obstacles = moveit_obstacles(path)

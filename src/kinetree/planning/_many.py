@@ -28,9 +28,23 @@ def _one(validity: Any, start: Any, goal: Any, key: int, index: int, options: di
 
 def plan_many(validity: Any, problems: Sequence[tuple[Any, Any]], *, threads: int | None = None, client: Any = None,
               rng: int = 0, **options: Any) -> list[Any]:
-    """A :class:`PlanResult` per ``(start, goal)`` of ``problems``, in order (module docstring); ``options``
-    as :func:`plan`'s (``time_limit`` per problem); ``threads``: at most this many at once here (default: the
-    cores this process may use); ``rng``: a non-negative int key."""
+    """Many planning problems at once, on this process's threads or on a Dask cluster (module docstring).
+
+    Args:
+        validity: as :func:`plan`'s.
+        problems: ``(start, goal)`` pairs.
+        threads: at most this many problems at once here (default: the cores this process may use).
+        client: a ``distributed.Client`` to run them on instead.
+        rng: a non-negative int key: problem k's stream is spawned from it, so a result does not depend on
+            how the problems are spread.
+        options: as :func:`plan`'s (``time_limit`` per problem).
+
+    Returns:
+        A :class:`PlanResult` per problem, in order.
+
+    Raises:
+        ConfigurationError: a bad ``rng`` or ``threads``, or what :func:`plan` raises.
+    """
     if isinstance(rng, bool) or not isinstance(rng, (int, np.integer)) or rng < 0:
         raise ConfigurationError(f"plan_many's rng must be a non-negative int key (each problem spawns its own "
                                  f"stream from it), got {rng!r}")

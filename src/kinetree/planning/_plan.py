@@ -54,9 +54,20 @@ class PlanResult:
         return self.solved
 
     def time_parametrize(self, velocity: Any = None, acceleration: Any = 1.0, dt: float = 0.01) -> Any:
-        """A time-optimal :class:`~kinetree.planning._timing.Trajectory` along the path's segments (each at
-        rest at its ends) within ``velocity`` (default the URDF's velocity limits of the planned joints) and
-        ``acceleration`` (rad/s², m/s²; one number or one per planned joint); needs toppra."""
+        """A time-optimal trajectory along the path's segments, each at rest at its ends (toppra; the ``planning`` extra).
+
+        Args:
+            velocity: rad/s or m/s, one number or one per planned joint (default the URDF's velocity limits).
+            acceleration: rad/s², m/s², one number or one per planned joint.
+            dt: the trajectory's sampling step (s).
+
+        Returns:
+            A :class:`~kinetree.planning._timing.Trajectory`: its duration and ``(t, q, q̇, q̈)`` samples.
+
+        Raises:
+            MissingDependencyError: toppra is not installed. ConfigurationError: limits that are not positive, or
+                an unsolved result.
+        """
         from kinetree.planning._timing import time_parametrize
 
         if not self.solved:
@@ -274,9 +285,23 @@ def _space_of(validity: Any, path: np.ndarray, limits: Any, joints: Sequence[str
 def shortcut(validity: Any, path: Any, *, max_iterations: int = 100, max_step: float | None = None,
              rng: Any = None, smooth: bool = True, joints: Sequence[str] | None = None, limits: Any = None,
              clearance: float = 0.001, resolution: float = 0.01, vectorized: bool = False) -> np.ndarray:
-    """``(K', nq)``: ``path (K, nq)`` shortened by random shortcuts, each new edge valid by ``validity`` (as
-    :func:`plan`'s), then (``smooth``) smoothed, then with ``max_step`` resampled; its ends kept exactly.
-    The coordinates not planned (``joints``) must not change along the path."""
+    """A path shortened by random shortcuts (each new edge valid by ``validity``), then smoothed and resampled.
+
+    Args:
+        validity, joints, limits, clearance, resolution, vectorized: as :func:`plan`'s.
+        path: ``(K, nq)`` waypoints; the coordinates not planned must not change along it (they are taken
+            from ``path[0]``).
+        max_iterations: random shortcuts tried (a refused one is never asked again).
+        max_step: the largest step between returned waypoints (max norm; None: as shortened).
+        rng: None (seed 0), an int seed or a Generator.
+        smooth: then the smoothing pass.
+
+    Returns:
+        ``(K', nq)`` waypoints, no longer than ``path``; its ends kept exactly.
+
+    Raises:
+        ConfigurationError: a path of the wrong shape or not finite, bad options.
+    """
     path = _path(path)
     space = _space_of(validity, path, limits, joints)
     path = _path(path, len(space.base))
@@ -295,8 +320,19 @@ def shortcut(validity: Any, path: Any, *, max_iterations: int = 100, max_step: f
 
 
 def resample(path: Any, max_step: float, *, robot: Robot | None = None) -> np.ndarray:
-    """``(K', nq)``: every edge of ``path (K, nq)`` cut into equal steps of at most ``max_step`` (max norm;
-    with ``robot``, its continuous joints the short way round); the waypoints kept exactly."""
+    """Every edge of a path cut into equal steps.
+
+    Args:
+        path: ``(K, nq)`` waypoints.
+        max_step: the largest step (max norm, rad or m).
+        robot: with it, its continuous joints go the short way round.
+
+    Returns:
+        ``(K', nq)``: the waypoints kept exactly, the steps between them at most ``max_step``.
+
+    Raises:
+        ConfigurationError: a path of the wrong shape, a ``max_step`` that is not positive.
+    """
     path = _path(path)
     max_step = _positive("max_step", max_step)
     if robot is None:

@@ -41,7 +41,18 @@ class Request:
 
     @classmethod
     def from_moveit(cls, path: str | os.PathLike[str]) -> Request:
-        """The request at ``path`` (module docstring)."""
+        """The start state and joint goal of a MoveIt motion-plan request (module docstring).
+
+        Args:
+            path: a ``moveit_msgs/MotionPlanRequest`` YAML file (the MotionBenchMaker format).
+
+        Returns:
+            A :class:`Request`; ``request.configurations(robot)`` gives ``(start, goal, joints)``.
+
+        Raises:
+            RequestError: at ``file:line``: not YAML, no start state or goal, a joint named twice (unknown joints
+                are named by ``configurations``, with a did-you-mean).
+        """
         from kinetree.collision._moveit import load_yaml
 
         file = os.fspath(path)
