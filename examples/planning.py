@@ -66,10 +66,10 @@ T_root_hand = np.array([[0.0, 0.0, 1.0, 0.62], [0.0, 1.0, 0.0, 0.0], [-1.0, 0.0,
 ready = robot.neutral_configuration()
 ready[:7] = [0.0, -0.6, 0.0, -2.2, 0.0, 1.6, 0.8]
 into = plan(shelf_checker, ready, T_root_hand, link="panda_hand", joints=joints, rng=0, time_limit=30)
+assert into.solved, into.reason
 reached = robot.fk(into.path[-1])[robot.link_index("panda_hand")]
 print(f"shelf: solved={into.solved} in {into.time:.2f} s, {len(into.path)} waypoints; the hand within "
       f"{np.linalg.norm(reached[:3, 3] - T_root_hand[:3, 3]) * 1000:.2f} mm of the pose")
-assert into.solved, into.reason
 assert np.allclose(reached, T_root_hand, atol=1e-6)
 
 if len(sys.argv) > 1:  # four frames along the path, side by side

@@ -6,14 +6,27 @@ from __future__ import annotations
 import sys
 import warnings
 from importlib import import_module
+from types import FrameType
 from typing import Any, Callable, Mapping
 
 __all__ = ["deprecated", "lazy_exports"]
 
 
-def deprecated(old: str, new: str, stacklevel: int = 3) -> None:
-    """Warn that ``old`` (a name as the user wrote it) is deprecated: ``new`` is the one way now."""
-    warnings.warn(f"{old} is deprecated and will be removed: use {new}", DeprecationWarning, stacklevel=stacklevel)
+#: modules a deprecation warning is never blamed on: kinetree's own (a dataclass' generated ``__init__`` runs in
+#: its class's module), and the machinery between kinetree and the user's line
+_NOT_THE_CALLER = ("kinetree", "dataclasses", "importlib")
+
+
+def deprecated(old: str, new: str) -> None:
+    """Warn that ``old`` (a name as the user wrote it) is deprecated: ``new`` is the one way now. The warning
+    is blamed on the first line outside kinetree (so Python's default filters show it in a user's script)."""
+    frame: FrameType | None = sys._getframe(1)
+    level = 2
+    while frame is not None and str(frame.f_globals.get("__name__", "")).split(".")[0] in _NOT_THE_CALLER:
+        # (warnings.warn itself does not count the import system's frames)
+        level += "importlib" not in frame.f_code.co_filename
+        frame = frame.f_back
+    warnings.warn(f"{old} is deprecated and will be removed: use {new}", DeprecationWarning, stacklevel=level)
 
 
 def lazy_exports(package: str, where: Mapping[str, str], moved: Mapping[str, tuple[str, str]] | None = None,

@@ -16,6 +16,7 @@ from kinetree.robots import BUNDLED
 
 sympy = pytest.importorskip("sympy")
 from kinetree import symbolic  # noqa: E402 - after importorskip("sympy")
+from kinetree.model._building import building  # noqa: E402 - after importorskip("sympy")
 from kinetree.model._robot import assemble  # noqa: E402 - after importorskip("sympy")
 from tests.symbolic._helpers import LECTURE_CHAIN, PLANAR_3R, SCARA, evaluate, every_joint_type, rpr_chain  # noqa: E402 - after importorskip("sympy")
 
@@ -159,7 +160,8 @@ def test_a_constant_turn_about_the_joint_axis_joins_its_angle():
 
 def test_a_stale_expression_falls_back_to_numbers():
     a, b = Robot.from_expression("Rz(θ1) Tx(L)", {"L": 0.5}), Robot.from_expression("Rz(θ1) Tx(L)", {"L": 0.7})
-    swapped = dataclasses.replace(a, source_expression=b.source_expression)  # its joints say L = 0.5
+    with building():  # a value no constructor makes: kinetree's own way, without the deprecation
+        swapped = dataclasses.replace(a, source_expression=b.source_expression)  # its joints say L = 0.5
     assert symbolic.parameters(swapped) == {} and not {"L"} & {str(s) for s in symbolic.fk(swapped, "link1").free_symbols}
     _check_fk(swapped)
 

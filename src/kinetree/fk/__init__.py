@@ -14,10 +14,10 @@ from typing import Any
 
 from kinetree._lazy import deprecated, lazy_exports
 
-__all__: list[str] = []
-
 _ENGINE = ("Engine", "FKMethod", "JacobianFrame", "JacobianMetrics", "jacobian", "jacobian_derivative",
            "jacobian_metrics", "singular", "spatial_jacobian", "velocity_columns")
+#: the old names, so that ``from kinetree.fk import *`` still binds them (each with its warning)
+__all__ = [*_ENGINE, "compile", "forward_kinematics", "relative_pose"]
 _engine_getattr, __dir__ = lazy_exports(__name__, {}, {
     **{name: ("kinetree.engine", f"kinetree.engine.{name}") for name in _ENGINE},
     "compile": ("kinetree", "kinetree.compile"),

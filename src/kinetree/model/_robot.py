@@ -87,7 +87,7 @@ class Robot:
 
     def __post_init__(self) -> None:
         if not _BUILDING.get():
-            deprecated("Robot(name, link_names, joints)", CONSTRUCTORS, stacklevel=4)
+            deprecated("Robot(name, link_names, joints)", CONSTRUCTORS)
         # Links in topological order with joints[i] moving link_names[i + 1] from a parent before it,
         # and unique names, is exactly a tree rooted at link_names[0]: no search needed.
         index = {name: i for i, name in enumerate(self.link_names)}

@@ -112,8 +112,9 @@ class Validity:
         if pairs:
             shown = ", ".join(f"{a}–{b}" for a, b in pairs[:4]) + (" …" if len(pairs) > 4 else "")
             if checker.method == "spheres":  # the covers bulge: say so, and what decides by the meshes
-                return (f"the {what} is in collision by the sphere covers: {shown} (the covers reach up to about "
-                        "a centimetre beyond the meshes; a Checker with method='exact' decides by the meshes)")
+                return (f"the {what} is in collision by the sphere covers: {shown} (the covers reach beyond the "
+                        "meshes, by up to about 2 % of a mesh's size; a Checker with method='exact' decides by the "
+                        "meshes)")
             return f"the {what} is in collision: {shown}"
         return ""
 
