@@ -34,6 +34,8 @@ from kinetree.collision._spheres import cover_gap, placed, sphere_cover
 from kinetree.collision._srdf import Srdf, read_srdf
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
     from kinetree.model import Robot
 
 __all__ = ["METHODS", "Checker"]
@@ -190,7 +192,7 @@ class Checker:
                     object.__setattr__(self, "_native", native_model(self) or False)
         return self._native or None
 
-    def _poses(self, q: Any) -> tuple[np.ndarray, tuple[int, ...]]:
+    def _poses(self, q: ArrayLike) -> tuple[np.ndarray, tuple[int, ...]]:
         """``T_root_shape (B, n_shapes, 4, 4)`` for ``q (*batch, nq)`` (obstacles: their fixed poses)."""
         q = self.robot.check_configuration(q)
         batch = q.shape[:-1]
@@ -274,7 +276,7 @@ class Checker:
                                  result))
 
     # ----- the answers -----------------------------------------------------------------------------
-    def in_collision(self, q: Any) -> bool | np.ndarray:
+    def in_collision(self, q: ArrayLike) -> bool | np.ndarray:
         """Whether any checked pair is in collision.
 
         Args:
@@ -315,7 +317,7 @@ class Checker:
                     break
         return out.reshape(batch) if batch else bool(out[0])
 
-    def colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
+    def colliding_pairs(self, q: ArrayLike) -> list[tuple[str, str]]:
         """The pairs in collision at one configuration ``q (nq,)``, by link and obstacle name (each pair
         once, in the order of the checker's pairs)."""
         T, batch = self._poses(q)
@@ -331,7 +333,7 @@ class Checker:
                     found[key] = None
         return list(found)
 
-    def distance(self, q: Any) -> tuple[float, tuple[str, str] | None]:
+    def distance(self, q: ArrayLike) -> tuple[float, tuple[str, str] | None]:
         """The smallest signed distance over the checked pairs at one configuration ``q (nq,)`` and its
         pair: ≥ 0 when free, minus the penetration depth when not (padding not subtracted); ``(inf, None)``
         without pairs. With ``method="spheres"``, a lower bound of the distance instead: per pair the larger

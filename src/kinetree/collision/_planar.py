@@ -6,11 +6,14 @@ shapely's vectorised predicates (exact segment–polygon intersection; touching 
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError, require
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["PlanarChecker"]
 
@@ -58,7 +61,7 @@ class PlanarChecker:
         """Segments per configuration: one per joint, and the gripper when it has a length."""
         return self.chain.n + (1 if self.chain.gripper != 0.0 else 0)
 
-    def segments(self, q: Any) -> np.ndarray:
+    def segments(self, q: ArrayLike) -> np.ndarray:
         """``(*batch, n_links, 2, 2)``: each link's segment (start, end) in the base frame."""
         fk = self.chain.fk(q)
         points = fk.Ts_base_frame[..., :2, 2]
@@ -66,7 +69,7 @@ class PlanarChecker:
             points = np.concatenate([points, fk.T_base_flange[..., None, :2, 2]], axis=-2)
         return np.stack([points[..., :-1, :], points[..., 1:, :]], axis=-2)
 
-    def _hits(self, q: Any) -> tuple[np.ndarray, tuple[int, ...], list[tuple[int, int, int]]]:
+    def _hits(self, q: ArrayLike) -> tuple[np.ndarray, tuple[int, ...], list[tuple[int, int, int]]]:
         """``(B,)`` any-collision, the batch shape, and every ``(b, link, obstacle)`` hit (obstacle −1 − j for
         a self-collision with link j)."""
         shapely = require("planar collision checking", "shapely", extra="collision")
@@ -89,13 +92,13 @@ class PlanarChecker:
             out[k] = True
         return out, batch, hits
 
-    def in_collision(self, q: Any) -> bool | np.ndarray:
+    def in_collision(self, q: ArrayLike) -> bool | np.ndarray:
         """Whether any link touches an obstacle (or, with ``self_collision``, a non-adjacent link) at
         ``q (n,)``; ``(*batch,)`` bools for a batch."""
         out, batch, _ = self._hits(q)
         return out.reshape(batch) if batch else bool(out[0])
 
-    def colliding_links(self, q: Any) -> list[tuple[int, int | str]]:
+    def colliding_links(self, q: ArrayLike) -> list[tuple[int, int | str]]:
         """At one configuration: ``(link, obstacle index)`` for each link touching an obstacle, and
         ``(link, "link j")`` for a self-collision; links numbered from 0 at the base."""
         if np.asarray(q).ndim != 1:

@@ -7,13 +7,16 @@ and every compiled kernel read only this (never a joint's attributes): one descr
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Protocol, Sequence
+from typing import TYPE_CHECKING, Any, Protocol, Sequence
 
 import numpy as np
 
 from kinetree._errors import NameNotFoundError
 from kinetree.joints import Joint, MotionKind, planar_basis
 from kinetree.joints._types import aligned_axis
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["KinematicArrays", "RobotLike"]
 
@@ -162,4 +165,4 @@ class RobotLike(Protocol):
     @property
     def dof(self) -> int: ...
 
-    def check_configuration(self, q: Any) -> np.ndarray: ...
+    def check_configuration(self, q: ArrayLike) -> np.ndarray: ...

@@ -13,7 +13,7 @@ import math
 import warnings
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
@@ -26,6 +26,9 @@ from kinetree.engine._reference import reference_fk
 from kinetree.engine._threads import available_cores, idle_cores
 from kinetree.engine._twists import check_point
 from kinetree.engine._validate import check_configuration, check_out
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["PARALLEL_MIN_WORK", "Engine", "compile"]
 
@@ -120,7 +123,7 @@ class Engine:
         ndim = len(tail)
         ndarray, empty = _ndarray, _empty
 
-        def fk(q: Any, out: np.ndarray | None = None) -> np.ndarray:
+        def fk(q: ArrayLike, out: np.ndarray | None = None) -> np.ndarray:
             if out is None:
                 if type(q) is not ndarray or q.ndim != 1:
                     return general(q, None)
@@ -140,7 +143,7 @@ class Engine:
         T = reference_fk(self.arrays, q, None if isinstance(target, tuple) else target)
         return T[..., list(target), :, :] if isinstance(target, tuple) else T
 
-    def _fk_general(self, q: Any, out: np.ndarray | None) -> np.ndarray:
+    def _fk_general(self, q: ArrayLike, out: np.ndarray | None) -> np.ndarray:
         q = check_configuration(self.arrays, q, finite=False)  # (non-finite rows: flagged)
         batch = q.shape[:-1]
         shape = batch + self.tail
@@ -166,7 +169,7 @@ class Engine:
         codes = dict(FRAME_CODES) | {JacobianFrame(name): code for name, code in FRAME_CODES.items()}
         shape, ndarray, empty = (6, self.arrays.nv), _ndarray, _empty
 
-        def jacobian(q: Any, frame: Any = "local_world_aligned", point: Any = None,
+        def jacobian(q: ArrayLike, frame: Any = "local_world_aligned", point: Any = None,
                      out: np.ndarray | None = None) -> np.ndarray:
             if point is None:
                 try:
@@ -187,7 +190,7 @@ class Engine:
         jacobian.__doc__ = Engine.jacobian.__doc__
         return jacobian
 
-    def _jacobian_general(self, q: Any, frame: Any, point: Any, out: np.ndarray | None) -> np.ndarray:
+    def _jacobian_general(self, q: ArrayLike, frame: Any, point: Any, out: np.ndarray | None) -> np.ndarray:
         arrays = self.arrays
         frame = JacobianFrame.parse(frame)
         q = check_configuration(arrays, q, finite=False)  # (non-finite rows: flagged)

@@ -11,7 +11,7 @@ call takes. A loop that wants to hold its own engine calls ``kinetree.compile``.
 from __future__ import annotations
 
 import weakref
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,6 +22,9 @@ from kinetree.engine._compiled import Engine
 from kinetree.engine._native import native, require_native
 from kinetree.engine._reference import reference_fk
 from kinetree.engine._validate import check_out
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["default_engine", "forward_kinematics", "use_compiled"]
 
@@ -61,7 +64,7 @@ def _forget(key: int) -> None:
         _DEFAULTS.pop((key, link), None)
 
 
-def forward_kinematics(robot: RobotLike, q: Any, link: str | None = None, *, out: np.ndarray | None = None,
+def forward_kinematics(robot: RobotLike, q: ArrayLike, link: str | None = None, *, out: np.ndarray | None = None,
                        method: FKMethod | str = _AUTO) -> np.ndarray:
     """Base-frame poses of every link, or of one: ``robot.fk(q, link=None)`` (docs/conventions.md, "FK paths").
 

@@ -15,7 +15,7 @@ leader's column.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from kinetree.engine._dispatch import default_engine, use_compiled
 from kinetree.engine._twists import check_point, reference_jacobian
 from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["jacobian", "spatial_jacobian", "velocity_columns"]
 
@@ -45,7 +48,7 @@ def velocity_columns(robot: RobotLike) -> dict[str, slice]:
     return out
 
 
-def jacobian(robot: RobotLike, q: Any, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
+def jacobian(robot: RobotLike, q: ArrayLike, link: str, *, frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED,
              point: Any = None, out: np.ndarray | None = None, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
     """The Jacobian of ``link``: ``V = J(q) @ v``, linear rows first: ``robot.jacobian(q, link)`` (module docstring).
 
@@ -88,7 +91,7 @@ def jacobian(robot: RobotLike, q: Any, link: str, *, frame: JacobianFrame | str 
     return out
 
 
-def spatial_jacobian(robot: RobotLike, q: Any, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
+def spatial_jacobian(robot: RobotLike, q: ArrayLike, link: str, *, method: FKMethod | str = FKMethod.AUTO) -> np.ndarray:
     """``J: (*batch, 6, robot.dof)`` with ``V_root_link = J @ v``, the twist at the base origin: the
     ``"world"`` frame of :func:`jacobian`."""
     return jacobian(robot, q, link, frame=JacobianFrame.WORLD, method=method)

@@ -12,7 +12,7 @@ follow from ``J_lwa = [[I, −[p]×], [0, I]] J_world`` and ``J_local = diag(R�
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -24,6 +24,9 @@ from kinetree.engine._twists import check_point, joint_twists, skew
 from kinetree.engine._validate import check_configuration, check_out
 from kinetree.joints import MotionKind
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["jacobian_derivative"]
 
 
@@ -34,7 +37,7 @@ def _ad(V: np.ndarray, S: np.ndarray) -> np.ndarray:
     return np.swapaxes(np.concatenate([np.cross(w, sv) + np.cross(v, sw), np.cross(w, sw)], axis=-1), -1, -2)
 
 
-def jacobian_derivative(robot: RobotLike, q: Any, v: Any, link: str, *,
+def jacobian_derivative(robot: RobotLike, q: ArrayLike, v: Any, link: str, *,
                         frame: JacobianFrame | str = JacobianFrame.LOCAL_WORLD_ALIGNED, point: Any = None,
                         out: np.ndarray | None = None) -> np.ndarray:
     """``J̇ (*batch, 6, dof)`` of ``link`` at ``q (*batch, nq)`` moving with velocity ``v (*batch, dof)``, in

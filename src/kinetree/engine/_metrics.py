@@ -12,7 +12,7 @@ determinant 1); the translation part does, and is that of the link origin (or ``
 from __future__ import annotations
 
 import numbers
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -20,6 +20,9 @@ from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import RobotLike
 from kinetree.engine._choices import FKMethod
 from kinetree.engine._jacobian import jacobian
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["JacobianMetrics", "jacobian_metrics", "singular"]
 
@@ -53,7 +56,7 @@ def _scaled_singular_values(robot: RobotLike, J: np.ndarray) -> np.ndarray:
     return np.linalg.svd(Js, compute_uv=False) if Js.shape[-1] else np.zeros(Js.shape[:-2] + (0,))
 
 
-def jacobian_metrics(robot: RobotLike, q: Any, link: str, *, point: Any = None,
+def jacobian_metrics(robot: RobotLike, q: ArrayLike, link: str, *, point: Any = None,
                      method: FKMethod | str = FKMethod.AUTO) -> JacobianMetrics:
     """The metrics of :class:`JacobianMetrics` of ``link`` at ``q (*batch, nq)``."""
     q = robot.check_configuration(q)
@@ -66,7 +69,7 @@ def jacobian_metrics(robot: RobotLike, q: Any, link: str, *, point: Any = None,
     return JacobianMetrics(_yoshikawa(J), _yoshikawa(J[..., :3, :]), _yoshikawa(J[..., 3:, :]), condition, smin)
 
 
-def singular(robot: RobotLike, q: Any, link: str, tol: float = 1e-6, *, method: FKMethod | str = FKMethod.AUTO) -> Any:
+def singular(robot: RobotLike, q: ArrayLike, link: str, tol: float = 1e-6, *, method: FKMethod | str = FKMethod.AUTO) -> Any:
     """``(*batch,)`` bool (a bool for one configuration): whether ``link`` is at a singularity at ``q``,
     σ_min ≤ tol · σ_max of its Jacobian (lengths in units of the robot's size; module docstring)."""
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real) or not 0 <= tol < 1:

@@ -7,7 +7,7 @@ path is tested against this one (docs/conventions.md, "FK paths").
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +15,9 @@ from kinetree.engine._arrays import KinematicArrays
 from kinetree.engine._validate import check_configuration
 from kinetree.joints import MotionKind
 from kinetree.joints._types import motion_matrix
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["joint_values", "reference_fk"]
 
@@ -39,7 +42,7 @@ def _step(arrays: KinematicArrays, q: np.ndarray, i: int, T_root_parent: np.ndar
     return T_root_joint @ M
 
 
-def reference_fk(arrays: KinematicArrays, q: Any, link_index: int | None = None) -> np.ndarray:
+def reference_fk(arrays: KinematicArrays, q: ArrayLike, link_index: int | None = None) -> np.ndarray:
     """``(*batch, nq) -> (*batch, n_links, 4, 4)`` base-frame poses, or ``(*batch, 4, 4)`` of one link."""
     q = check_configuration(arrays, q)
     batch = q.shape[:-1]

@@ -3,17 +3,20 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree._errors import ConfigurationError
 from kinetree.engine._arrays import KinematicArrays
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["check_configuration", "check_out"]
 
 
-def check_configuration(arrays: KinematicArrays, q: Any, *, finite: bool = True) -> np.ndarray:
+def check_configuration(arrays: KinematicArrays, q: ArrayLike, *, finite: bool = True) -> np.ndarray:
     """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout (and a masked,
     complex, date or time value, which a float conversion would silently change) and, with ``finite``, a
     non-finite value (the native core flags those rows itself, and its caller raises this same error)."""

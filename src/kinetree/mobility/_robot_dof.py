@@ -9,13 +9,16 @@ The end effector's task-space mobility is the rank of its spatial Jacobian: "7 j
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree.engine import spatial_jacobian
 from kinetree.joints import JointType, Space, pair_freedom, pair_of_joint_type
 from kinetree.model import Robot, default_end_link
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["RobotDof", "robot_dof"]
 
@@ -69,7 +72,7 @@ class RobotDof:
         return "\n".join(lines)
 
 
-def robot_dof(robot: Robot, *, link: str | None = None, q: Any = None, tol: float = 1e-9,
+def robot_dof(robot: Robot, *, link: str | None = None, q: ArrayLike | None = None, tol: float = 1e-9,
               method: str = "auto") -> RobotDof:
     """DoF of ``robot`` and the task-space rank of ``link`` (default: :func:`~kinetree.model.default_end_link`)
     at ``q``; ``method`` the FK path (``Robot.fk``; the CLI, for one answer, takes the exact reference).

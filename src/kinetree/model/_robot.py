@@ -9,6 +9,7 @@ from functools import cached_property
 from typing import Any, Literal, Mapping, Sequence, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kinetree._errors import ConfigurationError, ModelError, NameNotFoundError
 from kinetree._lazy import deprecated
@@ -32,8 +33,7 @@ from kinetree.spatial import inverse_transform
 __all__ = ["Robot", "assemble"]
 
 def assemble(name: str, link_names: Sequence[str], joints: Sequence[Joint], *, source: Any = None) -> Robot:
-    """The robot whose ``joints`` join ``link_names`` into one tree, both put in topological order (what the
-    readers build with; a ModelError names what is not a tree)."""
+    """The robot of ``joints`` joining ``link_names`` into one tree, topologically ordered (ModelError if not)."""
     topology, problems = tree_topology(list(link_names), [(j.name, j.parent, j.child) for j in joints])
     if topology is None:
         raise ModelError("; ".join(p.message for p in problems))
@@ -368,7 +368,7 @@ class Robot:
             q[s] = v
         return q
 
-    def check_configuration(self, q: Any) -> np.ndarray:
+    def check_configuration(self, q: ArrayLike) -> np.ndarray:
         """``q`` as a float array of shape ``(*batch, nq)``; raises naming the expected layout."""
         return check_configuration(self.arrays, q)
 
@@ -391,7 +391,7 @@ class Robot:
     #: ``robot.singular(q, link, tol=1e-6)``: σ_min ≤ tol · σ_max (see :func:`kinetree.engine.singular`)
     singular = singular
 
-    def relative_pose(self, q: Any, frame: str, of: str) -> np.ndarray:
+    def relative_pose(self, q: ArrayLike, frame: str, of: str) -> np.ndarray:
         """``T_frame_of``, the pose of link ``of`` in the frame of link ``frame``, ``(*batch, 4, 4)``."""
         return inverse_transform(self.fk(q, frame)) @ self.fk(q, of)
 

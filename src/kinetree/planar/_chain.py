@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, NamedTuple, Sequence
+from typing import TYPE_CHECKING, Any, NamedTuple, Sequence
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from kinetree._errors import ConfigurationError, ModelError
 from kinetree._lazy import deprecated
 from kinetree.model import Robot
 from kinetree.spatial import se2_to_xyphi
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["PlanarChain", "PlanarFK", "se2_to_se3", "spatial_robot"]
 
@@ -139,7 +142,7 @@ class PlanarChain:
         """Number of joints (= coordinates of q)."""
         return len(self.structure)
 
-    def fk(self, q: Any) -> PlanarFK:
+    def fk(self, q: ArrayLike) -> PlanarFK:
         """Flange pose, every frame and (x, y, φ) for ``q: (*batch, n)`` (see :class:`PlanarFK`).
 
         Closed form of the product: φ_i = φ_(i−1) + angle_i, p_i = p_(i−1) + shift_i (cos φ_i, sin φ_i),
@@ -168,7 +171,7 @@ class PlanarChain:
         T_base_flange = _se2(phi_n, x[..., -1] + g * np.cos(phi_n), y[..., -1] + g * np.sin(phi_n))
         return PlanarFK(T_base_flange, Ts_base_frame, se2_to_xyphi(T_base_flange))
 
-    def jacobian(self, q: Any) -> np.ndarray:
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
         """``(*batch, 3, n)``: ∂(x, y, φ) of the flange / ∂q, in the base frame (the course convention).
 
         A revolute joint i turns everything after frame i − 1 about its origin p_(i−1):

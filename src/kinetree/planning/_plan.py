@@ -22,6 +22,8 @@ from kinetree.planning._space import Space
 from kinetree.planning._validity import Validity
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
     from kinetree.model import Robot
 
 __all__ = ["PLANNERS", "PlanResult", "plan", "resample", "shortcut"]
@@ -97,7 +99,7 @@ def _positive(name: str, value: Any, integer: bool = False) -> Any:
     return value
 
 
-def _configuration(nq: int, q: Any, what: str) -> np.ndarray:
+def _configuration(nq: int, q: ArrayLike, what: str) -> np.ndarray:
     q = np.asarray(q, dtype=float)
     if q.shape != (nq,):
         raise ConfigurationError(f"the {what} must be one configuration of shape ({nq},), got shape {q.shape}")

@@ -21,7 +21,7 @@ rows and for a prismatic joint's linear rows): compare them within one robot, no
 from __future__ import annotations
 
 import enum
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from kinetree.engine._choices import parse_choice
 from kinetree.engine._metrics import _scaled_singular_values, _yoshikawa
 from kinetree.model import Robot
 from kinetree.spaces._plane import Plane, motion_plane
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["MetricSummary", "WorkspaceMetric", "check_metric", "sample_metric"]
 
@@ -111,7 +114,7 @@ def check_metric(robot: Robot, link: str, metric: WorkspaceMetric | str, plane: 
     return metric, plane
 
 
-def sample_metric(robot: Robot, q: Any, link: str, metric: WorkspaceMetric | str,
+def sample_metric(robot: Robot, q: ArrayLike, link: str, metric: WorkspaceMetric | str,
                   plane: Plane | None = None) -> np.ndarray:
     """The ``metric`` of ``link`` at each configuration of ``q: (n, nq)``, ``(n,)``: the very numbers of
     :func:`kinetree.engine.jacobian_metrics` (``inverse_condition``: σ_min / σ_max, 0 when σ_max = 0).

@@ -5,7 +5,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Iterator, NamedTuple
+from typing import TYPE_CHECKING, Iterator, NamedTuple
 
 import numpy as np
 
@@ -13,6 +13,9 @@ from kinetree.joints import JointType
 from kinetree.model import Robot, default_end_link
 from kinetree.spaces._metric import WorkspaceMetric, sample_metric
 from kinetree.spaces._sampling import BLOCK, ConfigurationSampler
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["TaskSamples", "reach_bound", "sample_task_space", "task_space"]
 
@@ -46,7 +49,7 @@ def reach_bound(robot: Robot, link: str | None = None) -> float:
     return total
 
 
-def task_space(robot: Robot, q: Any, link: str | None = None, orientation: bool = False,
+def task_space(robot: Robot, q: ArrayLike, link: str | None = None, orientation: bool = False,
                metric: WorkspaceMetric | str | None = None) -> TaskSamples:
     """Map configurations ``q: (n, nq)`` to the link's position ``(n, 3)`` (and orientation ``(n, 3, 3)``;
     with ``metric``, the link's Jacobian metric ``(n,)`` at each configuration, ``_metric``).
@@ -77,7 +80,7 @@ def sample_task_space(robot: Robot, samples: int, link: str | None = None, *, me
         yield task_space(robot, q, link, orientation, metric)
 
 
-def _fk_same_for_any_batch(robot: Robot, q: Any, link: str) -> np.ndarray:
+def _fk_same_for_any_batch(robot: Robot, q: ArrayLike, link: str) -> np.ndarray:
     q = robot.check_configuration(q)  # as a batch: one configuration runs the batched code too
     batch = math.prod(q.shape[:-1])  # not -1: a robot without coordinates (nq = 0) has q of size 0
     return robot.fk(q.reshape(batch, robot.nq), link).reshape(q.shape[:-1] + (4, 4))

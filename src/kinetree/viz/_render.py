@@ -18,6 +18,8 @@ from kinetree.viz._robot import draw_spatial_robot, equal_3d_axes, new_figure, o
 from kinetree.viz._scene import base_dir_of, build_scene, link_poses
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
     from kinetree.model import Robot
 
 __all__ = ["render"]
@@ -37,8 +39,9 @@ def _shade(rgba: np.ndarray, normals: np.ndarray) -> np.ndarray:
     return out
 
 
-def render(robot: Robot, output: str | os.PathLike[str], q: Any = None, *, kind: Literal["visual", "collision"] = "visual",
-           package_roots: Sequence[str | os.PathLike[str]] = (), size: tuple[int, int] = (800, 800),
+def render(robot: Robot, output: str | os.PathLike[str], q: ArrayLike | None = None, *,
+           kind: Literal["visual", "collision"] = "visual", package_roots: Sequence[str | os.PathLike[str]] = (),
+           size: tuple[int, int] = (800, 800),
            elevation: float = 25.0, azimuth: float = -60.0, title: str | None = None, obstacles: Any = None,
            highlight: Sequence[str] = ()) -> str:
     """Draw ``robot``'s visual (or collision) geometry at ``q`` (default: neutral) to the picture file
@@ -53,8 +56,8 @@ def render(robot: Robot, output: str | os.PathLike[str], q: Any = None, *, kind:
     return path
 
 
-def _picture(robot: Robot, q: Any, kind: Literal["visual", "collision"], package_roots: Sequence[str | os.PathLike[str]],
-             size: tuple[int, int],
+def _picture(robot: Robot, q: ArrayLike | None, kind: Literal["visual", "collision"],
+             package_roots: Sequence[str | os.PathLike[str]], size: tuple[int, int],
              elevation: float, azimuth: float, title: str | None, obstacles: Any = None,
              highlight: tuple[str, ...] = ()) -> Any:
     """The matplotlib Figure :func:`render` saves."""

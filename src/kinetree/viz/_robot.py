@@ -11,7 +11,7 @@ x (red) and y (green) axes (z blue in 3-D). Needs the ``plot`` extra (matplotlib
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -20,6 +20,9 @@ from kinetree.joints import JointType
 from kinetree.model import Robot, default_end_link
 from kinetree.spaces import Plane, motion_plane
 from kinetree.spaces._task import reach_bound
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["animate_robot", "draw_planar_robot", "draw_robot", "draw_spatial_robot", "equal_3d_axes",
            "format_q", "new_figure", "one_configuration"]
@@ -45,7 +48,7 @@ def format_q(q: np.ndarray) -> str:
     return "(" + ", ".join(f"{v:.3g}" for v in np.asarray(q, dtype=float)) + ")"
 
 
-def one_configuration(robot: Robot, q: Any) -> np.ndarray:
+def one_configuration(robot: Robot, q: ArrayLike | None) -> np.ndarray:
     """``q`` checked as one configuration ``(nq,)`` of ``robot``; the neutral one when ``q`` is None."""
     q = robot.neutral_configuration() if q is None else robot.check_configuration(q)
     if q.shape != (robot.nq,):
@@ -58,7 +61,7 @@ def _scale(robot: Robot, positions: np.ndarray) -> float:
     return 0.12 * max(extent, reach_bound(robot), 0.1)
 
 
-def draw_planar_robot(robot: Robot, q: Any = None, *, ax: Any = None, plane: Plane | None = None,
+def draw_planar_robot(robot: Robot, q: ArrayLike | None = None, *, ax: Any = None, plane: Plane | None = None,
                       frames: bool = True, labels: bool = True, title: str | None = None) -> Any:
     """Draw a planar robot at ``q`` (default neutral) in its motion plane; returns the Figure.
 
@@ -112,7 +115,7 @@ def _base_symbol(ax: Any, origin: np.ndarray, scale: float) -> None:
     ax.plot([origin[0] - 0.8 * h, origin[0] + 0.8 * h], [origin[1] - h] * 2, "k-", lw=1.5, zorder=3)
 
 
-def draw_spatial_robot(robot: Robot, q: Any = None, *, ax: Any = None, frames: bool = True,
+def draw_spatial_robot(robot: Robot, q: ArrayLike | None = None, *, ax: Any = None, frames: bool = True,
                        title: str | None = None) -> Any:
     """Draw the robot's skeleton at ``q`` (default neutral) in 3-D (root frame, metres); returns the Figure."""
     q = one_configuration(robot, q)
@@ -146,7 +149,7 @@ def equal_3d_axes(ax: Any, lo: np.ndarray, hi: np.ndarray) -> None:
     ax.set_zlabel("z [m]")
 
 
-def draw_robot(robot: Robot, q: Any = None, **options: Any) -> Any:
+def draw_robot(robot: Robot, q: ArrayLike | None = None, **options: Any) -> Any:
     """:func:`draw_planar_robot` when the robot's default end link moves in a plane (``motion_plane``), else
     :func:`draw_spatial_robot`; returns the Figure."""
     if motion_plane(robot, default_end_link(robot)) is not None:

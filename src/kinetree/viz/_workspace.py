@@ -10,13 +10,16 @@ extra.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from kinetree.model import Robot
 from kinetree.spaces import Workspace
 from kinetree.viz._robot import draw_planar_robot, draw_spatial_robot, new_figure
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["plot_workspace", "workspace_title"]
 
@@ -79,7 +82,7 @@ class _Colouring:
         return f"{workspace_title(ws)}\ncolour: {metric.label}, max per {cell} ({metric.units})"  # type: ignore[union-attr]
 
 
-def plot_workspace(ws: Workspace, robot: Robot | None = None, q: Any = None) -> Any:
+def plot_workspace(ws: Workspace, robot: Robot | None = None, q: ArrayLike | None = None) -> Any:
     """The picture of ``ws`` (a :class:`~kinetree.spaces.Workspace`), coloured by sample density or, when it
     was measured with a metric, by the largest metric per cell (module docstring); with ``robot``, the robot
     at ``q`` (default neutral) is drawn over it. Returns the Figure."""
@@ -90,7 +93,7 @@ def plot_workspace(ws: Workspace, robot: Robot | None = None, q: Any = None) -> 
     return _planar(ws, robot, q) if ws.plane is not None else _spatial(ws, robot, q)
 
 
-def _planar(ws: Workspace, robot: Robot | None, q: Any) -> Any:
+def _planar(ws: Workspace, robot: Robot | None, q: ArrayLike | None) -> Any:
     fig, ax = new_figure((7.0, 6.0))
     colouring = _Colouring(ws)
     image, extent = colouring.image(ws.cells, (0, 1))
@@ -110,7 +113,7 @@ def _planar(ws: Workspace, robot: Robot | None, q: Any) -> Any:
     return fig
 
 
-def _spatial(ws: Workspace, robot: Robot | None, q: Any) -> Any:
+def _spatial(ws: Workspace, robot: Robot | None, q: ArrayLike | None) -> Any:
     fig, _ = new_figure((10.0, 9.0))
     fig.clear()
     r, names = ws.resolution, "xyz"
