@@ -74,11 +74,17 @@ def test_the_motion_bound_holds_for_every_vertex_of_every_mesh(cage):
         assert displacement(bounds, b - a) == pytest.approx(bound.max())
 
 
-def test_an_edge_said_free_is_free_all_along(cage):
-    robot, checker, oracle = cage
+def _request_space(cage):
+    """The cage request's start, the space of its planned joints, and the proven-edge validity there."""
+    robot, checker, _ = cage
     start, _, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
     space = Space.of(robot, start, joints)
-    check = Validity(space, checker)
+    return start, space, Validity(space, checker)
+
+
+def test_an_edge_said_free_is_free_all_along(cage):
+    _, _, oracle = cage
+    _, space, check = _request_space(cage)
     rng = np.random.default_rng(5)
     said = 0
     while said < 4:
@@ -94,10 +100,8 @@ def test_an_edge_said_free_is_free_all_along(cage):
 
 
 def test_the_radius_known_free_about_an_end_is_at_most_half_its_clearance(cage):
-    robot, checker, _ = cage
-    start, _, joints = Request.from_moveit(MOVEIT / "cage_panda_request.yaml").configurations(robot)
-    space = Space.of(robot, start, joints)
-    check = Validity(space, checker)
+    _, checker, _ = cage
+    start, space, check = _request_space(cage)
     rng = np.random.default_rng(8)
     seen = set()
     for x in [space.planned(start)] + list(space.sample(rng, 60)):

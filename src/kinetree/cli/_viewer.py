@@ -118,7 +118,8 @@ def render(output: str, q_text: str | None, collision: bool, size: str, elevatio
     check_picture_path(output)
     robot = robot_from_options(**source)
     q = parse_q(robot, q_text)
-    obstacles, highlight = None, tuple[str, ...]()
+    obstacles = None
+    highlight: tuple[str, ...] = ()
     if scene_file is not None:
         from kinetree.collision import Checker, Scene
 

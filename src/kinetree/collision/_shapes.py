@@ -61,6 +61,10 @@ class Shape:
     radius: float = field(init=False)
 
     def __post_init__(self) -> None:
+        local = ((self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
+                 if self.vertices is not None and len(self.vertices) else np.zeros(3))
+        local.setflags(write=False)
+        object.__setattr__(self, "_center", local)  # derived once: the bound and every checker read it
         object.__setattr__(self, "radius", self._bounding_radius())
         self.T_parent_shape.setflags(write=False)
         for a in (self.vertices, self.faces):
@@ -73,9 +77,8 @@ class Shape:
         return self.T_parent_shape[:3, :3] @ self._local_center() + self.T_parent_shape[:3, 3]
 
     def _local_center(self) -> np.ndarray:
-        if self.vertices is not None and len(self.vertices):
-            return (self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
-        return np.zeros(3)
+        """``(3,)`` the bounding sphere's centre in the shape's own frame (read-only)."""
+        return self.__dict__["_center"]
 
     def _bounding_radius(self) -> float:
         """A sphere about :attr:`center` holding the whole shape (every surface point)."""

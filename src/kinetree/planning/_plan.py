@@ -208,7 +208,7 @@ def plan(validity: Any, start: Any, goal: Any, *, limits: Any = None, joints: Se
         # within what is left of time_limit: a shorter path is kept, never one past the deadline
         states = shortcut_states(check, states, generator, shortcut_iterations, (r_start, r_goal), deadline)
         states = smooth_states(check, states, 3, (r_start, r_goal), deadline)
-    resampled = resample_states(check, states, max_step)
+    resampled = resample_states(space, states, max_step)
     if not check.proven and len(resampled) > len(states) and not check.free(resampled).all():
         # a callable's edges are only sampled: a new waypoint between two samples may not be valid
         return unsolved(f"a waypoint resampled to max_step={max_step} is not valid: an edge passed between "
@@ -315,7 +315,7 @@ def shortcut(validity: Any, path: Any, *, max_iterations: int = 100, max_step: f
                              ends)
     if smooth:
         states = smooth_states(check, states, 3, ends)
-    states = resample_states(check, states, None if max_step is None else _positive("max_step", max_step))
+    states = resample_states(space, states, None if max_step is None else _positive("max_step", max_step))
     out = space.full(states) if space.robot is not None else states
     out[0], out[-1] = path[0], path[-1]
     return out
@@ -342,13 +342,7 @@ def resample(path: Any, max_step: float, *, robot: Robot | None = None) -> np.nd
     else:
         space = Space.of(robot, path[0])
         path = _path(path, robot.nq)
-    states = resample_states(_Plain(space), space.planned(path), max_step)
+    states = resample_states(space, space.planned(path), max_step)
     out = space.full(states) if robot is not None else states
     return out
 
-
-class _Plain:
-    """A stand-in Validity for resampling (only ``space`` is read)."""
-
-    def __init__(self, space: Space) -> None:
-        self.space = space

@@ -10,10 +10,10 @@ edges are valid (and the path is no longer); :func:`resample` cuts every edge in
 from __future__ import annotations
 
 import time
-from typing import Any
 
 import numpy as np
 
+from kinetree.planning._space import Space
 from kinetree.planning._validity import Validity
 
 __all__ = ["length", "resample_states", "shortcut_states", "smooth_states"]
@@ -79,14 +79,14 @@ def smooth_states(validity: Validity, path: np.ndarray, passes: int = 3,
     return path
 
 
-def resample_states(validity: Validity | Any, path: np.ndarray, max_step: float | None) -> np.ndarray:
-    """Every edge cut into equal steps of at most ``max_step`` (max norm; None: as they are); the waypoints
-    kept. Only ``validity.space`` is read."""
+def resample_states(space: Space, path: np.ndarray, max_step: float | None) -> np.ndarray:
+    """Every edge cut into equal steps of at most ``max_step`` (max norm over ``space``'s coordinates,
+    continuous joints the short way round; None: as they are); the waypoints kept."""
     if max_step is None or len(path) < 2:
         return np.array(path, dtype=float)
     out = [path[:1]]
     for a, b in zip(path[:-1], path[1:]):
-        d = validity.space.delta(a, b)
+        d = space.delta(a, b)
         steps = max(1, int(np.ceil(np.max(np.abs(d)) / max_step - 1e-12)))
         t = np.arange(1, steps + 1)[:, None] / steps
         segment = a + t * d
